@@ -1,0 +1,15 @@
+# What both sides need, without LibTorch: config loading, logging, wire helpers, capture records, reward.
+add_library(fishrl_common STATIC
+  crc32c.cpp
+  log.cpp
+  config_load.cpp
+  config_check.cpp
+  wire.cpp
+  capture.cpp
+  rate_limit.cpp)
+target_include_directories(fishrl_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fishrl_common PUBLIC fishrl_proto spdlog::spdlog cppzmq Threads::Threads)
+target_compile_options(fishrl_common PRIVATE ${FISHRL_WARNINGS})
+
+# The actor-critic (LibTorch), one definition for learner and worker: fishrl_policy
+add_subdirectory(policy)

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine: install what is missing, build (Release), then
+#   run   -> the main job on its embedded default config
+#   test  -> the whole ctest suite
+#   build -> stop after building
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+BUILD=${FISHRL_BUILD_DIR:-$ROOT/build}
+what=${1:-build}
+shift || true
+
+PACKAGES=(build-essential cmake ccache pkg-config git
+  libtorch-dev libopenblas0-pthread libeigen3-dev
+  libzmq3-dev cppzmq-dev protobuf-compiler libprotobuf-dev
+  libspdlog-dev libfmt-dev libgtest-dev libgmock-dev
+  libpng-dev libcli11-dev python3-matplotlib clang-format)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "[setup] installing: ${missing[*]}"
+  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# Debian's LibTorch links the libblas.so.3 alternative; make sure it is OpenBLAS, not reference BLAS (~20x slower).
+if command -v update-alternatives >/dev/null; then
+  cur=$(update-alternatives --query libblas.so.3-x86_64-linux-gnu 2>/dev/null | awk '/^Value:/{print $2}')
+  if [[ -n "$cur" && "$cur" != *openblas* ]]; then
+    alt=$(update-alternatives --list libblas.so.3-x86_64-linux-gnu | grep openblas | head -1 || true)
+    [[ -n "$alt" ]] && update-alternatives --set libblas.so.3-x86_64-linux-gnu "$alt" >/dev/null || true
+  fi
+fi
+# One OpenBLAS thread in every process; LibTorch owns the threads.
+export OPENBLAS_NUM_THREADS=1
+
+JOBS=${FISHRL_JOBS:-$(nproc)}
+cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$BUILD" -j "$JOBS"
+
+case "$what" in
+  build) echo "[setup] built into $BUILD/bin" ;;
+  run) exec "$ROOT/deploy/run-local.sh" --bin "$BUILD/bin" "$@" ;;
+  test) cd "$BUILD" && exec ctest --output-on-failure -j "$JOBS" --timeout 1500 "$@" ;;
+  *) echo "usage: deploy/setup.sh [build|run|test] [args...]" >&2; exit 2 ;;
+esac

@@ -1,0 +1,2 @@
+# placeholder: fishrl_ppo
+add_library(fishrl_ppo INTERFACE)

@@ -1,0 +1,5 @@
+add_subdirectory(bench)
+add_subdirectory(replay)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validate/CMakeLists.txt)
+  add_subdirectory(validate)
+endif()

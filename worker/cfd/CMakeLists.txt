@@ -1,0 +1,2 @@
+# placeholder: fishrl_cfd
+add_library(fishrl_cfd INTERFACE)
