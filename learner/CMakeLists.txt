@@ -5,7 +5,6 @@ add_library(fishrl_learner_lib STATIC
   learner_daemon.cpp
   worker_registry.cpp
   lease_table.cpp
-  episode_ledger.cpp
   message_handler.cpp
   job.cpp)
 target_include_directories(fishrl_learner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

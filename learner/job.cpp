@@ -1,1 +1,68 @@
-// placeholder
+#include "job.h"
+
+#include <spdlog/fmt/fmt.h>
+
+#include <deque>
+#include <numeric>
+#include <stdexcept>
+
+namespace fishrl {
+namespace {
+
+class RolloutJob final : public Job {
+ public:
+  explicit RolloutJob(const RunConfig& cfg) : cfg_(cfg), total_(cfg.job().episodes()) {}
+  std::string name() const override { return "rollout"; }
+
+  void poll(LeaseTable& table, double now_s) override {
+    if (start_s_ < 0) start_s_ = now_s;
+    while (queued_ < total_) {
+      wire::EpisodeSpec spec;
+      spec.set_seed(cfg_.seed() * 1000003ull + queued_);
+      *spec.mutable_env() = cfg_.env();
+      *spec.mutable_policy()->mutable_fixed() = cfg_.job().fixed_policy();
+      spec.set_chunk_frames(cfg_.network().chunk_frames());
+      spec.set_tag("rollout");
+      table.add_episode(std::move(spec));
+      ++queued_;
+    }
+  }
+
+  void on_episode(CompletedEpisode&& ep) override {
+    ++done_;
+    for (auto& c : ep.chunks) frames_ += c.frames_size();
+    returns_.push_back(ep.summary.episode_return());
+    if (returns_.size() > 20) returns_.pop_front();
+  }
+
+  bool done() const override { return done_ >= total_; }
+
+  std::string status(double now_s) const override {
+    const double el = start_s_ < 0 ? 0 : now_s - start_s_;
+    const double mean = returns_.empty() ? 0 : std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
+    const double eta = done_ ? el / done_ * (total_ - done_) : 0;
+    return fmt::format("episodes {}/{} frames {} ({:.0f}/s) mean return(last {}) {:.2f} ETA {:.0f}s", done_, total_,
+                       frames_, el > 0 ? frames_ / el : 0.0, returns_.size(), mean, eta);
+  }
+
+ private:
+  RunConfig cfg_;
+  uint64_t total_, queued_ = 0, done_ = 0, frames_ = 0;
+  double start_s_ = -1;
+  std::deque<double> returns_;
+};
+
+}  // namespace
+
+std::unique_ptr<Job> make_rollout_job(const RunConfig& cfg) { return std::make_unique<RolloutJob>(cfg); }
+
+std::unique_ptr<Job> make_job(const RunConfig& cfg, const std::string& run_dir) {
+  switch (cfg.job().mode()) {
+    case JobConfig::ROLLOUT: return make_rollout_job(cfg);
+    default: break;
+  }
+  throw std::invalid_argument("job.mode " + JobConfig::Mode_Name(cfg.job().mode()) +
+                              " is not available in this build yet");
+}
+
+}  // namespace fishrl

@@ -1,1 +1,49 @@
-// placeholder
+// fishrl-learner: serves episodes to workers, accepts their frames, trains, and writes the run directory.
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <iostream>
+
+#include "config_load.h"
+#include "job.h"
+#include "learner_daemon.h"
+#include "log.h"
+
+namespace {
+fishrl::LearnerDaemon* g_daemon = nullptr;
+void on_signal(int) {
+  if (g_daemon) g_daemon->stop();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  setenv("OPENBLAS_NUM_THREADS", "1", 0);
+  CLI::App app{"fishrl-learner: the learner daemon (one per run)"};
+  std::string config_path, run_dir = "runs/latest", bind, level = "info";
+  app.add_option("--config", config_path, "RunConfig in protobuf text format (deploy/configs/*.pbtxt)")->required();
+  app.add_option("--run-dir", run_dir, "where capture, metrics and checkpoints go");
+  app.add_option("--bind", bind, "ZeroMQ endpoint to bind, overrides network.bind");
+  app.add_option("--log-level", level, "trace, debug, info, warn, error");
+  CLI11_PARSE(app, argc, argv);
+  fishrl::init_logging("learner", level);
+  try {
+    fishrl::RunConfig cfg = fishrl::load_config_file(config_path);
+    if (!bind.empty()) cfg.mutable_network()->set_bind(bind);
+    auto job = fishrl::make_job(cfg, run_dir);
+    fishrl::LearnerDaemon daemon(cfg, run_dir, std::move(job));
+    g_daemon = &daemon;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigaction(SIGTERM, &sa, nullptr);
+    sigaction(SIGINT, &sa, nullptr);
+    signal(SIGPIPE, SIG_IGN);
+    return daemon.run();
+  } catch (const fishrl::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

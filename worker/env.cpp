@@ -1,1 +1,1 @@
-// placeholder
+// Env is an interface; see env.h.

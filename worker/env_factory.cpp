@@ -1,1 +1,20 @@
-// placeholder
+#include <stdexcept>
+
+#include "env.h"
+#include "pendulum.h"
+
+namespace fishrl {
+
+std::unique_ptr<Env> make_env(const EnvConfig& cfg) {
+  switch (cfg.kind_case()) {
+    case EnvConfig::kPendulum:
+      return std::make_unique<Pendulum>(cfg.pendulum(), cfg.max_steps());
+    case EnvConfig::kFish:
+      throw std::invalid_argument("env.fish: the fish environment is not built into this worker yet");
+    case EnvConfig::KIND_NOT_SET:
+      break;
+  }
+  throw std::invalid_argument("env: no environment chosen; set env { pendulum {} } or env { fish { ... } }");
+}
+
+}  // namespace fishrl

@@ -1,1 +1,46 @@
-// placeholder
+// fishrl-worker: connects to a learner and runs the episodes it leases, one at a time, until told to stop.
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+
+#include "log.h"
+#include "network_policy.h"
+#include "worker_daemon.h"
+
+namespace {
+fishrl::WorkerDaemon* g_daemon = nullptr;
+void on_signal(int) {
+  if (g_daemon) g_daemon->stop();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  setenv("OPENBLAS_NUM_THREADS", "1", 0);
+  CLI::App app{"fishrl-worker: a stateless episode runner"};
+  fishrl::WorkerOptions opt;
+  std::string level = "info";
+  app.add_option("--connect", opt.endpoint, "learner endpoint, e.g. tcp://learner-host:5555")->required();
+  app.add_option("--id", opt.id, "worker id (ZeroMQ routing id); default hostname:pid");
+  app.add_option("--heartbeat-ms", opt.heartbeat_interval_ms, "heartbeat interval")->check(CLI::Range(10u, 60000u));
+  app.add_option("--liveness", opt.heartbeat_liveness, "missed intervals before reconnecting")->check(CLI::Range(2u, 100u));
+  app.add_option("--reconnect-max-ms", opt.reconnect_max_ms, "longest reconnect back-off")->check(CLI::Range(10u, 600000u));
+  app.add_flag("--persist", opt.persist, "on Shutdown keep waiting for the next learner (systemd daemons)");
+  app.add_option("--log-level", level, "trace, debug, info, warn, error");
+  CLI11_PARSE(app, argc, argv);
+  fishrl::init_logging("worker", level);
+  fishrl::init_worker_threads();
+  fishrl::WorkerDaemon daemon(opt, fishrl::network_policy_factory());
+  g_daemon = &daemon;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+  try {
+    return daemon.run();
+  } catch (const std::exception& e) {
+    spdlog::error("worker failed: {}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,28 @@
+// Loading a RunConfig from protobuf text format, with errors that name the file, line and field.
+#pragma once
+#include <stdexcept>
+#include <string>
+
+#include "config.pb.h"
+
+namespace fishrl {
+
+// Thrown for any bad config: its message is "FILE:LINE:COL: field PATH: what is wrong (allowed range)".
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Parses text (named `source` in messages), rejects unknown fields, checks every number against its range
+// (field options in config.proto) and the cross-field rules. Throws ConfigError listing every problem.
+RunConfig parse_config_text(const std::string& text, const std::string& source);
+
+// Reads and parses a file; a missing or unreadable file is a ConfigError too.
+RunConfig load_config_file(const std::string& path);
+
+// The resolved config (defaults filled in) in text format, as saved into a run directory.
+std::string config_to_text(const RunConfig& cfg);
+
+// A stable hash of the config text, for checkpoints: resuming with another config is refused.
+std::string config_hash(const RunConfig& cfg);
+
+}  // namespace fishrl

@@ -1,0 +1,38 @@
+// A job: what the learner wants done (episodes to queue, what to do with finished ones, when to stop).
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "config.pb.h"
+#include "lease_table.h"
+#include "wire.pb.h"
+
+namespace fishrl {
+
+class Job {
+ public:
+  virtual ~Job() = default;
+  virtual std::string name() const = 0;
+  // Called every loop turn: queue more episodes, start or finish training. Must not block for long
+  // (heartbeats stop while it runs); long work runs on a thread of the job's own.
+  virtual void poll(LeaseTable& table, double now_s) = 0;
+  // One episode completed and was accepted (its chunks are already in the capture).
+  virtual void on_episode(CompletedEpisode&& ep) = 0;
+  virtual bool done() const = 0;
+  // Weights by version for workers that ask; null if unknown. Latest 0 = the job uses no network.
+  virtual const wire::Weights* weights(uint64_t version) const { return nullptr; }
+  virtual uint64_t latest_weights_version() const { return 0; }
+  // One line for the terminal: iteration, episodes, frames/s, mean return, ETA.
+  virtual std::string status(double now_s) const = 0;
+  // SIGTERM or done: save what must survive (checkpoints).
+  virtual void on_shutdown() {}
+};
+
+// ROLLOUT: `job.episodes` episodes of the fixed policy in the config; exits when all are accepted.
+std::unique_ptr<Job> make_rollout_job(const RunConfig& cfg);
+
+// Builds the job that cfg.job.mode names. Throws std::invalid_argument for modes this build lacks.
+std::unique_ptr<Job> make_job(const RunConfig& cfg, const std::string& run_dir);
+
+}  // namespace fishrl

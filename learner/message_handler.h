@@ -1,0 +1,77 @@
+// The learner's message handler: one decoded message in, state updated, replies out. No sockets here,
+// so the fuzz test and the unit tests drive it directly.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "config.pb.h"
+#include "job.h"
+#include "lease_table.h"
+#include "rate_limit.h"
+#include "wire.h"
+#include "worker_registry.h"
+
+namespace fishrl {
+
+struct Outgoing {
+  std::string to;  // routing id
+  wire::Envelope env;
+};
+
+// Where accepted data goes: the capture file and the job. Called in acceptance order.
+struct AcceptSink {
+  std::function<void(const wire::FrameChunk&)> chunk;
+  std::function<void(CompletedEpisode&&)> episode;
+};
+
+struct HandlerStats {
+  uint64_t messages = 0, bad_messages = 0, chunks_accepted = 0, frames_accepted = 0, chunks_dropped = 0;
+  uint64_t episodes_accepted = 0, workers_lost = 0, leases_issued = 0, weights_sent = 0;
+};
+
+class MessageHandler {
+ public:
+  MessageHandler(const RunConfig& cfg, WorkerRegistry& registry, LeaseTable& table, Job& job, AcceptSink sink);
+
+  // One message from `peer`. Never throws on bad input: faults are counted, logged (rate-limited) and,
+  // where the peer can act on it, answered with an Error.
+  void handle(const std::string& peer, const void* data, size_t size, double now_s, std::vector<Outgoing>& out);
+
+  // Timers: purge silent workers (their leases are reissued), expire leases, hand out work, heartbeat
+  // workers we have not talked to for an interval, broadcast new weights.
+  void tick(double now_s, std::vector<Outgoing>& out);
+
+  // Tells every registered worker the run is over.
+  void shutdown_all(const std::string& reason, std::vector<Outgoing>& out);
+
+  const HandlerStats& stats() const { return stats_; }
+  const LogRateLimiter& faults() const { return faults_; }
+
+ private:
+  void fault(const std::string& kind, const std::string& peer, const std::string& detail);
+  void send(std::vector<Outgoing>& out, const std::string& to, wire::Envelope&& env, double now_s);
+  void send_error(std::vector<Outgoing>& out, const std::string& to, wire::Error::Code code, const std::string& msg,
+                  uint64_t lease_id, double now_s);
+  void on_hello(const std::string& peer, const wire::Hello& h, double now_s, std::vector<Outgoing>& out);
+  void on_chunk(const std::string& peer, const wire::FrameChunk& c, double now_s, std::vector<Outgoing>& out);
+  void on_summary(const std::string& peer, const wire::EpisodeSummary& s, double now_s,
+                  std::vector<Outgoing>& out);
+  void on_weights_request(const std::string& peer, uint64_t version, double now_s, std::vector<Outgoing>& out);
+  void lost(const std::string& worker, const std::string& why);
+
+  RunConfig cfg_;
+  WorkerRegistry& registry_;
+  LeaseTable& table_;
+  Job& job_;
+  AcceptSink sink_;
+  LogRateLimiter faults_;
+  HandlerStats stats_;
+  double heartbeat_s_, dead_after_s_;
+  uint64_t broadcast_version_ = 0;
+};
+
+// A routing id made printable for logs (hex for non-printable bytes, truncated).
+std::string printable_peer(const std::string& id);
+
+}  // namespace fishrl

@@ -1,0 +1,42 @@
+// The worker daemon: a DEALER socket on the I/O thread (heartbeats, leases, weights, reconnect with
+// back-off) and one episode at a time on a thread of its own, so a CFD step of seconds never silences it.
+#pragma once
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "episode_runner.h"
+
+namespace fishrl {
+
+struct WorkerOptions {
+  std::string endpoint = "tcp://127.0.0.1:5555";
+  std::string id;                   // routing id; default host:pid
+  uint32_t heartbeat_interval_ms = 1000;
+  uint32_t heartbeat_liveness = 5;  // learner silent this many intervals -> reconnect
+  uint32_t reconnect_min_ms = 250;
+  uint32_t reconnect_max_ms = 8000;
+  bool persist = false;             // on Shutdown keep waiting for a next learner instead of exiting
+  int64_t max_message_bytes = 256 << 20;
+};
+
+class WorkerDaemon {
+ public:
+  explicit WorkerDaemon(WorkerOptions opt, NetworkPolicyFactory network = {});
+  ~WorkerDaemon();
+  // Serves until Shutdown (unless persist) or stop(); returns the exit code (0).
+  int run();
+  void stop() { stop_.store(true); }  // async-signal-safe
+  uint64_t episodes_done() const { return episodes_done_.load(); }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> episodes_done_{0};
+};
+
+// Default worker id: "hostname:pid".
+std::string default_worker_id();
+
+}  // namespace fishrl
