@@ -6,6 +6,7 @@ add_library(fishrl_common STATIC
   config_check.cpp
   wire.cpp
   capture.cpp
+  capture_episodes.cpp
   rate_limit.cpp)
 target_include_directories(fishrl_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fishrl_common PUBLIC fishrl_proto spdlog::spdlog cppzmq Threads::Threads)

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <mutex>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
@@ -56,8 +57,12 @@ struct LearnerDaemon::Impl {
 
   void write_episode_row(const CompletedEpisode& ep) {
     const auto& s = ep.summary;
+    // The return is recomputed from the accepted frames, so a replay checks data, not a copied number.
+    double ret = 0;
+    for (auto& c : ep.chunks)
+      for (auto& f : c.frames()) ret += f.reward();
     episodes_csv << s.episode_id() << ',' << s.attempt() << ',' << ep.worker << ',' << ep.spec.tag() << ','
-                 << s.steps() << ',' << s.episode_return() << ',' << int(s.terminated()) << ',' << int(s.truncated())
+                 << s.steps() << ',' << ret << ',' << s.episode_return() << ',' << int(s.terminated()) << ',' << int(s.truncated())
                  << ',' << s.early_stop() << ',' << s.wall_s() << '\n';
     episodes_csv.flush();
   }
@@ -90,7 +95,8 @@ int LearnerDaemon::run() {
   }
   const bool new_csv = !fs::exists(m.run_dir + "/episodes.csv");
   m.episodes_csv.open(m.run_dir + "/episodes.csv", std::ios::app);
-  if (new_csv) m.episodes_csv << "episode_id,attempt,worker,tag,steps,return,terminated,truncated,early_stop,wall_s\n";
+  m.episodes_csv << std::setprecision(10);
+  if (new_csv) m.episodes_csv << "episode_id,attempt,worker,tag,steps,return,reported_return,terminated,truncated,early_stop,wall_s\n";
   if (m.cfg.learner().capture()) {
     m.capture = std::make_unique<CaptureWriter>(m.run_dir + "/capture.fishrec");
     if (m.capture->records() == 0) {

@@ -107,7 +107,10 @@ void MessageHandler::handle(const std::string& peer, const void* data, size_t si
       break;
     }
     case wire::Envelope::kReady:
-      w->ready = !table_.lease_of(peer).has_value();
+      // A worker only says Ready when it holds nothing: a lease we think it holds was lost on the way.
+      if (table_.lease_of(peer)) lost(peer, "it is idle but held a lease");
+      w->ready = true;
+      dispatch(peer, now_s, out);  // at once: a fast environment must not wait for the next tick
       break;
     case wire::Envelope::kChunk: on_chunk(peer, env.chunk(), now_s, out); break;
     case wire::Envelope::kSummary: on_summary(peer, env.summary(), now_s, out); break;
@@ -213,15 +216,8 @@ void MessageHandler::tick(double now_s, std::vector<Outgoing>& out) {
     }
   }
 
-  for (auto& id : registry_.ready_workers()) {
-    auto lease = table_.issue(id, now_s, cfg_.network().lease_timeout_s());
-    if (!lease) break;
-    registry_.find(id)->ready = false;
-    ++stats_.leases_issued;
-    wire::Envelope env;
-    *env.mutable_lease() = std::move(*lease);
-    send(out, id, std::move(env), now_s);
-  }
+  for (auto& id : registry_.ready_workers())
+    if (!dispatch(id, now_s, out)) break;
 
   for (auto& [id, w] : registry_.all()) {
     if (now_s - w.last_sent_s >= heartbeat_s_) {
@@ -230,6 +226,19 @@ void MessageHandler::tick(double now_s, std::vector<Outgoing>& out) {
       send(out, id, std::move(env), now_s);
     }
   }
+}
+
+bool MessageHandler::dispatch(const std::string& id, double now_s, std::vector<Outgoing>& out) {
+  WorkerEntry* w = registry_.find(id);
+  if (!w || !w->ready) return true;
+  auto lease = table_.issue(id, now_s, cfg_.network().lease_timeout_s());
+  if (!lease) return false;
+  w->ready = false;
+  ++stats_.leases_issued;
+  wire::Envelope env;
+  *env.mutable_lease() = std::move(*lease);
+  send(out, id, std::move(env), now_s);
+  return true;
 }
 
 void MessageHandler::shutdown_all(const std::string& reason, std::vector<Outgoing>& out) {

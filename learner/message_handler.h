@@ -59,6 +59,8 @@ class MessageHandler {
                   std::vector<Outgoing>& out);
   void on_weights_request(const std::string& peer, uint64_t version, double now_s, std::vector<Outgoing>& out);
   void lost(const std::string& worker, const std::string& why);
+  // Leases the next queued episode to a ready worker; false if the queue is empty.
+  bool dispatch(const std::string& id, double now_s, std::vector<Outgoing>& out);
 
   RunConfig cfg_;
   WorkerRegistry& registry_;

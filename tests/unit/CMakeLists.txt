@@ -1,1 +1,9 @@
-# placeholder
+fishrl_test(test_config SOURCES test_config.cpp LIBS fishrl_common LABEL unit)
+fishrl_test(test_wire SOURCES test_wire.cpp LIBS fishrl_common LABEL unit)
+fishrl_test(test_capture SOURCES test_capture.cpp LIBS fishrl_common LABEL unit)
+fishrl_test(test_lease_table SOURCES test_lease_table.cpp LIBS fishrl_learner_lib LABEL unit)
+fishrl_test(test_pendulum SOURCES test_pendulum.cpp LIBS fishrl_env LABEL unit)
+fishrl_test(test_handler_fuzz SOURCES test_handler_fuzz.cpp LIBS fishrl_learner_lib LABEL unit)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/learning/CMakeLists.txt)
+  add_subdirectory(learning)
+endif()

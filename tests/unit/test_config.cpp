@@ -1,0 +1,94 @@
+// Config loading: errors name file:line:field and the allowed range; unknown fields are errors.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "config_load.h"
+
+using fishrl::ConfigError;
+using fishrl::parse_config_text;
+
+static std::string error_of(const std::string& text) {
+  try {
+    parse_config_text(text, "cfg.pbtxt");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, DefaultsAreValid) {
+  auto c = parse_config_text("", "empty.pbtxt");
+  EXPECT_EQ(c.network().heartbeat_interval_ms(), 1000u);
+  EXPECT_EQ(c.env().max_steps(), 200u);
+}
+
+TEST(Config, OutOfRangeNamesLineFieldAndRange) {
+  const std::string e = error_of("name: \"x\"\nnetwork {\n  heartbeat_interval_ms: 5\n}\n");
+  EXPECT_NE(e.find("cfg.pbtxt:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("network.heartbeat_interval_ms"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed range: [10, 60000]"), std::string::npos) << e;
+}
+
+TEST(Config, UnknownFieldIsAnErrorWithLine) {
+  const std::string e = error_of("network {\n  heartbeat_intervl_ms: 100\n}\n");
+  EXPECT_NE(e.find("cfg.pbtxt:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("heartbeat_intervl_ms"), std::string::npos) << e;
+}
+
+TEST(Config, SyntaxErrorNamesLine) {
+  const std::string e = error_of("seed: 3\nnetwork { bind: \n");
+  EXPECT_NE(e.find("cfg.pbtxt:"), std::string::npos) << e;
+}
+
+TEST(Config, NonFiniteRejected) {
+  const std::string e = error_of("ppo { gamma: nan }\n");
+  EXPECT_NE(e.find("ppo.gamma"), std::string::npos) << e;
+  EXPECT_NE(e.find("not finite"), std::string::npos) << e;
+}
+
+TEST(Config, ExclusiveMinimum) {
+  const std::string e = error_of("ppo {\n learning_rate: 0\n}\n");
+  EXPECT_NE(e.find("cfg.pbtxt:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed range: (0, 1]"), std::string::npos) << e;
+}
+
+TEST(Config, CrossFieldRules) {
+  EXPECT_NE(error_of("network { reconnect_min_ms: 5000 reconnect_max_ms: 100 }").find("reconnect_min_ms"),
+            std::string::npos);
+  EXPECT_NE(error_of("network { bind: \"localhost:5\" }").find("not a ZeroMQ endpoint"), std::string::npos);
+  EXPECT_NE(error_of("policy { arch: TRANSFORMER d_model: 30 heads: 4 }").find("multiple of policy.heads"),
+            std::string::npos);
+}
+
+TEST(Config, EveryErrorIsListed) {
+  const std::string e = error_of("network { heartbeat_interval_ms: 1 heartbeat_liveness: 1 }");
+  EXPECT_NE(e.find("heartbeat_interval_ms"), std::string::npos);
+  EXPECT_NE(e.find("heartbeat_liveness"), std::string::npos);
+}
+
+TEST(Config, MissingFile) {
+  EXPECT_THROW(fishrl::load_config_file("/nonexistent/x.pbtxt"), ConfigError);
+}
+
+TEST(Config, ResolvedTextRoundTripsWithDefaults) {
+  auto c = parse_config_text("seed: 9\nenv { pendulum {} }", "a");
+  const std::string text = fishrl::config_to_text(c);
+  EXPECT_NE(text.find("heartbeat_interval_ms: 1000"), std::string::npos);
+  auto d = parse_config_text(text, "b");
+  EXPECT_EQ(d.seed(), 9u);
+  EXPECT_EQ(fishrl::config_hash(c), fishrl::config_hash(d));
+}
+
+TEST(Config, ShippedConfigsLoad) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(FISHRL_SOURCE_DIR) / "deploy" / "configs";
+  int n = 0;
+  for (auto& f : fs::directory_iterator(dir)) {
+    if (f.path().extension() != ".pbtxt") continue;
+    EXPECT_NO_THROW(fishrl::load_config_file(f.path().string())) << f.path();
+    ++n;
+  }
+  EXPECT_GT(n, 0);
+}

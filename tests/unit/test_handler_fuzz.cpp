@@ -1,0 +1,186 @@
+// Bounded fuzz of the learner's message handler: garbage of every kind from hostile peers, interleaved
+// with one honest worker. The handler must keep serving and the honest worker's data must all arrive.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "config_load.h"
+#include "job.h"
+#include "message_handler.h"
+
+using namespace fishrl;
+
+namespace {
+
+struct Harness {
+  RunConfig cfg;
+  WorkerRegistry registry{64};
+  LeaseTable table;
+  std::unique_ptr<Job> job;
+  std::unique_ptr<MessageHandler> handler;
+  uint64_t chunks = 0, episodes = 0;
+  std::vector<Outgoing> out;
+  explicit Harness(uint32_t episodes_wanted) {
+    cfg = parse_config_text("network { max_workers: 64 } job { episodes: " + std::to_string(episodes_wanted) +
+                                " } env { pendulum {} }",
+                            "fuzz");
+    job = make_rollout_job(cfg);
+    AcceptSink sink;
+    sink.chunk = [this](const wire::FrameChunk&) { ++chunks; };
+    sink.episode = [this](CompletedEpisode&&) { ++episodes; };
+    handler = std::make_unique<MessageHandler>(cfg, registry, table, *job, sink);
+  }
+  void deliver(const std::string& peer, const std::string& bytes, double t) {
+    handler->handle(peer, bytes.data(), bytes.size(), t, out);
+  }
+};
+
+std::string enc(wire::Envelope e) {
+  e.set_protocol_version(kProtocolVersion);
+  return e.SerializeAsString();
+}
+
+wire::Envelope hello(const std::string& id) {
+  wire::Envelope e;
+  e.mutable_hello()->set_worker_id(id);
+  return e;
+}
+
+}  // namespace
+
+TEST(HandlerFuzz, HostilePeersDoNotDisturbAnHonestWorker) {
+  Harness h(30);
+  std::mt19937_64 rng(12345);
+  double t = 0;
+  h.deliver("honest", enc(hello("honest")), t);
+  wire::Envelope ready;
+  ready.mutable_ready();
+  h.deliver("honest", enc(ready), t);
+  h.handler->tick(t, h.out);
+  uint64_t honest_frames = 0;
+  std::vector<std::string> garbage_kinds;
+  int rounds = 0;
+  while (h.episodes < 30 && rounds < 100000) {
+    ++rounds;
+    t += 0.001;
+    // The honest worker: find its lease in the outbox and answer it with two chunks and a summary.
+    std::optional<wire::Lease> lease;
+    for (auto& o : h.out)
+      if (o.to == "honest" && o.env.has_lease()) lease = o.env.lease();
+    h.out.clear();
+    if (lease) {
+      for (uint32_t c = 0; c < 2; ++c) {
+        wire::Envelope e;
+        auto* ch = e.mutable_chunk();
+        ch->set_lease_id(lease->lease_id());
+        ch->set_episode_id(lease->spec().episode_id());
+        ch->set_attempt(lease->spec().attempt());
+        ch->set_chunk_index(c);
+        for (int i = 0; i < 10; ++i) {
+          auto* f = ch->add_frames();
+          f->set_step(c * 10 + i);
+          for (int k = 0; k < 20; ++k) f->add_obs(float(k));
+          f->set_reward(-1);
+        }
+        h.deliver("honest", enc(e), t);
+        honest_frames += 10;
+      }
+      wire::Envelope s;
+      auto* sm = s.mutable_summary();
+      sm->set_lease_id(lease->lease_id());
+      sm->set_episode_id(lease->spec().episode_id());
+      sm->set_attempt(lease->spec().attempt());
+      sm->set_chunks(2);
+      sm->set_steps(20);
+      h.deliver("honest", enc(s), t);
+      h.deliver("honest", enc(ready), t);
+    }
+    // Hostile traffic: several messages per honest one.
+    for (int k = 0; k < 60; ++k) {
+      const std::string peer = "evil" + std::to_string(rng() % 200);  // more peers than max_workers
+      const int kind = int(rng() % 9);
+      std::string bytes;
+      if (kind == 0) {  // random bytes
+        bytes.resize(rng() % 300);
+        for (auto& c : bytes) c = char(rng());
+      } else if (kind == 1) {  // truncated valid chunk
+        wire::Envelope e;
+        e.mutable_chunk()->set_episode_id(1 + rng() % 40);
+        e.mutable_chunk()->add_frames()->add_obs(1.f);
+        bytes = enc(e);
+        bytes.resize(rng() % bytes.size());
+      } else if (kind == 2) {  // wrong protocol version
+        wire::Envelope e = hello(peer);
+        e.set_protocol_version(uint32_t(rng() % 5 + 2));
+        bytes = e.SerializeAsString();
+      } else if (kind == 3) {  // NaN frames from a registered peer
+        h.deliver(peer, enc(hello(peer)), t);
+        wire::Envelope e;
+        auto* ch = e.mutable_chunk();
+        ch->set_episode_id(1);
+        ch->set_lease_id(1);
+        ch->add_frames()->add_obs(NAN);
+        bytes = enc(e);
+      } else if (kind == 4) {  // frames for unknown or finished episodes, forged lease ids
+        h.deliver(peer, enc(hello(peer)), t);
+        wire::Envelope e;
+        auto* ch = e.mutable_chunk();
+        ch->set_episode_id(rng() % 40);
+        ch->set_lease_id(rng() % 40);
+        ch->set_attempt(uint32_t(rng() % 3));
+        ch->set_chunk_index(uint32_t(rng() % 3));
+        ch->add_frames()->set_step(uint32_t(rng() % 3));
+        bytes = enc(e);
+      } else if (kind == 5) {  // Hello flood
+        bytes = enc(hello(peer));
+      } else if (kind == 6) {  // forged summaries
+        wire::Envelope e;
+        e.mutable_summary()->set_episode_id(rng() % 40);
+        e.mutable_summary()->set_lease_id(rng() % 40);
+        e.mutable_summary()->set_chunks(uint32_t(rng() % 3));
+        bytes = enc(e);
+      } else if (kind == 7) {  // bit flips of a valid message
+        wire::Envelope e;
+        e.mutable_heartbeat()->set_lease_id(rng());
+        bytes = enc(e);
+        for (int f = 0; f < 3; ++f) bytes[rng() % bytes.size()] ^= char(1 << (rng() % 8));
+      } else {  // learner-to-worker messages sent to the learner
+        wire::Envelope e;
+        e.mutable_lease()->set_lease_id(rng());
+        bytes = enc(e);
+      }
+      h.deliver(peer, bytes, t);
+    }
+    h.handler->tick(t, h.out);
+  }
+  EXPECT_EQ(h.episodes, 30u);
+  EXPECT_LE(h.registry.size(), 64u);
+  EXPECT_GT(h.handler->stats().messages, 1500u);
+  EXPECT_GT(h.handler->stats().bad_messages, 500u);
+  // Every accepted chunk is the honest worker's: 2 per episode.
+  EXPECT_EQ(h.chunks, 2 * h.episodes);
+  EXPECT_EQ(h.handler->stats().frames_accepted, 20 * h.episodes);
+}
+
+TEST(HandlerFuzz, SilentWorkerLosesItsLeaseToAnother) {
+  Harness h(1);
+  wire::Envelope ready;
+  ready.mutable_ready();
+  h.deliver("a", enc(hello("a")), 0);
+  h.deliver("a", enc(ready), 0);
+  h.handler->tick(0, h.out);
+  ASSERT_TRUE(h.table.lease_of("a"));
+  h.deliver("b", enc(hello("b")), 0.5);
+  h.deliver("b", enc(ready), 0.5);
+  // "a" goes silent; "b" keeps heartbeating. After liveness x interval (5 s default), "a" is purged.
+  wire::Envelope hb;
+  hb.mutable_heartbeat();
+  for (double t = 1; t < 7; t += 0.5) {
+    h.deliver("b", enc(hb), t);
+    h.handler->tick(t, h.out);
+  }
+  EXPECT_FALSE(h.table.lease_of("a"));
+  EXPECT_TRUE(h.table.lease_of("b"));
+  EXPECT_EQ(h.handler->stats().workers_lost, 1u);
+}
