@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "config_load.h"
+#include "default_config.h"
 #include "job.h"
 #include "learner_daemon.h"
 #include "log.h"
@@ -21,14 +22,17 @@ int main(int argc, char** argv) {
   setenv("OPENBLAS_NUM_THREADS", "1", 0);
   CLI::App app{"fishrl-learner: the learner daemon (one per run)"};
   std::string config_path, run_dir = "runs/latest", bind, level = "info";
-  app.add_option("--config", config_path, "RunConfig in protobuf text format (deploy/configs/*.pbtxt)")->required();
+  app.add_option("--config", config_path,
+                 "RunConfig in protobuf text format (deploy/configs/*.pbtxt); default: the embedded default.pbtxt");
   app.add_option("--run-dir", run_dir, "where capture, metrics and checkpoints go");
   app.add_option("--bind", bind, "ZeroMQ endpoint to bind, overrides network.bind");
   app.add_option("--log-level", level, "trace, debug, info, warn, error");
   CLI11_PARSE(app, argc, argv);
   fishrl::init_logging("learner", level);
   try {
-    fishrl::RunConfig cfg = fishrl::load_config_file(config_path);
+    fishrl::RunConfig cfg = config_path.empty()
+                                ? fishrl::parse_config_text(fishrl::kDefaultConfigText, "<embedded default.pbtxt>")
+                                : fishrl::load_config_file(config_path);
     if (!bind.empty()) cfg.mutable_network()->set_bind(bind);
     auto job = fishrl::make_job(cfg, run_dir);
     fishrl::LearnerDaemon daemon(cfg, run_dir, std::move(job));

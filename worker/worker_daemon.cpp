@@ -219,6 +219,7 @@ int WorkerDaemon::run() {
             m.send_error(wire::Error::BAD_WEIGHTS, why, 0);
             break;
           }
+          if (m.opt.on_weights) m.opt.on_weights(env.weights().version());
           wire::Envelope ack;
           ack.mutable_heartbeat()->set_weights_version(env.weights().version());
           ack.mutable_heartbeat()->set_lease_id(m.running ? m.lease_id : 0);

@@ -2,6 +2,7 @@
 // back-off) and one episode at a time on a thread of its own, so a CFD step of seconds never silences it.
 #pragma once
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -18,6 +19,7 @@ struct WorkerOptions {
   uint32_t reconnect_max_ms = 8000;
   bool persist = false;             // on Shutdown keep waiting for a next learner instead of exiting
   int64_t max_message_bytes = 256 << 20;
+  std::function<void(uint64_t version)> on_weights;  // called on the I/O thread when a version is stored
 };
 
 class WorkerDaemon {

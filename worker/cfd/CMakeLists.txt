@@ -1,2 +1,30 @@
-# placeholder: fishrl_cfd
-add_library(fishrl_cfd INTERFACE)
+# fishrl_cfd: the 2D BDIM incompressible-flow solver (no LibTorch). See docs/cfd.md.
+add_library(fishrl_cfd STATIC
+  motion.cpp
+  circle.cpp
+  naca.cpp
+  body_union.cpp
+  measure.cpp
+  convection_diffusion.cpp
+  boundary.cpp
+  multigrid.cpp
+  projection.cpp
+  flow.cpp
+  forces.cpp
+  sampling.cpp
+  vti_writer.cpp
+  png_writer.cpp
+  colormap.cpp)
+# Headers are included as "cfd/flow.h".
+target_include_directories(fishrl_cfd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(fishrl_cfd PUBLIC Threads::Threads PRIVATE PNG::PNG spdlog::spdlog)
+# -O3 vectorises the stencil loops. -fno-trapping-math lets GCC if-convert the selects (upwind,
+# solid mask) into vector blends and -fno-math-errno inlines sqrt; neither changes a result (no
+# -ffast-math, no reassociation, no FMA contraction under -std=c++20), so fields stay
+# bit-reproducible. FISHRL_CFD_ARCH (default x86-64-v3: AVX2, any x86 since 2013, the CI and user
+# machines) sets -march; set it to "" for a portable x86-64 build or "native" to tune further.
+set(FISHRL_CFD_ARCH "x86-64-v3" CACHE STRING "-march for fishrl_cfd (empty: compiler default)")
+target_compile_options(fishrl_cfd PRIVATE ${FISHRL_WARNINGS} $<$<CONFIG:Release>:-O3> -fno-trapping-math -fno-math-errno)
+if(FISHRL_CFD_ARCH)
+  target_compile_options(fishrl_cfd PRIVATE -march=${FISHRL_CFD_ARCH})
+endif()

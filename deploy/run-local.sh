@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# One machine: one learner and N workers (default one per core). Ctrl-C or SIGTERM stops them all;
+# the learner flushes what it accepted first. Exit code is the learner's.
+#   deploy/run-local.sh [--config FILE] [--run-dir DIR] [--workers N] [--bind ENDPOINT] [--bin DIR]
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+BIN=$ROOT/build/bin
+CONFIG=""
+RUN_DIR=""
+WORKERS=$(nproc)
+BIND=""
+while (($#)); do
+  case "$1" in
+    --config) CONFIG=$2; shift 2 ;;
+    --run-dir) RUN_DIR=$2; shift 2 ;;
+    --workers) WORKERS=$2; shift 2 ;;
+    --bind) BIND=$2; shift 2 ;;
+    --bin) BIN=$2; shift 2 ;;
+    -h|--help) sed -n 2,5p "$0"; exit 0 ;;
+    *) echo "run-local.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[[ -x "$BIN/fishrl-learner" ]] || { echo "no fishrl-learner in $BIN: build first (deploy/setup.sh build)" >&2; exit 2; }
+[[ "$WORKERS" =~ ^[0-9]+$ && "$WORKERS" -ge 1 ]] || { echo "--workers must be a positive integer" >&2; exit 2; }
+RUN_DIR=${RUN_DIR:-$ROOT/runs/$(date +%Y%m%d-%H%M%S)}
+mkdir -p "$RUN_DIR/logs"
+BIND=${BIND:-tcp://127.0.0.1:$((20000 + RANDOM % 20000))}
+export OPENBLAS_NUM_THREADS=1
+
+args=(--run-dir "$RUN_DIR" --bind "$BIND")
+[[ -n "$CONFIG" ]] && args+=(--config "$CONFIG")
+"$BIN/fishrl-learner" "${args[@]}" 2> >(tee "$RUN_DIR/logs/learner.log" >&2) &
+LEARNER=$!
+WPIDS=()
+stop_all() {
+  trap - INT TERM
+  echo "[run-local] stopping learner and $WORKERS workers" >&2
+  kill -TERM "$LEARNER" 2>/dev/null || true
+  wait "$LEARNER" 2>/dev/null || true
+  for p in "${WPIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  exit 130
+}
+trap stop_all INT TERM
+for _ in $(seq 50); do grep -q listening "$RUN_DIR/logs/learner.log" 2>/dev/null && break; kill -0 $LEARNER 2>/dev/null || break; sleep 0.2; done
+for i in $(seq "$WORKERS"); do
+  "$BIN/fishrl-worker" --connect "$BIND" --id "$(hostname)-w$i" >"$RUN_DIR/logs/worker-$i.log" 2>&1 &
+  WPIDS+=($!)
+done
+echo "[run-local] learner on $BIND with $WORKERS workers; run dir $RUN_DIR (worker logs in logs/)" >&2
+rc=0
+wait "$LEARNER" || rc=$?
+for p in "${WPIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+wait 2>/dev/null || true
+echo "[run-local] done (exit $rc); results in $RUN_DIR" >&2
+exit $rc

@@ -1,0 +1,6 @@
+// The run the learner does when no --config is given: deploy/configs/default.pbtxt, compiled in.
+#pragma once
+
+namespace fishrl {
+extern const char* const kDefaultConfigText;
+}

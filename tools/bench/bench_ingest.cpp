@@ -1,0 +1,112 @@
+// fishrl-bench ingest: frames per second one learner accepts (decode, lease checks, capture append),
+// fed by 1, 2 and 4 `fishrl-replay --to` processes over loopback with 20-float observations.
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "bench.h"
+#include "capture.h"
+#include "config_load.h"
+#include "job.h"
+#include "learner_daemon.h"
+
+namespace fs = std::filesystem;
+using namespace fishrl;
+
+namespace {
+
+std::string self_dir() { return fs::read_symlink("/proc/self/exe").parent_path().string(); }
+
+void make_capture(const std::string& path, int episodes, int steps, int chunk) {
+  fs::remove(path);
+  CaptureWriter w(path);
+  for (int e = 1; e <= episodes; ++e) {
+    int idx = 0;
+    for (int s0 = 0; s0 < steps; s0 += chunk) {
+      capture::Record r;
+      auto* c = r.mutable_chunk();
+      c->set_episode_id(e);
+      c->set_attempt(1);
+      c->set_chunk_index(idx++);
+      for (int s = s0; s < std::min(steps, s0 + chunk); ++s) {
+        auto* f = c->add_frames();
+        f->set_step(s);
+        for (int k = 0; k < 20; ++k) f->add_obs(0.01f * k + s);
+        for (int k = 0; k < 4; ++k) f->add_action(0.001f * k);
+        for (int k = 0; k < 4; ++k) f->add_raw_action(0.001f * k);
+        f->set_log_prob(-1.f);
+        f->set_value(0.5f);
+        f->set_reward(-0.25f);
+        f->set_truncated(s == steps - 1);
+        if (s == steps - 1)
+          for (int k = 0; k < 20; ++k) f->add_next_obs(0.f);
+      }
+      w.append(r);
+    }
+    capture::Record sr;
+    auto* s = sr.mutable_summary();
+    s->set_episode_id(e);
+    s->set_attempt(1);
+    s->set_steps(steps);
+    s->set_chunks(idx);
+    w.append(sr);
+  }
+}
+
+}  // namespace
+
+FISHRL_BENCH(ingest, "learner ingest: frames/s accepted from 1, 2, 4 replay processes (20-float obs)") {
+  spdlog::set_level(spdlog::level::warn);
+  const fs::path dir = fs::temp_directory_path() / ("fishrl-bench-ingest-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const int steps = 200, chunk = args.empty() ? 50 : std::stoi(args[0]);
+  const int episodes_per_run = 1500;  // 300k frames
+  const std::string cap = (dir / "source.fishrec").string();
+  make_capture(cap, 200, steps, chunk);
+  std::printf("learner ingest, %d-step episodes in chunks of %d frames, 20-float obs, capture on\n", steps, chunk);
+  std::printf("%-10s %12s %10s %14s %16s\n", "replayers", "frames", "wall_s", "frames/s", "learner cpu_s");
+  for (int n : {1, 2, 4}) {
+    RunConfig cfg = parse_config_text("name: \"bench\" network { heartbeat_interval_ms: 1000 chunk_frames: " +
+                                          std::to_string(chunk) + " } env { pendulum {} max_steps: 200 } job { episodes: " +
+                                          std::to_string(episodes_per_run) + " }",
+                                      "bench");
+    const std::string ep = "tcp://127.0.0.1:" + std::to_string(41000 + n);
+    cfg.mutable_network()->set_bind(ep);
+    LearnerDaemon daemon(cfg, (dir / ("run" + std::to_string(n))).string(), make_rollout_job(cfg));
+    timespec c0{}, c1{};
+    std::thread lt([&] {
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
+      daemon.run();
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+    });
+    while (daemon.endpoint().empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<pid_t> kids;
+    for (int i = 0; i < n; ++i) {
+      pid_t p = fork();
+      if (p == 0) {
+        const std::string exe = self_dir() + "/fishrl-replay";
+        execl(exe.c_str(), exe.c_str(), cap.c_str(), "--to", ep.c_str(), "--workers", "1", "--loop", nullptr);
+        _exit(127);
+      }
+      kids.push_back(p);
+    }
+    lt.join();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (pid_t p : kids) {
+      kill(p, SIGTERM);
+      waitpid(p, nullptr, 0);
+    }
+    const double cpu = (c1.tv_sec - c0.tv_sec) + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
+    const double frames = double(episodes_per_run) * steps;
+    std::printf("%-10d %12.0f %10.2f %14.0f %16.2f\n", n, frames, wall, frames / wall, cpu);
+  }
+  std::printf("frames/s per learner core = frames / learner cpu_s (the replayers share the same 2 cores)\n");
+  fs::remove_all(dir);
+  return 0;
+}

@@ -1,0 +1,1 @@
+list(APPEND FISHRL_BENCH_LIBS fishrl_learner_lib fishrl_worker_lib)

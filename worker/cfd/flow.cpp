@@ -1,0 +1,205 @@
+// Flow: construction, the Heun step, sub-stepping, CFL and health checks.
+#include "cfd/flow.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <time.h>
+
+#include "cfd/reduce.h"
+
+namespace fishrl::cfd {
+namespace {
+// Thread CPU time: the split of a step is not inflated by other processes sharing the core.
+struct Clock {
+  static double now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e9 + double(ts.tv_nsec);
+  }
+};
+double ns_since(double& t0) {
+  const double t1 = Clock::now();
+  const double ns = t1 - t0;
+  t0 = t1;
+  return ns;
+}
+}  // namespace
+
+const char* to_string(FlowStatus s) {
+  switch (s) {
+    case FlowStatus::Ok: return "ok";
+    case FlowStatus::NonFinite: return "non-finite";
+    case FlowStatus::VelocityLimit: return "velocity-limit";
+  }
+  return "?";
+}
+
+Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
+    : prm_(params), body_(std::move(body)), lay_(params.nx, params.ny, 2) {
+  if (prm_.nx < 8 || prm_.ny < 8 || prm_.cells_per_length <= 0 || prm_.nu < 0 || prm_.cfl <= 0 || prm_.eps <= 0)
+    throw std::invalid_argument("FlowParams: need nx, ny >= 8, cells_per_length > 0, nu >= 0, cfl > 0, eps > 0");
+  h_ = 1.0 / prm_.cells_per_length;
+  nu_g_ = prm_.nu / h_;
+  px_ = prm_.bx == BoundaryX::Periodic;
+  py_ = prm_.by == BoundaryY::Periodic;
+  const std::size_t n = lay_.size();
+  for (int a = 0; a < 2; ++a) {
+    u_[a].assign(n, 0.f), u0_[a].assign(n, 0.f), f_[a].assign(n, 0.f), V_[a].assign(n, 0.f);
+    mu0_[a].assign(n, 1.f);
+    mu1_[a][0].assign(n, 0.f), mu1_[a][1].assign(n, 0.f);
+  }
+  p_.assign(n, 0.f), sigma_.assign(n, 0.f);
+  // Non-periodic domain faces carry no pressure coupling (Neumann for p).
+  const int G = lay_.g;
+  for (int j = 0; j < lay_.sy; ++j) {
+    if (!px_) mu0_[0][j * lay_.sx + G] = 0.f, mu0_[0][j * lay_.sx + G + lay_.nx] = 0.f;
+  }
+  for (int i = 0; i < lay_.sx; ++i) {
+    if (!py_) mu0_[1][G * lay_.sx + i] = 0.f, mu0_[1][(G + lay_.ny) * lay_.sx + i] = 0.f;
+  }
+  flux_x_.assign(lay_.sx + 2, 0.f), flux_lo_.assign(lay_.sx + 2, 0.f), flux_hi_.assign(lay_.sx + 2, 0.f);
+  pois_ = std::make_unique<MultiLevelPoisson>(lay_, px_, py_, mu0_[0].data(), mu0_[1].data(), p_.data(),
+                                              sigma_.data());
+  std::fill(u_[0].begin(), u_[0].end(), float(prm_.inflow_u));
+  apply_bc(u_);
+  measure(0.0);
+  pois_->update();
+  check_and_cfl();
+}
+
+void Flow::set_velocity(const std::function<Vec2(Vec2)>& fn) {
+  for (int j = 0; j < lay_.sy; ++j)
+    for (int i = 0; i < lay_.sx; ++i) {
+      const int k = lay_.at(i, j);
+      u_[0][k] = float(fn(face_pos(0, i, j)).x);
+      u_[1][k] = float(fn(face_pos(1, i, j)).y);
+    }
+  apply_bc(u_);
+  check_and_cfl();
+}
+
+void Flow::set_pressure(const std::function<double(Vec2)>& fn) {
+  for (int j = 0; j < lay_.ny; ++j)
+    for (int i = 0; i < lay_.nx; ++i) p_[lay_.cell(i, j)] = float(fn(cell_centre(i, j)));
+}
+
+void Flow::set_body(std::shared_ptr<const Body> body) {
+  body_ = std::move(body);
+  remeasure();
+}
+
+// Stored-index range [lo, hi) of the faces of component a updated by the scheme, along `dir`.
+int Flow::face_range(int a, int dir, int& lo, int& hi) const {
+  const int G = lay_.g, n = dir == 0 ? lay_.nx : lay_.ny;
+  const bool periodic = dir == 0 ? px_ : py_;
+  lo = (a == dir && !periodic) ? G + 1 : G;
+  hi = G + n;
+  return hi - lo;
+}
+
+FlowStatus Flow::step(double dt) {
+  double t0 = Clock::now();
+  const double dt_g = dt / h_;
+  const double t1 = t_ + dt;
+  if (body_ && prm_.remeasure) {
+    measure(t1);
+    pois_->update();
+  }
+  timers_.measure_ns += ns_since(t0);
+  std::copy(u_[0].begin(), u_[0].end(), u0_[0].begin());
+  std::copy(u_[1].begin(), u_[1].end(), u0_[1].begin());
+  timers_.rest_ns += ns_since(t0);
+  // Predictor.
+  conv_diff(u0_, dt_g);
+  bdim_blend(false);
+  timers_.momentum_ns += ns_since(t0);
+  apply_bc(u_);
+  if (!px_) exit_bc(dt_g);
+  timers_.rest_ns += ns_since(t0);
+  timers_.vcycles += project(dt_g);
+  timers_.projection_ns += ns_since(t0);
+  // Corrector.
+  conv_diff(u_, dt_g);
+  bdim_blend(true);
+  timers_.momentum_ns += ns_since(t0);
+  apply_bc(u_);
+  timers_.rest_ns += ns_since(t0);
+  timers_.vcycles += project(0.5 * dt_g);
+  timers_.projection_ns += ns_since(t0);
+  t_ = t1;
+  ++timers_.steps;
+  const FlowStatus s = check_and_cfl();
+  timers_.rest_ns += ns_since(t0);
+  return s;
+}
+
+FlowStatus Flow::advance_to(double t_end) {
+  const double tol = 1e-12 * std::max(1.0, std::abs(t_end));
+  while (t_ < t_end - tol) {
+    const double remaining = t_end - t_;
+    const double n = std::ceil(remaining / cfl_dt() - 1e-9);
+    const double dt = n <= 1 ? remaining : remaining / n;
+    const FlowStatus s = step(dt);
+    if (n <= 1) t_ = t_end;
+    if (s != FlowStatus::Ok) return s;
+  }
+  return FlowStatus::Ok;
+}
+
+// dt_g = cfl / (max_cell Σ outflow + 5 ν_g); NonFinite / VelocityLimit if a velocity is bad.
+FlowStatus Flow::check_and_cfl() {
+  const int sx = lay_.sx, nx = lay_.nx;
+  const float lim = float(prm_.velocity_limit);
+  MaxCheck acc;
+  float* __restrict out = flux_x_.data();
+  for (int j = 0; j < lay_.ny; ++j) {
+    const int k0 = lay_.cell(0, j);
+    const float* __restrict u = u_[0].data() + k0;
+    const float* __restrict v = u_[1].data() + k0;
+    for (int i = 0; i < nx; ++i)
+      out[i] = std::max(0.f, u[i + 1]) + std::max(0.f, -u[i]) + std::max(0.f, v[i + sx]) + std::max(0.f, -v[i]);
+    acc.add(out, u, nx, lim);
+    acc.add(out, v, nx, lim);
+  }
+  if (acc.any_bad()) {
+    for (int j = 0; j < lay_.ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int k = lay_.cell(i, j);
+        if (!std::isfinite(u_[0][k]) || !std::isfinite(u_[1][k])) return FlowStatus::NonFinite;
+      }
+    return FlowStatus::VelocityLimit;
+  }
+  const float fmax = acc.max();
+  if (!std::isfinite(fmax)) return FlowStatus::NonFinite;
+  dt_cfl_g_ = prm_.cfl / (double(fmax) + 5 * nu_g_ + 1e-12);
+  return FlowStatus::Ok;
+}
+
+std::size_t Flow::bytes() const {
+  std::size_t b = 0;
+  for (int a = 0; a < 2; ++a) {
+    b += (u_[a].capacity() + u0_[a].capacity() + f_[a].capacity() + V_[a].capacity() + mu0_[a].capacity() +
+          mu1_[a][0].capacity() + mu1_[a][1].capacity()) * sizeof(float);
+  }
+  b += (p_.capacity() + sigma_.capacity()) * sizeof(float);
+  for (int l = 0; l < pois_->levels(); ++l) {
+    const std::size_t n = pois_->layout(l).size();
+    b += (l == 0 ? 2 : 6) * n * sizeof(float);  // iD, r (+ Lx, Ly, x, b on coarse levels)
+  }
+  return b;
+}
+
+double Flow::max_divergence() const {
+  const int sx = lay_.sx;
+  double m = 0;
+  for (int j = 0; j < lay_.ny; ++j)
+    for (int i = 0; i < lay_.nx; ++i) {
+      const int k = lay_.cell(i, j);
+      m = std::max(m, double(std::abs((u_[0][k + 1] - u_[0][k]) + (u_[1][k + sx] - u_[1][k]))));
+    }
+  return m;
+}
+
+}  // namespace fishrl::cfd

@@ -1,0 +1,180 @@
+// Flow: the 2D incompressible BDIM solver (Weymouth & Yue 2011; Maertens & Weymouth 2015).
+//
+// Units and frames. Coordinates are in units of the reference length L (the fish uses L* = 1),
+// velocities in units of the inflow speed U, time in L/U, density ρ = 1, pressure kinematic (p/ρ,
+// units U²), forces per unit span (units ρU²L), moments about the z-axis counter-clockwise
+// positive (units ρU²L²), power in ρU³L. The domain is [origin.x, origin.x + nx h] ×
+// [origin.y, origin.y + ny h] with h = 1 / cells_per_length. Inflow at x = origin.x along +x.
+//
+// Sign conventions: all forces and moments are the fluid's action ON the body (part). Thrust is
+// −F_x. Power is what the part puts INTO the fluid: P = −∮ f·V_body ds (f the traction on the body),
+// positive when the body works on the fluid.
+//
+// Internally the solver works in grid units (Δx = 1, time in cells/U, ν_g = ν/h) on a staggered
+// MAC grid with 2 ghost layers; see docs/cfd.md for the scheme.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cfd/body.h"
+#include "cfd/grid.h"
+#include "cfd/multigrid.h"
+#include "cfd/vec2.h"
+
+namespace fishrl::cfd {
+
+/// Domain boundary kinds. x: uniform inflow at the left and convective outflow with global mass
+/// correction at the right, or periodic. y: free-slip walls (v = 0, ∂u/∂y = 0), or periodic.
+enum class BoundaryX { InflowOutflow, Periodic };
+enum class BoundaryY { FreeSlip, Periodic };
+/// Face interpolation of the convected velocity: QUICK with a median limiter, or central.
+enum class Convection { Quick, Central };
+
+struct FlowParams {
+  int nx = 576, ny = 288;          ///< interior cells; each a·2ⁿ with ≥ 4 multigrid levels
+  double cells_per_length = 96;    ///< 1/h: cells per reference length
+  double nu = 1.0 / 6000;          ///< kinematic viscosity in U·L (= 1/Re)
+  double inflow_u = 1.0;           ///< inflow speed U (also the convective exit speed)
+  double cfl = 0.8;                ///< dt = cfl / (max_cell Σ outflow velocity + 5 ν_g), grid units
+  double eps = 1.0;                ///< BDIM kernel half-width ε in cells
+  Convection convection = Convection::Quick;
+  BoundaryX bx = BoundaryX::InflowOutflow;
+  BoundaryY by = BoundaryY::FreeSlip;
+  double velocity_limit = 20.0;    ///< a run whose |u| exceeds this (in U) stops with VelocityLimit
+  double poisson_tol = 1e-4;       ///< rms divergence residual per cell (U), max < 10 tol
+  int poisson_max_cycles = 32;     ///< V-cycles per projection at most
+  int poisson_min_cycles = 1;      ///< V-cycles per projection at least (0 lets p lag a step: noisy forces)
+  Vec2 origin{0, 0};               ///< position of the lower-left domain corner
+  bool remeasure = true;           ///< re-measure the body every step (false: static body)
+  /// nu_from_re(Re, length, U) = U length / Re.
+  static double nu_from_re(double re, double length = 1.0, double u = 1.0) { return u * length / re; }
+};
+
+/// Result of a time step or an advance: Ok, or why the run must stop (nothing aborts).
+enum class FlowStatus { Ok, NonFinite, VelocityLimit };
+const char* to_string(FlowStatus s);
+
+/// Loads of one part at one instant (fluid action on the part; see the header comment).
+struct PartLoads {
+  Vec2 pressure_force{0, 0};  ///< F_p = −∮ p n ds  (n outward from the part)
+  Vec2 viscous_force{0, 0};   ///< F_v = ∮ 2ν S·n ds
+  double moment = 0;          ///< M = ∮ (x − about) × (−p n + 2ν S·n) ds, z-component
+  double power = 0;           ///< P = −∮ (−p n + 2ν S·n)·V_body ds: power the part puts into the fluid
+  Vec2 force() const { return pressure_force + viscous_force; }
+};
+
+/// Wall-clock split of the time steps so far (nanoseconds), for the benchmark.
+struct StepTimers {
+  double measure_ns = 0;     ///< body measurement (μ0, μ1, V) and multigrid coefficient update
+  double momentum_ns = 0;    ///< convection–diffusion and the BDIM blend
+  double projection_ns = 0;  ///< divergence, multigrid solve, pressure correction
+  double rest_ns = 0;        ///< boundary conditions, copies, CFL and health check
+  long steps = 0;
+  long vcycles = 0;          ///< V-cycles over all projections
+};
+
+class Flow {
+ public:
+  /// Flow(params, body): allocate every field (nothing is allocated later), set u = (U, 0),
+  /// p = 0, t = 0 and measure the body (may be null: no body).
+  explicit Flow(const FlowParams& params, std::shared_ptr<const Body> body = nullptr);
+
+  /// set_velocity(f): u(x) = f(x) at every face (initial conditions), then boundary conditions.
+  void set_velocity(const std::function<Vec2(Vec2)>& f);
+  /// set_pressure(f): p(x) = f(x) at every cell centre (warm start of the first solve; tests).
+  void set_pressure(const std::function<double(Vec2)>& f);
+  /// set_body(body): replace the body and measure it at the current time.
+  void set_body(std::shared_ptr<const Body> body);
+  /// remeasure(): measure the body again at the current time (after user code moved its parts).
+  void remeasure();
+
+  /// step(dt): one Heun predictor–corrector BDIM step of length dt (physical time units):
+  ///   u' = P₁[B(uⁿ + dt R(uⁿ))],  uⁿ⁺¹ = P½[½(u' + B(uⁿ + dt R(u')))],  R = −∇·(uu) + ν∇²u,
+  ///   B(u*) = V + μ0 (u* − V) + μ1 ∂n(u* − V), P_w the μ0-weighted projection with step w·dt.
+  /// Returns NonFinite / VelocityLimit instead of aborting; the state is then undefined.
+  FlowStatus step(double dt);
+  /// advance_to(t_end): equal CFL-limited sub-steps until time() == t_end (exactly).
+  FlowStatus advance_to(double t_end);
+  /// advance(dt_max): advance_to(time() + dt_max); dt_max is the caller's control interval.
+  FlowStatus advance(double dt_max) { return advance_to(t_ + dt_max); }
+  /// cfl_dt() = the CFL time step for the current velocity (physical time units).
+  double cfl_dt() const { return dt_cfl_g_ * h_; }
+
+  double time() const { return t_; }
+  long steps() const { return timers_.steps; }
+  const FlowParams& params() const { return prm_; }
+  double h() const { return h_; }
+  const StepTimers& timers() const { return timers_; }
+  /// last_poisson() = result of the last multigrid solve (corrector projection).
+  const MultiLevelPoisson::Result& last_poisson() const { return last_pois_; }
+  const Body* body() const { return body_.get(); }
+
+  /// loads(part, about) = pressure and viscous force, moment about `about` and power of one part,
+  /// from kernel-weighted sums over cells near the part: F_p = −Σ p n kern(d) Δx and
+  /// F_v = Σ 2ν S·n kern(d − ε) Δx (d in cells; see forces.cpp). Cells inside another part are
+  /// weighted by kern0(d_other), so overlapping parts do not count each other's hidden surface.
+  PartLoads loads(int part, Vec2 about) const;
+  /// total_loads(about) = the sum of loads(k, about) over all parts.
+  PartLoads total_loads(Vec2 about) const;
+
+  /// pressure_at(x) = bilinear interpolation of the cell-centred pressure (kinematic, no offset).
+  double pressure_at(Vec2 x) const;
+  /// velocity_at(x) = bilinear interpolation of the staggered velocity components.
+  Vec2 velocity_at(Vec2 x) const;
+  /// vorticity_at(i, j) = ω = ∂v/∂x − ∂u/∂y at the centre of interior cell (i, j) (units U/L).
+  double vorticity_cell(int i, int j) const;
+  /// Cell-centre values of interior cell (i, j), 0-based.
+  double pressure_cell(int i, int j) const { return p_[lay_.cell(i, j)]; }
+  Vec2 velocity_cell(int i, int j) const;
+  double mu0_cell(int i, int j) const;
+  /// cell_centre(i, j) = position of interior cell (i, j).
+  Vec2 cell_centre(int i, int j) const { return {prm_.origin.x + (i + 0.5) * h_, prm_.origin.y + (j + 0.5) * h_}; }
+  /// Raw storage (for tests and writers): layout, u (x-faces), v (y-faces), p (cells).
+  const Layout& layout() const { return lay_; }
+  const Field& u() const { return u_[0]; }
+  const Field& v() const { return u_[1]; }
+  const Field& p() const { return p_; }
+  /// bytes() = memory held by fields and multigrid levels.
+  std::size_t bytes() const;
+  /// max_divergence() = max over interior cells of |∇·u| in grid units (U per cell), a check.
+  double max_divergence() const;
+
+ private:
+  FlowParams prm_;
+  std::shared_ptr<const Body> body_;
+  Layout lay_;
+  double h_, nu_g_;
+  double t_ = 0, dt_cfl_g_ = 0.25;
+  std::array<Field, 2> u_, u0_, f_, V_, mu0_;
+  std::array<std::array<Field, 2>, 2> mu1_;
+  Field p_, sigma_;  // p_ is the multigrid solution: each projection warm-starts from the last
+  std::unique_ptr<MultiLevelPoisson> pois_;
+  MultiLevelPoisson::Result last_pois_;
+  StepTimers timers_;
+  std::vector<float> flux_x_, flux_lo_, flux_hi_;  // row buffers of convection–diffusion
+  // Index box of faces touched by the last measure (reset to fluid before the next).
+  int band_i0_ = 0, band_i1_ = -1, band_j0_ = 0, band_j1_ = -1;
+  bool px_, py_;
+
+  // measure.cpp
+  void measure(double t);
+  // convection_diffusion.cpp: f_a = u0_a + dt R_a(q) − V_a over the interior faces of component a
+  void conv_diff(const std::array<Field, 2>& q, double dt_g);
+  // bdim.cpp-like blend, in convection_diffusion.cpp: u = V + μ0 f + μ1·∂n f (or the corrector average)
+  void bdim_blend(bool corrector);
+  // boundary.cpp
+  void apply_bc(std::array<Field, 2>& q) const;
+  void exit_bc(double dt_g);
+  // projection.cpp
+  int project(double dt_g);
+  // flow.cpp
+  FlowStatus check_and_cfl();
+  int face_range(int a, int dir, int& lo, int& hi) const;
+  Vec2 face_pos(int a, int i, int j) const;
+};
+
+}  // namespace fishrl::cfd

@@ -1,0 +1,86 @@
+// Loads on each part through the BDIM kernel: a smoothed surface delta turns the surface
+// integrals into sums over cells near the surface (d in cells, ε the BDIM half-width):
+//   F_p = −Σ p n kern(d) Δx                 (WaterLily's nds, two-sided, width ±1 cell)
+//   F_v =  Σ 2ν S·n kern(d − ε) Δx          (one-cell delta centred at the outer edge of the band)
+//   M = Σ (x − about) × dF,   P = −Σ dF·V_body.
+// The viscous delta sits outside the band because BDIM smooths the velocity over ±ε: inside the
+// band the strain is the smoothed one (the two-sided delta gives about half the skin friction of a
+// Re 100 cylinder, see docs/cfd.md).
+// Cells inside another part of the body are down-weighted by kern0(d_other/Δx), so where two
+// links overlap at a joint neither counts the surface hidden inside the other.
+#include <algorithm>
+#include <cmath>
+
+#include "cfd/flow.h"
+#include "cfd/kernel.h"
+
+namespace fishrl::cfd {
+
+PartLoads Flow::loads(int part, Vec2 about) const {
+  PartLoads out;
+  if (!body_ || part < 0 || part >= body_->num_parts()) return out;
+  const int sx = lay_.sx;
+  const Box b = body_->bounds_part(part, t_);
+  const double m = (prm_.eps + 2) * h_;
+  const int i0 = std::max(0, int(std::floor((b.lo.x - m - prm_.origin.x) / h_)));
+  const int i1 = std::min(lay_.nx - 1, int(std::floor((b.hi.x + m - prm_.origin.x) / h_)));
+  const int j0 = std::max(0, int(std::floor((b.lo.y - m - prm_.origin.y) / h_)));
+  const int j1 = std::min(lay_.ny - 1, int(std::floor((b.hi.y + m - prm_.origin.y) / h_)));
+  const int nparts = body_->num_parts();
+  const double eps = prm_.eps;
+  const double two_nu = 2 * nu_g_;  // 2ν_g S_g = physical stress (ν_g = ν/h, S_g = S h)
+  const float* u = u_[0].data();
+  const float* v = u_[1].data();
+  double fpx = 0, fpy = 0, fvx = 0, fvy = 0, mz = 0, pw = 0;
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const Vec2 x = cell_centre(i, j);
+      const BodySample s = body_->sample_part(part, x, t_);
+      const double dg = s.d / h_;
+      if (!(dg > -1 && dg < eps + 1)) continue;
+      double w = kern(dg);         // pressure: two-sided delta at the surface
+      double wv = kern(dg - eps);  // viscous: one-cell delta at the outer edge of the BDIM band
+
+      for (int o = 0; o < nparts && (w > 0 || wv > 0); ++o) {
+        if (o == part) continue;
+        const Box bo = body_->bounds_part(o, t_);
+        if (x.x < bo.lo.x - m || x.x > bo.hi.x + m || x.y < bo.lo.y - m || x.y > bo.hi.y + m) continue;
+        const double k0 = kern0(body_->sample_part(o, x, t_).d / h_);
+        w *= k0, wv *= k0;
+      }
+      if (w <= 0 && wv <= 0) continue;
+      const int k = lay_.cell(i, j);
+      const double p = p_[k];
+      const double sxx = u[k + 1] - u[k], syy = v[k + sx] - v[k];
+      const double sxy = 0.5 * (0.25 * (u[k + sx] + u[k + 1 + sx] - u[k - sx] - u[k + 1 - sx]) +
+                                0.25 * (v[k + 1] + v[k + 1 + sx] - v[k - 1] - v[k - 1 + sx]));
+      const double wh = w * h_;
+      const Vec2 dFp{-p * s.n.x * wh, -p * s.n.y * wh};
+      const double wvh = wv * h_;
+      const Vec2 dFv{two_nu * (sxx * s.n.x + sxy * s.n.y) * wvh, two_nu * (sxy * s.n.x + syy * s.n.y) * wvh};
+      const Vec2 dF = dFp + dFv;
+      fpx += dFp.x, fpy += dFp.y, fvx += dFv.x, fvy += dFv.y;
+      mz += cross(x - about, dF);
+      pw -= dot(dF, s.V);
+    }
+  out.pressure_force = {fpx, fpy};
+  out.viscous_force = {fvx, fvy};
+  out.moment = mz;
+  out.power = pw;
+  return out;
+}
+
+PartLoads Flow::total_loads(Vec2 about) const {
+  PartLoads sum;
+  if (!body_) return sum;
+  for (int k = 0; k < body_->num_parts(); ++k) {
+    const PartLoads l = loads(k, about);
+    sum.pressure_force += l.pressure_force;
+    sum.viscous_force += l.viscous_force;
+    sum.moment += l.moment;
+    sum.power += l.power;
+  }
+  return sum;
+}
+
+}  // namespace fishrl::cfd

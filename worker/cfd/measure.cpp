@@ -1,0 +1,94 @@
+// Body measurement: μ0, μ1·n and V on the velocity faces near the body (Maertens & Weymouth 2015).
+//
+// For every face within (2 + ε) cells of a part's bounding box: d, n, V = the part's sample at the
+// face; the union keeps the smallest d. Then μ0 = kern0(d/ε), μ1_aj = ε kern1(d/ε) n_j, V_a = V·e_a.
+// Faces touched last time are reset to fluid (μ0 = 1, μ1 = 0, V = 0) first, so the cost follows
+// the body, not the domain. The distance scratch reuses the f arrays (free between steps).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "cfd/flow.h"
+#include "cfd/kernel.h"
+
+namespace fishrl::cfd {
+
+Vec2 Flow::face_pos(int a, int i, int j) const {
+  const int G = lay_.g;
+  return a == 0 ? Vec2{prm_.origin.x + (i - G) * h_, prm_.origin.y + (j - G + 0.5) * h_}
+                : Vec2{prm_.origin.x + (i - G + 0.5) * h_, prm_.origin.y + (j - G) * h_};
+}
+
+void Flow::measure(double t) {
+  const int sx = lay_.sx;
+  const int G = lay_.g;
+  // 1. Reset the previous band to fluid.
+  for (int a = 0; a < 2; ++a) {
+    int i0, i1, j0, j1;
+    face_range(a, 0, i0, i1);
+    face_range(a, 1, j0, j1);
+    i0 = std::max(i0, band_i0_), i1 = std::min(i1, band_i1_ + 1);
+    j0 = std::max(j0, band_j0_), j1 = std::min(j1, band_j1_ + 1);
+    for (int j = j0; j < j1; ++j)
+      for (int k = j * sx + i0; k < j * sx + i1; ++k) {
+        mu0_[a][k] = 1.f, V_[a][k] = 0.f, mu1_[a][0][k] = 0.f, mu1_[a][1][k] = 0.f;
+      }
+  }
+  band_i0_ = 0, band_i1_ = -1, band_j0_ = 0, band_j1_ = -1;
+  if (!body_) return;
+  const double eps = prm_.eps;
+  const double margin = (2 + eps) * h_;
+  // 2. Index boxes of the parts, and their union.
+  auto to_index = [&](double x, double o) { return int(std::floor((x - o) / h_)) + G; };
+  const int nparts = body_->num_parts();
+  int ui0 = lay_.sx, ui1 = -1, uj0 = lay_.sy, uj1 = -1;
+  struct IBox {
+    int i0, i1, j0, j1;
+  };
+  IBox boxes[64];
+  const int nb = std::min(nparts, 64);
+  for (int k = 0; k < nb; ++k) {
+    const Box b = body_->bounds_part(k, t);
+    IBox ib{std::max(1, to_index(b.lo.x - margin, prm_.origin.x)), std::min(lay_.sx - 2, to_index(b.hi.x + margin, prm_.origin.x) + 1),
+            std::max(1, to_index(b.lo.y - margin, prm_.origin.y)), std::min(lay_.sy - 2, to_index(b.hi.y + margin, prm_.origin.y) + 1)};
+    boxes[k] = ib;
+    ui0 = std::min(ui0, ib.i0), ui1 = std::max(ui1, ib.i1), uj0 = std::min(uj0, ib.j0), uj1 = std::max(uj1, ib.j1);
+  }
+  if (ui1 < ui0 || uj1 < uj0) return;
+  band_i0_ = ui0, band_i1_ = ui1, band_j0_ = uj0, band_j1_ = uj1;
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int a = 0; a < 2; ++a)
+    for (int j = uj0; j <= uj1; ++j) std::fill(f_[a].data() + j * sx + ui0, f_[a].data() + j * sx + ui1 + 1, inf);
+  // 3. Sample every part on the faces of its box; the nearest part wins.
+  for (int part = 0; part < nparts; ++part) {
+    const IBox ib = part < 64 ? boxes[part] : IBox{ui0, ui1, uj0, uj1};
+    for (int a = 0; a < 2; ++a) {
+      int i0, i1, j0, j1;
+      face_range(a, 0, i0, i1);
+      face_range(a, 1, j0, j1);
+      i0 = std::max(i0, ib.i0), i1 = std::min(i1, ib.i1 + 1);
+      j0 = std::max(j0, ib.j0), j1 = std::min(j1, ib.j1 + 1);
+      float* dbest = f_[a].data();
+      for (int j = j0; j < j1; ++j)
+        for (int i = i0; i < i1; ++i) {
+          const int k = j * sx + i;
+          const BodySample s = body_->sample_part(part, face_pos(a, i, j), t);
+          const double dg = s.d / h_;
+          if (!(dg < dbest[k])) continue;
+          dbest[k] = float(dg);
+          mu0_[a][k] = float(mu0(dg, eps));
+          const double m1 = mu1(dg, eps);
+          mu1_[a][0][k] = float(m1 * s.n.x);
+          mu1_[a][1][k] = float(m1 * s.n.y);
+          V_[a][k] = float(a == 0 ? s.V.x : s.V.y);
+        }
+    }
+  }
+}
+
+void Flow::remeasure() {
+  measure(t_);
+  pois_->update();
+}
+
+}  // namespace fishrl::cfd

@@ -1,0 +1,289 @@
+// Geometric multigrid V-cycles (see multigrid.h for the scheme).
+#include "cfd/multigrid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cfd/reduce.h"
+
+namespace fishrl::cfd {
+
+template <class T>
+MultiLevelPoissonT<T>::MultiLevelPoissonT(const Layout& fine, bool periodic_x, bool periodic_y, T* Lx, T* Ly, T* x, T* b)
+    : px_(periodic_x), py_(periodic_y) {
+  Level l0;
+  l0.lay = fine;
+  l0.Lx = Lx, l0.Ly = Ly, l0.x = x, l0.b = b;
+  l0.iD.assign(fine.size(), T(0));
+  l0.r.assign(fine.size(), T(0));
+  l0.row.assign(fine.sx, T(0));
+  levels_.push_back(std::move(l0));
+  int nx = fine.nx, ny = fine.ny;
+  while (nx % 2 == 0 && ny % 2 == 0 && nx / 2 >= 4 && ny / 2 >= 4) {
+    nx /= 2, ny /= 2;
+    Level c;
+    c.lay = Layout(nx, ny, 1);
+    const std::size_t n = c.lay.size();
+    c.own_Lx.assign(n, T(0)), c.own_Ly.assign(n, T(0)), c.own_x.assign(n, T(0)), c.own_b.assign(n, T(0));
+    c.iD.assign(n, T(0)), c.r.assign(n, T(0)), c.row.assign(c.lay.sx, T(0));
+    levels_.push_back(std::move(c));
+  }
+  for (std::size_t l = 1; l < levels_.size(); ++l) {
+    Level& c = levels_[l];
+    c.Lx = c.own_Lx.data(), c.Ly = c.own_Ly.data(), c.x = c.own_x.data(), c.b = c.own_b.data();
+  }
+  Level& last = levels_.back();
+  last.cg_p.assign(last.lay.size(), T(0));
+  last.cg_q.assign(last.lay.size(), T(0));
+  update();
+}
+
+// Periodic ghost columns/rows: a[i] = a[i mod n] (cell and face arrays alike, since face n ≡ face 0).
+template <class T>
+void MultiLevelPoissonT<T>::fill_ghosts(Level& lv, T* a) const {
+  const Layout& L = lv.lay;
+  if (px_) {
+    for (int j = 0; j < L.sy; ++j) {
+      T* row = a + std::size_t(j) * L.sx;
+      for (int i = 0; i < L.g; ++i) row[i] = row[i + L.nx];
+      for (int i = L.g + L.nx; i < L.sx; ++i) row[i] = row[i - L.nx];
+    }
+  }
+  if (py_) {
+    for (int j = 0; j < L.g; ++j)
+      std::copy(a + std::size_t(j + L.ny) * L.sx, a + std::size_t(j + L.ny + 1) * L.sx, a + std::size_t(j) * L.sx);
+    for (int j = L.g + L.ny; j < L.sy; ++j)
+      std::copy(a + std::size_t(j - L.ny) * L.sx, a + std::size_t(j - L.ny + 1) * L.sx, a + std::size_t(j) * L.sx);
+  }
+}
+
+template <class T>
+void MultiLevelPoissonT<T>::update() {
+  for (std::size_t l = 0; l < levels_.size(); ++l) {
+    Level& c = levels_[l];
+    const Layout& L = c.lay;
+    if (l > 0) {
+      const Level& f = levels_[l - 1];
+      const Layout& F = f.lay;
+      for (int j = 0; j < L.ny; ++j)
+        for (int i = 0; i <= L.nx; ++i)
+          c.Lx[L.cell(i, j)] = T(0.5) * (f.Lx[F.cell(2 * i, 2 * j)] + f.Lx[F.cell(2 * i, 2 * j + 1)]);
+      for (int j = 0; j <= L.ny; ++j)
+        for (int i = 0; i < L.nx; ++i)
+          c.Ly[L.cell(i, j)] = T(0.5) * (f.Ly[F.cell(2 * i, 2 * j)] + f.Ly[F.cell(2 * i + 1, 2 * j)]);
+    }
+    fill_ghosts(c, c.Lx);
+    fill_ghosts(c, c.Ly);
+    c.active = 0;
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i) {
+        const int k = L.cell(i, j);
+        const T D = -(c.Lx[k] + c.Lx[k + 1] + c.Ly[k] + c.Ly[k + L.sx]);
+        const bool on = D < -T(1e-5);
+        c.iD[k] = on ? T(1) / D : T(0);
+        c.active += on;
+      }
+  }
+}
+
+// Red–black Gauss–Seidel: x_k = iD_k (b_k − Σ L x_nb) on one colour, then the other. Each row is
+// computed whole into a buffer (vectorised; the other colour is untouched) and one colour stored.
+template <class T>
+void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
+  const Layout& L = lv.lay;
+  const int sx = L.sx, nx = L.nx;
+  T* __restrict x = lv.x;
+  const T* __restrict b = lv.b;
+  const T* __restrict Lx = lv.Lx;
+  const T* __restrict Ly = lv.Ly;
+  const T* __restrict iD = lv.iD.data();
+  T* __restrict tmp = lv.row.data();
+  for (int s = 0; s < sweeps; ++s)
+    for (int colour = 0; colour < 2; ++colour) {
+      fill_ghosts(lv, x);
+      for (int j = 0; j < L.ny; ++j) {
+        const int k0 = L.cell(0, j);
+        for (int i = 0; i < nx; ++i) {
+          const int k = k0 + i;
+          const T off = Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1] + Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx];
+          tmp[i] = iD[k] * (b[k] - off);
+        }
+        const int first = (j + colour) & 1;
+        for (int i = 0; i < nx; ++i) x[k0 + i] = ((i & 1) == first) ? tmp[i] : x[k0 + i];
+      }
+    }
+}
+
+// r = b − A x (0 in solid cells); optionally its rms over active cells and max |r|.
+template <class T>
+void MultiLevelPoissonT<T>::residual(Level& lv, double* rms, double* rmax) {
+  const Layout& L = lv.lay;
+  const int sx = L.sx;
+  fill_ghosts(lv, lv.x);
+  const T* __restrict x = lv.x;
+  const T* __restrict b = lv.b;
+  const T* __restrict Lx = lv.Lx;
+  const T* __restrict Ly = lv.Ly;
+  const T* __restrict iD = lv.iD.data();
+  T* __restrict r = lv.r.data();
+  SumSqMax<T> acc;
+  const int nx = L.nx, ny = L.ny;
+  const bool want = rms || rmax;
+  for (int j = 0; j < ny; ++j) {
+    const int k0 = L.cell(0, j);
+    for (int k = k0; k < k0 + nx; ++k) {
+      const T sum = Lx[k] + Lx[k + 1] + Ly[k] + Ly[k + sx];
+      const T Ax = Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1] + Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx] - sum * x[k];
+      const T res = b[k] - Ax;
+      r[k] = res * T(iD[k] != T(0));
+    }
+    if (want) acc.add(r + k0, nx);
+  }
+  const double s2 = acc.sum();
+  const double m = acc.max();
+  if (rms) *rms = lv.active > 0 ? std::sqrt(s2 / lv.active) : 0.0;
+  if (rmax) *rmax = m;
+}
+
+template <class T>
+void MultiLevelPoissonT<T>::restrict_to(const Level& f, Level& c) {
+  const Layout &F = f.lay, &C = c.lay;
+  for (int j = 0; j < C.ny; ++j) {
+    const T* r0 = f.r.data() + F.cell(0, 2 * j);
+    const T* r1 = r0 + F.sx;
+    T* bc = c.b + C.cell(0, j);
+    T* xc = c.x + C.cell(0, j);
+    for (int i = 0; i < C.nx; ++i) {
+      bc[i] = (r0[2 * i] + r0[2 * i + 1]) + (r1[2 * i] + r1[2 * i + 1]);
+      xc[i] = T(0);
+    }
+  }
+}
+
+template <class T>
+void MultiLevelPoissonT<T>::prolong_add(const Level& c, Level& f) {
+  const Layout &F = f.lay, &C = c.lay;
+  for (int j = 0; j < F.ny; ++j) {
+    const T* xc = c.x + C.cell(0, j / 2);
+    T* xf = f.x + F.cell(0, j);
+    for (int i = 0; i < F.nx; ++i) xf[i] += xc[i / 2];
+  }
+}
+
+// Conjugate gradients on the (small) coarsest level, from x = 0, mean-free source.
+template <class T>
+void MultiLevelPoissonT<T>::coarse_solve(Level& lv) {
+  const Layout& L = lv.lay;
+  const int sx = L.sx;
+  T* x = lv.x;
+  T* r = lv.r.data();
+  T* p = lv.cg_p.data();
+  T* q = lv.cg_q.data();
+  double mean = 0;
+  for (int j = 0; j < L.ny; ++j)
+    for (int i = 0; i < L.nx; ++i) {
+      const int k = L.cell(i, j);
+      x[k] = T(0);
+      if (lv.iD[k] != T(0)) mean += lv.b[k];
+    }
+  mean = lv.active > 0 ? mean / lv.active : 0;
+  double rr = 0;
+  for (int j = 0; j < L.ny; ++j)
+    for (int i = 0; i < L.nx; ++i) {
+      const int k = L.cell(i, j);
+      r[k] = lv.iD[k] != T(0) ? T(lv.b[k] - mean) : T(0);
+      p[k] = r[k];
+      rr += double(r[k]) * r[k];
+    }
+  const double rr0 = rr;
+  if (rr0 == 0) return;
+  const int maxit = std::max(20, 2 * lv.active);
+  for (int it = 0; it < maxit && rr > 1e-14 * rr0; ++it) {
+    fill_ghosts(lv, p);
+    double pq = 0;
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i) {
+        const int k = L.cell(i, j);
+        const T* Lx = lv.Lx;
+        const T* Ly = lv.Ly;
+        const T sum = Lx[k] + Lx[k + 1] + Ly[k] + Ly[k + sx];
+        const T Ap = Lx[k] * p[k - 1] + Lx[k + 1] * p[k + 1] + Ly[k] * p[k - sx] + Ly[k + sx] * p[k + sx] - sum * p[k];
+        q[k] = lv.iD[k] != T(0) ? Ap : T(0);
+        pq += double(p[k]) * q[k];
+      }
+    if (pq == 0) break;
+    const double alpha = rr / pq;
+    double rr_new = 0;
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i) {
+        const int k = L.cell(i, j);
+        x[k] += T(alpha * p[k]);
+        r[k] -= T(alpha * q[k]);
+        rr_new += double(r[k]) * r[k];
+      }
+    const double beta = rr_new / rr;
+    rr = rr_new;
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i) {
+        const int k = L.cell(i, j);
+        p[k] = T(r[k] + beta * p[k]);
+      }
+  }
+}
+
+template <class T>
+void MultiLevelPoissonT<T>::vcycle(int l) {
+  Level& f = levels_[l];
+  Level& c = levels_[l + 1];
+  restrict_to(f, c);
+  if (l + 2 == int(levels_.size())) {
+    coarse_solve(c);
+  } else {
+    smooth(c, pre_smooth);
+    residual(c);
+    vcycle(l + 1);
+  }
+  prolong_add(c, f);
+  smooth(f, post_smooth);
+}
+
+template <class T>
+PoissonResult MultiLevelPoissonT<T>::solve(double tol, int max_cycles, double scale, int min_cycles) {
+  Level& l0 = levels_[0];
+  const Layout& L = l0.lay;
+  // Remove the mean source over active cells: the all-Neumann problem needs Σ b = 0.
+  MaskedSum<T> total;
+  for (int j = 0; j < L.ny; ++j) total.add(l0.b + L.cell(0, j), l0.iD.data() + L.cell(0, j), L.nx);
+  const double mean = l0.active > 0 ? total.sum() / l0.active : 0;
+  const T m = T(mean);
+  for (int j = 0; j < L.ny; ++j) {
+    const int k0 = L.cell(0, j);
+    for (int k = k0; k < k0 + L.nx; ++k) l0.b[k] = l0.iD[k] != T(0) ? l0.b[k] - m : T(0);
+  }
+  Result res;
+  double rms, rmax;
+  residual(l0, &rms, &rmax);
+  res.r0_rms = rms * scale;
+  history_[0] = res.r0_rms;
+  auto done = [&] { return rms * scale < tol && rmax * scale < 10 * tol; };
+  while ((res.cycles < min_cycles || !done()) && res.cycles < max_cycles && levels_.size() > 1) {
+    if (pre_smooth_fine > 0) {
+      smooth(l0, pre_smooth_fine);
+      residual(l0);
+    }
+    vcycle(0);
+    residual(l0, &rms, &rmax);
+    ++res.cycles;
+    if (res.cycles < int(history_.size())) history_[res.cycles] = rms * scale;
+    if (!std::isfinite(rms)) break;
+  }
+  res.r_rms = rms * scale;
+  res.r_max = rmax * scale;
+  res.converged = done();
+  return res;
+}
+
+template class MultiLevelPoissonT<float>;
+template class MultiLevelPoissonT<double>;
+
+}  // namespace fishrl::cfd

@@ -1,0 +1,84 @@
+// Geometric multigrid for the pressure Poisson equation with BDIM coefficients.
+//
+//   A x = b,   (A x)_I = Σ_faces L_f (x_nb − x_I)      (cell-centred, grid units)
+//
+// L is the face coefficient (μ0 on the finest level, so A x = ∇·(μ0 ∇x)); zero on non-periodic
+// domain faces (Neumann). Stored as in WaterLily: lower-face coefficients Lx, Ly and the inverse
+// diagonal iD = 1/D, D = −Σ L (iD = 0 in fully solid cells, whose residual is ignored).
+// Levels halve both directions while they stay even and ≥ 4; coarse coefficients are the
+// sum of the two fine faces over 2 (rediscretisation), residuals restrict by the sum of the four
+// children, corrections prolong piecewise-constant. V(1,2) cycles with red–black Gauss–Seidel;
+// conjugate gradients solve the coarsest level. Convergence: rms(r)·s < tol and max|r|·s < 10 tol
+// over active cells, s a caller scale (grid-independent: no sum over cells).
+#pragma once
+#include <array>
+#include <vector>
+
+#include "cfd/grid.h"
+
+namespace fishrl::cfd {
+
+/// Outcome of one multigrid solve.
+struct PoissonResult {
+  int cycles = 0;          ///< V-cycles taken
+  double r0_rms = 0;       ///< rms residual before the first cycle (times scale)
+  double r_rms = 0;        ///< rms residual at the end (times scale)
+  double r_max = 0;        ///< max |residual| at the end (times scale)
+  bool converged = false;
+};
+
+/// The solver, templated on the storage type: float for the flow, double to validate the
+/// algorithm below float32's round-off floor (rms(r)/rms(b) ~ 1e-3 for smooth fields on 256²).
+template <class T>
+class MultiLevelPoissonT {
+ public:
+  using Array = std::vector<T, AlignedAllocator<T>>;
+  using Result = PoissonResult;
+  /// Build the hierarchy on the finest layout. Lx, Ly, x, b are the caller's level-0 arrays
+  /// (the flow's μ0 faces, pressure and source); they must outlive this object.
+  MultiLevelPoissonT(const Layout& fine, bool periodic_x, bool periodic_y, T* Lx, T* Ly, T* x, T* b);
+
+  /// set_solution(x): solve into (and warm start from) another level-0 array of the same layout.
+  void set_solution(T* x) { levels_[0].x = x; }
+  /// update(): recompute every level's diagonal and the coarse coefficients from level-0 L.
+  void update();
+
+  /// solve(tol, max_cycles, scale, min_cycles): at least min_cycles, then V-cycles on A x = b from the current x (warm start) until
+  /// rms(r)·scale < tol and max|r|·scale < 10 tol. The mean of b over active cells is removed first
+  /// (all-Neumann problem). Writes rms(r)·scale after each cycle to history() (up to 64 cycles).
+  Result solve(double tol, int max_cycles, double scale = 1.0, int min_cycles = 0);
+
+  /// history()[c] = rms residual after cycle c (c = 0: before the first), times scale.
+  const std::array<double, 65>& history() const { return history_; }
+  int levels() const { return int(levels_.size()); }
+  const Layout& layout(int l) const { return levels_[l].lay; }
+  int post_smooth = 2;  ///< RBGS sweeps after the coarse correction
+  int pre_smooth = 1;   ///< RBGS sweeps before restriction on coarse levels
+  int pre_smooth_fine = 0;  ///< RBGS sweeps before restriction on level 0 (0: start from r)
+
+ private:
+  struct Level {
+    Layout lay;
+    Array own_Lx, own_Ly, own_x, own_b;  // storage on coarse levels
+    Array iD, r, cg_p, cg_q, row;
+    T *Lx = nullptr, *Ly = nullptr, *x = nullptr, *b = nullptr;
+    int active = 0;
+  };
+  std::vector<Level> levels_;
+  bool px_, py_;
+  std::array<double, 65> history_{};
+
+  void fill_ghosts(Level& lv, T* a) const;
+  void smooth(Level& lv, int sweeps);
+  void residual(Level& lv, double* rms = nullptr, double* rmax = nullptr);
+  void vcycle(int l);
+  void coarse_solve(Level& lv);
+  void restrict_to(const Level& f, Level& c);
+  void prolong_add(const Level& c, Level& f);
+};
+
+using MultiLevelPoisson = MultiLevelPoissonT<float>;
+extern template class MultiLevelPoissonT<float>;
+extern template class MultiLevelPoissonT<double>;
+
+}  // namespace fishrl::cfd
