@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -35,7 +36,11 @@ CaptureWriter::CaptureWriter(const std::string& path) : path_(path) {
   if (exists) {
     CaptureReader r(path);  // throws if it is not a capture file
     capture::Record rec;
-    while (r.next(&rec)) ++records_;
+    while (r.next(&rec)) {
+      ++records_;
+      if (rec.has_chunk()) max_episode_id_ = std::max<uint64_t>(max_episode_id_, rec.chunk().episode_id());
+      if (rec.has_summary()) max_episode_id_ = std::max<uint64_t>(max_episode_id_, rec.summary().episode_id());
+    }
     keep = r.torn_tail_offset() >= 0 ? uint64_t(r.torn_tail_offset()) : r.offset();
     if (truncate(path.c_str(), off_t(keep)) != 0)
       throw std::runtime_error("capture " + path + ": cannot cut torn tail: " + std::strerror(errno));

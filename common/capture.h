@@ -30,6 +30,8 @@ class CaptureWriter {
   // Forces the data to disk (fdatasync); called at checkpoints and on shutdown.
   void sync();
   uint64_t records() const { return records_; }
+  // Largest episode id in the file when it was opened (0 for a new file): a resumed learner numbers on from it.
+  uint64_t max_episode_id() const { return max_episode_id_; }
   uint64_t bytes() const { return bytes_; }
   const std::string& path() const { return path_; }
 
@@ -37,7 +39,7 @@ class CaptureWriter {
   std::string path_;
   FILE* f_ = nullptr;
   std::string buf_;
-  uint64_t records_ = 0, bytes_ = 0;
+  uint64_t records_ = 0, bytes_ = 0, max_episode_id_ = 0;
 };
 
 struct CaptureProblem {

@@ -6,9 +6,10 @@ add_library(fishrl_learner_lib STATIC
   worker_registry.cpp
   lease_table.cpp
   message_handler.cpp
-  job.cpp)
+  job.cpp
+  ppo_job.cpp)
 target_include_directories(fishrl_learner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fishrl_learner_lib PUBLIC fishrl_ppo fishrl_policy fishrl_common cppzmq)
+target_link_libraries(fishrl_learner_lib PUBLIC fishrl_ppo fishrl_policy fishrl_env fishrl_common cppzmq)
 target_compile_options(fishrl_learner_lib PRIVATE ${FISHRL_WARNINGS})
 
 # The default config is compiled in, so `fishrl-learner` with no --config runs the main job.

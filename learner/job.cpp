@@ -1,5 +1,7 @@
 #include "job.h"
 
+#include "ppo_job.h"
+
 #include <spdlog/fmt/fmt.h>
 
 #include <deque>
@@ -59,6 +61,7 @@ std::unique_ptr<Job> make_rollout_job(const RunConfig& cfg) { return std::make_u
 std::unique_ptr<Job> make_job(const RunConfig& cfg, const std::string& run_dir) {
   switch (cfg.job().mode()) {
     case JobConfig::ROLLOUT: return make_rollout_job(cfg);
+    case JobConfig::PPO: return make_ppo_job(cfg, PpoJobOptions{run_dir, false, ""});
     default: break;
   }
   throw std::invalid_argument("job.mode " + JobConfig::Mode_Name(cfg.job().mode()) +

@@ -129,6 +129,7 @@ int LearnerDaemon::run() {
 
   WorkerRegistry registry(net.max_workers());
   LeaseTable table;
+  if (m.capture) table.start_ids_after(m.capture->max_episode_id());
   AcceptSink sink;
   sink.chunk = [&](const wire::FrameChunk& c) {
     if (m.capture) {

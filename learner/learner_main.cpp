@@ -8,6 +8,7 @@
 #include "config_load.h"
 #include "default_config.h"
 #include "job.h"
+#include "ppo_job.h"
 #include "learner_daemon.h"
 #include "log.h"
 
@@ -26,15 +27,30 @@ int main(int argc, char** argv) {
                  "RunConfig in protobuf text format (deploy/configs/*.pbtxt); default: the embedded default.pbtxt");
   app.add_option("--run-dir", run_dir, "where capture, metrics and checkpoints go");
   app.add_option("--bind", bind, "ZeroMQ endpoint to bind, overrides network.bind");
+  std::string resume, eval;
+  uint32_t eval_episodes = 5;
+  app.add_option("--resume", resume, "continue the run in this directory from its latest checkpoint");
+  app.add_option("--eval", eval, "evaluate this checkpoint (deterministic episodes through the workers), print JSON");
+  app.add_option("--eval-episodes", eval_episodes, "episodes for --eval")->check(CLI::Range(1u, 100000u));
   app.add_option("--log-level", level, "trace, debug, info, warn, error");
   CLI11_PARSE(app, argc, argv);
   fishrl::init_logging("learner", level);
   try {
+    if (!resume.empty()) {
+      run_dir = resume;
+      if (config_path.empty()) config_path = resume + "/config.pbtxt";
+    }
     fishrl::RunConfig cfg = config_path.empty()
                                 ? fishrl::parse_config_text(fishrl::kDefaultConfigText, "<embedded default.pbtxt>")
                                 : fishrl::load_config_file(config_path);
     if (!bind.empty()) cfg.mutable_network()->set_bind(bind);
-    auto job = fishrl::make_job(cfg, run_dir);
+    std::unique_ptr<fishrl::Job> job;
+    if (!eval.empty())
+      job = fishrl::make_eval_job(cfg, eval, eval_episodes);
+    else if (!resume.empty() && cfg.job().mode() == fishrl::JobConfig::PPO)
+      job = fishrl::make_ppo_job(cfg, fishrl::PpoJobOptions{run_dir, true, ""});
+    else
+      job = fishrl::make_job(cfg, run_dir);
     fishrl::LearnerDaemon daemon(cfg, run_dir, std::move(job));
     g_daemon = &daemon;
     struct sigaction sa {};

@@ -6,6 +6,7 @@
 // away, so they never reach training data. Pure logic, clock passed in: unit-testable without sockets.
 #pragma once
 #include <cstdint>
+#include <algorithm>
 #include <deque>
 #include <map>
 #include <optional>
@@ -53,6 +54,9 @@ class LeaseTable {
 
   // The worker is gone (heartbeat timeout, restart, error): its lease is reissued. Returns episode ids.
   std::vector<uint64_t> worker_lost(const std::string& worker);
+
+  // Episode ids start after `n` (a resumed run continues the numbering of its capture).
+  void start_ids_after(uint64_t n) { next_episode_id_ = std::max(next_episode_id_, n + 1); }
 
   // Drops every queued (not leased) episode; used when the job no longer needs them.
   void clear_queue() { queue_.clear(); }

@@ -1,5 +1,5 @@
 # The wire and config schema, compiled once into a static library every process links.
-set(FISHRL_PROTOS options.proto config.proto wire.proto capture.proto)
+set(FISHRL_PROTOS options.proto config.proto wire.proto capture.proto tensorboard.proto)
 set(PROTO_SRCS)
 set(PROTO_HDRS)
 foreach(p ${FISHRL_PROTOS})

@@ -25,7 +25,8 @@ start_learner() {  # start_learner CONFIG RUN_DIR LOG
   "$BIN/fishrl-learner" --config "$1" --run-dir "$2" --bind "$EP" >"$3" 2>&1 &
   LEARNER=$!
   PIDS+=("$LEARNER")
-  wait_for "grep -q listening '$3'" 60 || fail "learner did not start"
+  wait_for "grep -q listening '$3' || ! kill -0 $LEARNER 2>/dev/null" 60 || fail "learner did not start"
+  kill -0 "$LEARNER" 2>/dev/null || fail "learner exited at start"
 }
 start_worker() {  # start_worker ID LOG
   "$BIN/fishrl-worker" --connect "$EP" --id "$1" --heartbeat-ms 200 >>"$2" 2>&1 &

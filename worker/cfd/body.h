@@ -76,6 +76,7 @@ struct HarmonicMotion : Motion {
   double frequency = 0;  ///< f, cycles per time unit
   double heave_amp = 0, heave_phase = 0;
   double pitch_amp = 0, pitch_phase = 0;
+  /// pose(t): the formulas above, derivatives analytic.
   Pose pose(double t) const override;
 };
 
@@ -86,6 +87,7 @@ struct ProgrammedMotion : Motion {
   double t0 = 0;
   /// set(t0, pose) = the part is at `pose` at time t0 and moves at pose.velocity, pose.omega.
   void set(double t0_, const Pose& p) { t0 = t0_; at_t0 = p; ++rev_; }
+  /// pose(t) = linear extrapolation from t0; revision() counts set() calls.
   Pose pose(double t) const override;
   long revision() const override { return rev_; }
 
@@ -101,7 +103,7 @@ class Shape {
   virtual double distance(Vec2 xi, Vec2& n) const = 0;
   /// radius() = max |ξ| over the shape (a bound used for boxes).
   virtual double radius() const = 0;
-  /// box_lo/box_hi = body-frame bounding box.
+  /// frame_box() = the shape's bounding box in its own frame.
   virtual Box frame_box() const = 0;
 };
 
@@ -109,6 +111,7 @@ class Shape {
 class Circle : public Shape {
  public:
   explicit Circle(double r, Vec2 centre = {0, 0}) : r_(r), c_(centre) {}
+  /// distance, radius, frame_box: see Shape (exact for a circle).
   double distance(Vec2 xi, Vec2& n) const override;
   double radius() const override { return norm(c_) + r_; }
   Box frame_box() const override { return {{c_.x - r_, c_.y - r_}, {c_.x + r_, c_.y + r_}}; }
@@ -130,6 +133,7 @@ class NacaFoil : public Shape {
  public:
   NacaFoil(double chord, double thickness, double pivot = 0.0, double camber = 0.0,
            double camber_pos = 0.4, double s0 = 0.0, double s1 = 1.0);
+  /// distance, radius, frame_box: see Shape.
   double distance(Vec2 xi, Vec2& n) const override;
   double radius() const override { return radius_; }
   Box frame_box() const override { return box_; }
@@ -165,9 +169,11 @@ class RigidBody : public Body {
   explicit RigidBody(std::vector<RigidPart> parts) : parts_(std::move(parts)), cache_(parts_.size()) {}
   /// add(shape, motion) appends a part and returns its index.
   int add(std::shared_ptr<const Shape> shape, std::shared_ptr<const Motion> motion);
+  /// num_parts(), sample_part(k, x, t), bounds_part(k, t): see Body.
   int num_parts() const override { return int(parts_.size()); }
   BodySample sample_part(int k, Vec2 x, double t) const override;
   Box bounds_part(int k, double t) const override;
+  /// part(k) = shape and motion of part k.
   const RigidPart& part(int k) const { return parts_[k]; }
 
  private:
@@ -188,6 +194,7 @@ class BodyUnion : public Body {
  public:
   /// add(body) appends a member and returns the index of its first part in the union.
   int add(std::shared_ptr<const Body> body);
+  /// num_parts(), sample_part(k, x, t), bounds_part(k, t): part k of the union, see Body.
   int num_parts() const override { return int(part_of_.size()); }
   BodySample sample_part(int k, Vec2 x, double t) const override;
   Box bounds_part(int k, double t) const override;

@@ -62,11 +62,37 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
   flux_x_.assign(lay_.sx + 2, 0.f), flux_lo_.assign(lay_.sx + 2, 0.f), flux_hi_.assign(lay_.sx + 2, 0.f);
   pois_ = std::make_unique<MultiLevelPoisson>(lay_, px_, py_, mu0_[0].data(), mu0_[1].data(), p_.data(),
                                               sigma_.data());
+  if (pois_->levels() < 3)
+    throw std::invalid_argument("FlowParams: nx and ny must be a·2^n with at least 3 multigrid levels (e.g. 576 x 288)");
   std::fill(u_[0].begin(), u_[0].end(), float(prm_.inflow_u));
   apply_bc(u_);
   measure(0.0);
   pois_->update();
   check_and_cfl();
+  reset_load_integrals();
+}
+
+void Flow::reset_load_integrals() {
+  const int n = body_ ? body_->num_parts() : 0;
+  integrals_.assign(std::size_t(n), PartLoads{});
+  last_loads_.assign(std::size_t(n), PartLoads{});
+  if (prm_.integrate_loads) accumulate_loads(0, true);
+}
+
+// Trapezoid rule: ∫ ≈ Σ ½ (L(t_n) + L(t_{n+1})) dt, with L(t_n) kept from the previous sub-step.
+void Flow::accumulate_loads(double dt, bool first) {
+  for (std::size_t k = 0; k < integrals_.size(); ++k) {
+    const PartLoads l = loads(int(k), {0, 0});
+    if (!first) {
+      PartLoads& I = integrals_[k];
+      const PartLoads& a = last_loads_[k];
+      I.pressure_force += 0.5 * dt * (a.pressure_force + l.pressure_force);
+      I.viscous_force += 0.5 * dt * (a.viscous_force + l.viscous_force);
+      I.moment += 0.5 * dt * (a.moment + l.moment);
+      I.power += 0.5 * dt * (a.power + l.power);
+    }
+    last_loads_[k] = l;
+  }
 }
 
 void Flow::set_velocity(const std::function<Vec2(Vec2)>& fn) {
@@ -88,6 +114,7 @@ void Flow::set_pressure(const std::function<double(Vec2)>& fn) {
 void Flow::set_body(std::shared_ptr<const Body> body) {
   body_ = std::move(body);
   remeasure();
+  reset_load_integrals();
 }
 
 // Stored-index range [lo, hi) of the faces of component a updated by the scheme, along `dir`.
@@ -131,6 +158,7 @@ FlowStatus Flow::step(double dt) {
   t_ = t1;
   ++timers_.steps;
   const FlowStatus s = check_and_cfl();
+  if (prm_.integrate_loads && s == FlowStatus::Ok) accumulate_loads(dt, false);
   timers_.rest_ns += ns_since(t0);
   return s;
 }

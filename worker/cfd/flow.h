@@ -50,12 +50,14 @@ struct FlowParams {
   int poisson_min_cycles = 1;      ///< V-cycles per projection at least (0 lets p lag a step: noisy forces)
   Vec2 origin{0, 0};               ///< position of the lower-left domain corner
   bool remeasure = true;           ///< re-measure the body every step (false: static body)
+  bool integrate_loads = false;    ///< accumulate ∫F dt, ∫M dt, ∫P dt per part over every sub-step
   /// nu_from_re(Re, length, U) = U length / Re.
   static double nu_from_re(double re, double length = 1.0, double u = 1.0) { return u * length / re; }
 };
 
 /// Result of a time step or an advance: Ok, or why the run must stop (nothing aborts).
 enum class FlowStatus { Ok, NonFinite, VelocityLimit };
+/// to_string(s) = "ok", "non-finite" or "velocity-limit".
 const char* to_string(FlowStatus s);
 
 /// Loads of one part at one instant (fluid action on the part; see the header comment).
@@ -64,6 +66,7 @@ struct PartLoads {
   Vec2 viscous_force{0, 0};   ///< F_v = ∮ 2ν S·n ds
   double moment = 0;          ///< M = ∮ (x − about) × (−p n + 2ν S·n) ds, z-component
   double power = 0;           ///< P = −∮ (−p n + 2ν S·n)·V_body ds: power the part puts into the fluid
+  /// force() = F_p + F_v.
   Vec2 force() const { return pressure_force + viscous_force; }
 };
 
@@ -104,6 +107,8 @@ class Flow {
   /// cfl_dt() = the CFL time step for the current velocity (physical time units).
   double cfl_dt() const { return dt_cfl_g_ * h_; }
 
+  /// time() = simulated time; steps() = time steps taken; params() = the construction parameters;
+  /// h() = cell size 1/cells_per_length; timers() = accumulated CPU time split of the steps.
   double time() const { return t_; }
   long steps() const { return timers_.steps; }
   const FlowParams& params() const { return prm_; }
@@ -111,6 +116,7 @@ class Flow {
   const StepTimers& timers() const { return timers_; }
   /// last_poisson() = result of the last multigrid solve (corrector projection).
   const MultiLevelPoisson::Result& last_poisson() const { return last_pois_; }
+  /// body() = the immersed body (may be null).
   const Body* body() const { return body_.get(); }
 
   /// loads(part, about) = pressure and viscous force, moment about `about` and power of one part,
@@ -121,11 +127,18 @@ class Flow {
   /// total_loads(about) = the sum of loads(k, about) over all parts.
   PartLoads total_loads(Vec2 about) const;
 
+  /// load_integrals()[k] = time integrals of part k's loads since the last reset, by the trapezoid
+  /// rule over the sub-steps (needs params.integrate_loads): pressure_force/viscous_force hold
+  /// ∫F dt (impulse), moment ∫M dt about the domain origin, power ∫P dt (work done on the fluid).
+  const std::vector<PartLoads>& load_integrals() const { return integrals_; }
+  /// reset_load_integrals(): zero the integrals (e.g. at the start of a control step).
+  void reset_load_integrals();
+
   /// pressure_at(x) = bilinear interpolation of the cell-centred pressure (kinematic, no offset).
   double pressure_at(Vec2 x) const;
   /// velocity_at(x) = bilinear interpolation of the staggered velocity components.
   Vec2 velocity_at(Vec2 x) const;
-  /// vorticity_at(i, j) = ω = ∂v/∂x − ∂u/∂y at the centre of interior cell (i, j) (units U/L).
+  /// vorticity_cell(i, j) = ω = ∂v/∂x − ∂u/∂y at the centre of interior cell (i, j) (units U/L).
   double vorticity_cell(int i, int j) const;
   /// Cell-centre values of interior cell (i, j), 0-based.
   double pressure_cell(int i, int j) const { return p_[lay_.cell(i, j)]; }
@@ -155,6 +168,8 @@ class Flow {
   std::unique_ptr<MultiLevelPoisson> pois_;
   MultiLevelPoisson::Result last_pois_;
   StepTimers timers_;
+  std::vector<PartLoads> integrals_, last_loads_;  // sized in the constructor / set_body
+  void accumulate_loads(double dt, bool first);
   std::vector<float> flux_x_, flux_lo_, flux_hi_;  // row buffers of convection–diffusion
   // Index box of faces touched by the last measure (reset to fluid before the next).
   int band_i0_ = 0, band_i1_ = -1, band_j0_ = 0, band_j1_ = -1;

@@ -86,32 +86,50 @@ void MultiLevelPoissonT<T>::update() {
   }
 }
 
-// Red–black Gauss–Seidel: x_k = iD_k (b_k − Σ L x_nb) on one colour, then the other. Each row is
-// computed whole into a buffer (vectorised; the other colour is untouched) and one colour stored.
+// Red–black Gauss–Seidel: x_k = iD_k (b_k − Σ L x_nb) on one colour, then the other. A row is
+// computed whole into a buffer (vectorised) and only its cells of the colour are stored. Without
+// y-periodicity one sweep is a single pass (wavefront): red row j+1, then black row j, whose red
+// neighbours are then all updated — the same result as all red, then all black.
 template <class T>
 void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
   const Layout& L = lv.lay;
-  const int sx = L.sx, nx = L.nx;
+  const int sx = L.sx, nx = L.nx, ny = L.ny;
   T* __restrict x = lv.x;
   const T* __restrict b = lv.b;
   const T* __restrict Lx = lv.Lx;
   const T* __restrict Ly = lv.Ly;
   const T* __restrict iD = lv.iD.data();
   T* __restrict tmp = lv.row.data();
-  for (int s = 0; s < sweeps; ++s)
-    for (int colour = 0; colour < 2; ++colour) {
+  auto row = [&](int j, int colour) {
+    const int k0 = L.cell(0, j);
+    for (int i = 0; i < nx; ++i) {
+      const int k = k0 + i;
+      const T off = Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1] + Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx];
+      tmp[i] = iD[k] * (b[k] - off);
+    }
+    const int first = (j + colour) & 1;
+    for (int i = 0; i < nx; ++i) x[k0 + i] = ((i & 1) == first) ? tmp[i] : x[k0 + i];
+    if (px_) {  // periodic ghost columns of this row
+      T* r = x + (j + L.g) * sx;
+      for (int g = 0; g < L.g; ++g) r[g] = r[g + nx];
+      for (int g = L.g + nx; g < sx; ++g) r[g] = r[g - nx];
+    }
+  };
+  for (int s = 0; s < sweeps; ++s) {
+    if (py_) {
+      for (int colour = 0; colour < 2; ++colour) {
+        fill_ghosts(lv, x);
+        for (int j = 0; j < ny; ++j) row(j, colour);
+      }
+    } else {
       fill_ghosts(lv, x);
-      for (int j = 0; j < L.ny; ++j) {
-        const int k0 = L.cell(0, j);
-        for (int i = 0; i < nx; ++i) {
-          const int k = k0 + i;
-          const T off = Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1] + Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx];
-          tmp[i] = iD[k] * (b[k] - off);
-        }
-        const int first = (j + colour) & 1;
-        for (int i = 0; i < nx; ++i) x[k0 + i] = ((i & 1) == first) ? tmp[i] : x[k0 + i];
+      row(0, 0);
+      for (int j = 0; j < ny; ++j) {
+        if (j + 1 < ny) row(j + 1, 0);
+        row(j, 1);
       }
     }
+  }
 }
 
 // r = b − A x (0 in solid cells); optionally its rms over active cells and max |r|.

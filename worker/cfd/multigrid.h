@@ -38,8 +38,6 @@ class MultiLevelPoissonT {
   /// (the flow's μ0 faces, pressure and source); they must outlive this object.
   MultiLevelPoissonT(const Layout& fine, bool periodic_x, bool periodic_y, T* Lx, T* Ly, T* x, T* b);
 
-  /// set_solution(x): solve into (and warm start from) another level-0 array of the same layout.
-  void set_solution(T* x) { levels_[0].x = x; }
   /// update(): recompute every level's diagonal and the coarse coefficients from level-0 L.
   void update();
 
@@ -50,6 +48,7 @@ class MultiLevelPoissonT {
 
   /// history()[c] = rms residual after cycle c (c = 0: before the first), times scale.
   const std::array<double, 65>& history() const { return history_; }
+  /// levels() = number of grid levels; layout(l) = the layout of level l (0 finest).
   int levels() const { return int(levels_.size()); }
   const Layout& layout(int l) const { return levels_[l].lay; }
   int post_smooth = 2;  ///< RBGS sweeps after the coarse correction

@@ -38,8 +38,10 @@ bool write_png(const Flow& flow, const std::string& path, const PngOptions& o) {
     }
     if (!(range > 0)) range = 1;
   }
-  const int bar_w = o.colorbar ? std::max(60, 8 * s + 52) : 0;
-  const int W = nx * s + bar_w, H = ny * s;
+  const int H = ny * s;
+  const int fs = H >= 200 ? 2 : 1;                          // label font scale
+  const int bar_w = o.colorbar ? 8 + 14 + 3 + 8 * 4 * fs + 4 : 0;  // bar + labels of up to 8 characters
+  const int W = nx * s + bar_w;
   std::vector<std::uint8_t> img(std::size_t(W) * H * 3, 255);
   auto put = [&](int x, int y, Rgb c) {
     std::uint8_t* p = &img[3 * (std::size_t(y) * W + x)];
@@ -67,7 +69,6 @@ bool write_png(const Flow& flow, const std::string& path, const PngOptions& o) {
       for (int x = x0; x < x0 + bw; ++x) put(x, y, col);
     }
     char lab[32];
-    const int fs = H >= 200 ? 2 : 1;
     std::snprintf(lab, sizeof lab, "%.3g", range);
     draw_text(img.data(), W, H, x0 + bw + 3, y0, lab, {0, 0, 0}, fs);
     draw_text(img.data(), W, H, x0 + bw + 3, (y0 + y1) / 2 - 2 * fs, "0", {0, 0, 0}, fs);

@@ -1,0 +1,248 @@
+#include "checkpoint.h"
+
+#include <fcntl.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "learner_state.h"
+#include "weights_blob.h"
+
+namespace fs = std::filesystem;
+
+namespace fishrl::ppo {
+
+// ---------------------------------------------------------------------------------------------- files
+
+void write_file_atomic(const std::string& path, std::string_view bytes) {
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  fs::create_directories(dir);
+  std::string tmp_name = p.filename().string();  // ".NAME.tmp" (built by append: GCC 12 -Wrestrict false alarm)
+  tmp_name.insert(tmp_name.begin(), '.');
+  tmp_name.append(".tmp");
+  const std::string tmp = (dir / tmp_name).string();
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot create " + tmp + ": " + std::strerror(errno));
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int e = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(e));
+    }
+    done += size_t(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot fsync " + tmp + ": " + std::strerror(errno));
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + std::strerror(e));
+  }
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);  // make the rename itself durable
+    ::close(dfd);
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string checkpoint_path(const std::string& dir, uint64_t iteration) {
+  char name[64];
+  std::snprintf(name, sizeof name, "ckpt_%09llu.fishckpt", static_cast<unsigned long long>(iteration));
+  return (fs::path(dir) / name).string();
+}
+
+std::string best_checkpoint_path(const std::string& dir) { return (fs::path(dir) / "best.fishckpt").string(); }
+
+std::vector<std::string> list_checkpoints(const std::string& dir) {
+  std::vector<std::string> out;
+  if (!fs::is_directory(dir)) return out;
+  for (auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() == 5 + 9 + 9 && n.rfind("ckpt_", 0) == 0 && n.ends_with(".fishckpt")) out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());  // zero-padded: lexical order is iteration order
+  return out;
+}
+
+std::string latest_checkpoint(const std::string& dir) {
+  auto all = list_checkpoints(dir);
+  return all.empty() ? std::string() : all.back();
+}
+
+void prune_checkpoints(const std::string& dir, uint32_t keep_last) {
+  auto all = list_checkpoints(dir);
+  for (size_t i = 0; i + keep_last < all.size(); ++i) {
+    std::error_code ec;
+    fs::remove(all[i], ec);
+    if (ec) spdlog::warn("cannot remove old checkpoint {}: {}", all[i], ec.message());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------- contents
+
+namespace {
+
+constexpr int64_t kFormat = 1;
+
+torch::Tensor doubles(const std::vector<double>& v) { return torch::tensor(v, torch::kDouble); }
+
+std::vector<double> to_doubles(const torch::Tensor& t) {
+  auto c = t.to(torch::kDouble).contiguous();
+  return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + c.numel());
+}
+
+void write_rms(torch::serialize::OutputArchive& ar, const std::string& name, const RunningMeanStd& r) {
+  ar.write(name + "_mean", doubles(r.mean));
+  ar.write(name + "_var", doubles(r.var));
+  ar.write(name + "_count", doubles({r.count}));
+}
+
+void read_rms(torch::serialize::InputArchive& ar, const std::string& name, RunningMeanStd& r) {
+  torch::Tensor m, v, c;
+  ar.read(name + "_mean", m);
+  ar.read(name + "_var", v);
+  ar.read(name + "_count", c);
+  if (m.numel() != int64_t(r.mean.size()))
+    throw std::runtime_error("checkpoint: " + name + " has dimension " + std::to_string(m.numel()) + ", expected " +
+                             std::to_string(r.mean.size()));
+  r.mean = to_doubles(m);
+  r.var = to_doubles(v);
+  r.count = to_doubles(c).at(0);
+}
+
+torch::Tensor bytes_tensor(const std::string& v) {
+  auto t = torch::empty({int64_t(v.size())}, torch::kUInt8);
+  if (!v.empty()) std::memcpy(t.data_ptr<uint8_t>(), v.data(), v.size());
+  return t;
+}
+
+std::string read_string(torch::serialize::InputArchive& ar, const std::string& key) {
+  c10::IValue v;
+  ar.read(key, v);
+  return v.toStringRef();
+}
+
+}  // namespace
+
+std::string encode_checkpoint(const LearnerState& s, const std::map<std::string, std::string>& extras) {
+  torch::serialize::OutputArchive ar;
+  ar.write("format", c10::IValue(kFormat));
+  ar.write("architecture", c10::IValue(s.net->architecture()));
+  ar.write("config_hash", c10::IValue(s.config_hash));
+
+  torch::serialize::OutputArchive model, optim;
+  s.net->save(model);
+  ar.write("model", model);
+  s.opt->save(optim);
+  ar.write("optimizer", optim);
+
+  write_rms(ar, "obs_rms", s.obs_rms);
+  write_rms(ar, "return_rms", s.reward_scaler.return_rms);
+  std::vector<int64_t> ids;
+  std::vector<double> rets;
+  for (auto& [id, r] : s.reward_scaler.running_return) ids.push_back(int64_t(id)), rets.push_back(r);
+  ar.write("running_return_ids", torch::tensor(ids, torch::kLong));
+  ar.write("running_return_values", doubles(rets));
+
+  ar.write("generator", s.gen.get_state());
+  ar.write("counters", torch::tensor(std::vector<int64_t>{int64_t(s.iteration), int64_t(s.global_step),
+                                                          int64_t(s.version), s.has_best ? 1 : 0},
+                                     torch::kLong));
+  ar.write("best_metric", doubles({s.best_metric}));
+
+  std::string keys;  // one key per line; values under extra_value_<position>
+  int i = 0;
+  for (auto& [k, v] : extras) {
+    if (k.find('\n') != std::string::npos) throw std::invalid_argument("checkpoint extra keys cannot hold newlines");
+    keys += k + "\n";
+    ar.write("extra_value_" + std::to_string(i++), bytes_tensor(v));  // binary-safe
+  }
+  ar.write("extra_keys", c10::IValue(keys));
+
+  std::ostringstream os;
+  ar.save_to(os);
+  return policy::frame_payload("FRC1", policy::architecture_hash(s.net->architecture()), os.str());
+}
+
+std::map<std::string, std::string> decode_checkpoint(LearnerState& s, const std::string& bytes) {
+  std::string_view payload = policy::unframe_payload("FRC1", 0, bytes);
+  torch::serialize::InputArchive ar;
+  std::map<std::string, std::string> extras;
+  try {
+    ar.load_from(payload.data(), payload.size());
+    c10::IValue fmt;
+    ar.read("format", fmt);
+    if (fmt.toInt() != kFormat) throw std::runtime_error("checkpoint format " + std::to_string(fmt.toInt()));
+    const std::string arch = read_string(ar, "architecture");
+    if (arch != s.net->architecture())
+      throw std::runtime_error("checkpoint holds another policy architecture:\n  checkpoint: " + arch +
+                               "\n  config:     " + s.net->architecture());
+    const std::string hash = read_string(ar, "config_hash");
+    if (hash != s.config_hash)
+      spdlog::warn("checkpoint was written with another policy/ppo/bc config (hash {} vs {}); continuing with the "
+                   "current config",
+                   hash, s.config_hash);
+
+    torch::serialize::InputArchive model, optim;
+    ar.read("model", model);
+    s.net->load(model);
+    ar.read("optimizer", optim);
+    s.opt->load(optim);
+
+    read_rms(ar, "obs_rms", s.obs_rms);
+    read_rms(ar, "return_rms", s.reward_scaler.return_rms);
+    torch::Tensor ids, rets;
+    ar.read("running_return_ids", ids);
+    ar.read("running_return_values", rets);
+    s.reward_scaler.running_return.clear();
+    auto rv = to_doubles(rets);
+    auto ic = ids.contiguous();
+    for (int64_t k = 0; k < ic.numel(); ++k) s.reward_scaler.running_return[uint64_t(ic.data_ptr<int64_t>()[k])] = rv[k];
+
+    torch::Tensor gen_state, counters, best;
+    ar.read("generator", gen_state);
+    s.gen.set_state(gen_state);
+    ar.read("counters", counters);
+    auto c = counters.contiguous();
+    const int64_t* cp = c.data_ptr<int64_t>();
+    s.iteration = uint64_t(cp[0]), s.global_step = uint64_t(cp[1]), s.version = uint64_t(cp[2]);
+    s.has_best = cp[3] != 0;
+    ar.read("best_metric", best);
+    s.best_metric = to_doubles(best).at(0);
+
+    std::stringstream keys(read_string(ar, "extra_keys"));
+    std::string k;
+    for (int i = 0; std::getline(keys, k); ++i) {
+      torch::Tensor t;
+      ar.read("extra_value_" + std::to_string(i), t);
+      auto tc = t.contiguous();
+      extras[k] = std::string(reinterpret_cast<const char*>(tc.data_ptr<uint8_t>()), size_t(tc.numel()));
+    }
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(std::string("checkpoint does not load: ") + e.what_without_backtrace());
+  }
+  return extras;
+}
+
+}  // namespace fishrl::ppo

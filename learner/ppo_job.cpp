@@ -1,0 +1,311 @@
+#include "ppo_job.h"
+
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <deque>
+#include <filesystem>
+#include <future>
+#include <numeric>
+#include <thread>
+
+#include <google/protobuf/text_format.h>
+
+#include "config_load.h"
+#include "crc32c.h"
+#include "env.h"
+#include "policy_runtime.h"
+#include "ppo_learner.h"
+#include "progress_csv.h"
+#include "tensorboard_writer.h"
+
+namespace fishrl {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EnvShape {
+  int obs_dim, act_dim;
+  std::vector<float> low, high;
+};
+
+EnvShape env_shape(const EnvConfig& e) {
+  auto env = make_env(e);
+  return {env->obs_dim(), env->act_dim(), env->action_low(), env->action_high()};
+}
+
+ppo::Trajectory to_trajectory(const CompletedEpisode& ep) {
+  ppo::Trajectory t;
+  t.episode_id = ep.spec.episode_id();
+  for (const auto& c : ep.chunks)
+    for (const auto& f : c.frames()) {
+      t.obs.insert(t.obs.end(), f.obs().begin(), f.obs().end());
+      t.action.insert(t.action.end(), f.action().begin(), f.action().end());
+      t.raw_action.insert(t.raw_action.end(), f.raw_action().begin(), f.raw_action().end());
+      t.log_prob.push_back(f.log_prob());
+      t.value.push_back(f.value());
+      t.reward.push_back(f.reward());
+      t.weights_version = f.weights_version() ? f.weights_version() - 1 : 0;
+      t.terminated = f.terminated();
+      t.truncated = f.truncated();
+      if (f.next_obs_size()) t.next_obs.assign(f.next_obs().begin(), f.next_obs().end());
+    }
+  return t;
+}
+
+// Wire versions start at 1 (0 means "no network" on the wire); the learner's own count starts at 0.
+uint64_t wire_version(const ppo::PpoLearner& L) { return L.version() + 1; }
+
+wire::Weights make_weights(const ppo::PpoLearner& L, const PolicyConfig& pc) {
+  wire::Weights w;
+  w.set_version(wire_version(L));
+  std::string arch;
+  google::protobuf::TextFormat::PrintToString(pc, &arch);
+  w.set_architecture(arch);
+  w.set_blob(L.weights_blob());
+  w.set_crc32c(crc32c(w.blob()));
+  return w;
+}
+
+int learner_threads(const RunConfig& cfg) {
+  if (cfg.learner().threads()) return int(cfg.learner().threads());
+  // Leave a core for the ZeroMQ I/O and the daemon loop.
+  return std::max(1, int(std::thread::hardware_concurrency()) - 1);
+}
+
+class PpoJob final : public Job {
+ public:
+  PpoJob(const RunConfig& cfg, const PpoJobOptions& opt) : cfg_(cfg), opt_(opt) {
+    policy::set_torch_threads(learner_threads(cfg), 1);
+    shape_ = env_shape(cfg.env());
+    ppo::LearnerOptions lo;
+    lo.policy = cfg.policy();
+    lo.ppo = cfg.ppo();
+    lo.bc = cfg.bc();
+    lo.obs_dim = shape_.obs_dim;
+    lo.act_dim = shape_.act_dim;
+    lo.low = shape_.low;
+    lo.high = shape_.high;
+    lo.seed = cfg.seed();
+    lo.total_steps = cfg.job().total_steps();
+    L_ = std::make_unique<ppo::PpoLearner>(lo);
+    if (opt.resume) {
+      auto extras = L_->load_checkpoint(opt.run_dir);
+      if (auto it = extras.find("config_hash"); it != extras.end() && it->second != config_hash(cfg))
+        spdlog::warn("resuming with a config that differs from the checkpoint's (hash {} vs {})", config_hash(cfg),
+                     it->second);
+      if (auto it = extras.find("episodes"); it != extras.end()) episodes_ = std::stoull(it->second);
+      auto c = L_->counters();
+      spdlog::info("resumed from {}: iteration {}, {} steps, weights version {}", opt.run_dir, c.iteration,
+                   c.global_step, c.version);
+    } else if (!opt.init_checkpoint.empty()) {
+      L_->load_checkpoint(opt.init_checkpoint);
+      spdlog::info("PPO starts from the weights in {}", opt.init_checkpoint);
+    }
+    fs::create_directories(opt.run_dir);
+    csv_ = std::make_unique<ppo::ProgressCsv>(opt.run_dir + "/progress.csv");
+    tb_ = std::make_unique<ppo::TensorboardWriter>(opt.run_dir + "/tb");
+    publish();
+  }
+
+  std::string name() const override { return "ppo"; }
+
+  void poll(LeaseTable& table, double now_s) override {
+    if (start_s_ < 0) start_s_ = now_s, start_steps_ = L_->counters().global_step;
+    if (training_.valid()) {
+      if (training_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+      finish_update(training_.get(), now_s);
+    }
+    if (done_) return;
+    const uint64_t need = cfg_.ppo().num_steps();
+    if (frames_ >= need && outstanding_ == 0) {
+      std::vector<ppo::Trajectory> batch;
+      batch.swap(batch_);
+      frames_ = 0;
+      training_ = std::async(std::launch::async, [this, b = std::move(batch)]() mutable { return L_->update(std::move(b)); });
+      return;
+    }
+    // Queue enough episodes to finish the round, assuming each runs to the time limit.
+    const uint64_t max_steps = cfg_.env().max_steps();
+    while (frames_ + outstanding_ * max_steps < need) {
+      wire::EpisodeSpec spec;
+      spec.set_seed(cfg_.seed() * 1000003ull + next_seed_++ + 7919ull * L_->counters().iteration);
+      *spec.mutable_env() = cfg_.env();
+      spec.mutable_policy()->mutable_network()->set_weights_version(wire_version(*L_));
+      spec.set_chunk_frames(cfg_.network().chunk_frames());
+      spec.set_tag("ppo");
+      table.add_episode(std::move(spec));
+      ++outstanding_;
+    }
+  }
+
+  void on_episode(CompletedEpisode&& ep) override {
+    if (outstanding_) --outstanding_;
+    ++episodes_;
+    const double ret = ep.summary.episode_return();
+    returns_.push_back(ret);
+    if (returns_.size() > 20) returns_.pop_front();
+    const int64_t step = int64_t(L_->counters().global_step + frames_);
+    std::vector<std::pair<std::string, double>> sc = {{"charts/episodic_return", ret},
+                                                      {"charts/episodic_length", double(ep.summary.steps())}};
+    for (auto& [k, v] : ep.summary.metrics()) sc.push_back({"physics/" + k, v});
+    tb_->scalars(sc, step);
+    ppo::Trajectory t = to_trajectory(ep);
+    if (t.weights_version != L_->version()) {
+      ++stale_;
+      return;  // synchronous rounds: frames of another version are not trained on
+    }
+    frames_ += t.size();
+    batch_.push_back(std::move(t));
+  }
+
+  bool done() const override { return done_ && !training_.valid(); }
+
+  const wire::Weights* weights(uint64_t version) const override {
+    for (auto& w : published_)
+      if (w.version() == version) return &w;
+    return nullptr;
+  }
+  uint64_t latest_weights_version() const override { return published_.empty() ? 0 : published_.back().version(); }
+
+  std::string status(double now_s) const override {
+    const auto c = L_->counters();
+    const double el = start_s_ < 0 ? 0 : now_s - start_s_;
+    const double sps = el > 0 ? double(c.global_step + frames_ - start_steps_) / el : 0;
+    const double mean = returns_.empty() ? 0 : std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
+    const double left = double(cfg_.job().total_steps()) - double(c.global_step + frames_);
+    return fmt::format("iter {} steps {}/{} episodes {} {:.0f} frames/s mean return(last {}) {:.1f} ETA {:.0f}s{}",
+                       c.iteration, c.global_step, cfg_.job().total_steps(), episodes_, sps, returns_.size(), mean,
+                       sps > 0 ? std::max(0.0, left) / sps : 0.0, training_.valid() ? " [training]" : "");
+  }
+
+  void on_shutdown() override {
+    if (training_.valid()) finish_update(training_.get(), -1);
+    checkpoint();
+    tb_->flush();
+  }
+
+ private:
+  void publish() {
+    published_.push_back(make_weights(*L_, cfg_.policy()));
+    while (published_.size() > 2) published_.pop_front();
+  }
+
+  void checkpoint() {
+    std::optional<double> metric;
+    if (!returns_.empty()) metric = std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
+    L_->save_checkpoint(opt_.run_dir, metric,
+                        {{"config_hash", config_hash(cfg_)}, {"episodes", std::to_string(episodes_)}},
+                        cfg_.learner().keep_checkpoints());
+  }
+
+  void finish_update(ppo::UpdateStats st, double now_s) {
+    auto named = st.named();
+    const double mean = returns_.empty() ? 0 : std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
+    named.push_back({"charts/mean_return_last20", mean});
+    named.push_back({"charts/episodes", double(episodes_)});
+    named.push_back({"train/stale_episodes_dropped", double(stale_)});
+    if (now_s > 0 && start_s_ >= 0)
+      named.push_back({"charts/SPS", double(st.global_step - start_steps_) / std::max(1e-9, now_s - start_s_)});
+    csv_->row(named);
+    tb_->scalars(named, int64_t(st.global_step));
+    publish();
+    if (st.iteration % cfg_.learner().checkpoint_every() == 0) checkpoint();
+    spdlog::info("update {}: steps {} policy_loss {:.4f} value_loss {:.4f} approx_kl {:.4f} clipfrac {:.3f} "
+                 "mean return(last 20) {:.1f}",
+                 st.iteration, st.global_step, st.policy_loss, st.value_loss, st.approx_kl, st.clipfrac, mean);
+    if (st.global_step >= cfg_.job().total_steps()) {
+      done_ = true;
+      checkpoint();
+    }
+  }
+
+  RunConfig cfg_;
+  PpoJobOptions opt_;
+  EnvShape shape_;
+  std::unique_ptr<ppo::PpoLearner> L_;
+  std::unique_ptr<ppo::ProgressCsv> csv_;
+  std::unique_ptr<ppo::TensorboardWriter> tb_;
+  std::deque<wire::Weights> published_;
+  std::future<ppo::UpdateStats> training_;
+  std::vector<ppo::Trajectory> batch_;
+  uint64_t frames_ = 0, outstanding_ = 0, next_seed_ = 0, episodes_ = 0, stale_ = 0, start_steps_ = 0;
+  double start_s_ = -1;
+  std::deque<double> returns_;
+  bool done_ = false;
+};
+
+class EvalJob final : public Job {
+ public:
+  EvalJob(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes) : cfg_(cfg), total_(episodes) {
+    policy::set_torch_threads(1, 1);
+    auto shape = env_shape(cfg.env());
+    ppo::LearnerOptions lo;
+    lo.policy = cfg.policy();
+    lo.ppo = cfg.ppo();
+    lo.obs_dim = shape.obs_dim;
+    lo.act_dim = shape.act_dim;
+    lo.low = shape.low;
+    lo.high = shape.high;
+    ppo::PpoLearner L(lo);
+    L.load_checkpoint(checkpoint);
+    weights_ = make_weights(L, cfg.policy());
+    checkpoint_ = checkpoint;
+  }
+  std::string name() const override { return "eval"; }
+  void poll(LeaseTable& table, double) override {
+    while (queued_ < total_) {
+      wire::EpisodeSpec spec;
+      spec.set_seed(cfg_.seed() * 7777ull + queued_);
+      *spec.mutable_env() = cfg_.env();
+      auto* n = spec.mutable_policy()->mutable_network();
+      n->set_weights_version(weights_.version());
+      n->set_deterministic(true);
+      spec.set_chunk_frames(cfg_.network().chunk_frames());
+      spec.set_tag("eval");
+      table.add_episode(std::move(spec));
+      ++queued_;
+    }
+  }
+  void on_episode(CompletedEpisode&& ep) override { results_.push_back(ep.summary); }
+  bool done() const override { return results_.size() >= total_; }
+  const wire::Weights* weights(uint64_t v) const override { return v == weights_.version() ? &weights_ : nullptr; }
+  uint64_t latest_weights_version() const override { return weights_.version(); }
+  std::string status(double) const override { return fmt::format("eval {}/{} episodes", results_.size(), total_); }
+  void on_shutdown() override {
+    double sum = 0;
+    std::string eps;
+    for (auto& s : results_) {
+      sum += s.episode_return();
+      std::string m;
+      for (auto& [k, v] : s.metrics()) m += fmt::format(",\"{}\":{}", k, v);
+      eps += fmt::format("{}{{\"episode_id\":{},\"return\":{},\"steps\":{},\"early_stop\":{}{}}}", eps.empty() ? "" : ",",
+                         s.episode_id(), s.episode_return(), s.steps(),
+                         s.early_stop().empty() ? "null" : "\"" + s.early_stop() + "\"", m);
+    }
+    std::printf("{\"checkpoint\":\"%s\",\"weights_version\":%llu,\"episodes\":%zu,\"mean_return\":%.6g,\"results\":[%s]}\n",
+                checkpoint_.c_str(), (unsigned long long)weights_.version(), results_.size(),
+                results_.empty() ? 0.0 : sum / results_.size(), eps.c_str());
+    std::fflush(stdout);
+  }
+
+ private:
+  RunConfig cfg_;
+  uint32_t total_, queued_ = 0;
+  wire::Weights weights_;
+  std::string checkpoint_;
+  std::vector<wire::EpisodeSummary> results_;
+};
+
+}  // namespace
+
+std::unique_ptr<Job> make_ppo_job(const RunConfig& cfg, const PpoJobOptions& opt) {
+  return std::make_unique<PpoJob>(cfg, opt);
+}
+
+std::unique_ptr<Job> make_eval_job(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes) {
+  return std::make_unique<EvalJob>(cfg, checkpoint, episodes);
+}
+
+}  // namespace fishrl

@@ -1,0 +1,24 @@
+// PPO in synchronous rounds: lease episodes acted by the current weights, collect ppo.num_steps frames,
+// train (on a thread of its own, so the learner keeps serving), publish the next weights, repeat.
+// Also the evaluation job: deterministic episodes of a checkpoint, reported as JSON.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "job.h"
+
+namespace fishrl {
+
+struct PpoJobOptions {
+  std::string run_dir;
+  bool resume = false;               // continue from the latest checkpoint in run_dir
+  std::string init_checkpoint;       // start from these weights (e.g. after BC), optional
+};
+
+std::unique_ptr<Job> make_ppo_job(const RunConfig& cfg, const PpoJobOptions& opt);
+
+// Runs `episodes` deterministic (mean-action) episodes of the checkpoint and prints one JSON object with
+// their returns and physics to stdout when done.
+std::unique_ptr<Job> make_eval_job(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes);
+
+}  // namespace fishrl

@@ -1,0 +1,144 @@
+// Bodies: signed distances, normals and analytic velocities against independent computations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "cfd/body.h"
+
+using namespace fishrl::cfd;
+
+TEST(Circle, DistanceNormalAndRigidVelocity) {
+  auto body = std::make_shared<RigidBody>();
+  auto m = std::make_shared<HarmonicMotion>();
+  m->pivot0 = {1, 2};
+  m->velocity = {0.5, -0.25};
+  m->angle0 = 0.3;
+  body->add(std::make_shared<Circle>(0.5, Vec2{0.2, 0}), m);  // off-pivot centre
+  const double t = 0.0;
+  const Vec2 c = Vec2{1, 2} + rotate(Vec2{0.2, 0}, 0.3);
+  const Vec2 x = c + Vec2{0.6, 0.8};  // |x − c| = 1
+  const BodySample s = body->sample(x, t);
+  EXPECT_NEAR(s.d, 0.5, 1e-12);
+  EXPECT_NEAR(s.n.x, 0.6, 1e-12);
+  EXPECT_NEAR(s.n.y, 0.8, 1e-12);
+  EXPECT_NEAR(s.V.x, 0.5, 1e-12);
+  EXPECT_NEAR(s.V.y, -0.25, 1e-12);
+}
+
+TEST(Motion, VelocityIsTheTimeDerivativeOfThePose) {
+  // The body velocity comes from the motion analytically; compare with a central difference of
+  // the material point's position x(t) = origin(t) + R(θ(t)) ξ.
+  HarmonicMotion m;
+  m.pivot0 = {0.3, 0.1};
+  m.velocity = {0.2, 0};
+  m.acceleration = {0.5, 0.1};
+  m.frequency = 1.3;
+  m.heave_amp = 0.2, m.heave_phase = 0.4;
+  m.pitch_amp = 0.35, m.pitch_phase = 1.1;
+  auto body = std::make_shared<RigidBody>();
+  body->add(std::make_shared<Circle>(0.1), std::make_shared<HarmonicMotion>(m));
+  const Vec2 xi{0.7, -0.2};
+  for (double t : {0.0, 0.37, 1.9}) {
+    auto pos = [&](double tt) {
+      const Pose p = m.pose(tt);
+      return p.origin + rotate(xi, p.angle);
+    };
+    const double e = 1e-6;
+    const Vec2 fd = (1 / (2 * e)) * (pos(t + e) - pos(t - e));
+    const BodySample s = body->sample_part(0, pos(t), t);
+    EXPECT_NEAR(s.V.x, fd.x, 1e-7);
+    EXPECT_NEAR(s.V.y, fd.y, 1e-7);
+  }
+}
+
+TEST(Motion, ProgrammedPoseMovesAtTheGivenRates) {
+  ProgrammedMotion m;
+  Pose p;
+  p.origin = {1, 1};
+  p.angle = 0.1;
+  p.velocity = {0, 2};
+  p.omega = -1;
+  m.set(5.0, p);
+  const Pose q = m.pose(5.01);
+  EXPECT_NEAR(q.origin.y, 1.02, 1e-12);
+  EXPECT_NEAR(q.angle, 0.09, 1e-12);
+  EXPECT_NEAR(q.velocity.y, 2, 1e-12);
+}
+
+namespace {
+// Brute-force distance to the analytic NACA00xx outline (closed TE), sampled densely.
+double brute_naca(double t, Vec2 x) {
+  const int n = 200000;
+  double best = 1e300;
+  for (int i = 0; i <= n; ++i) {
+    const double s = double(i) / n;
+    const double yt = 5 * t * (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
+    best = std::min(best, std::min(std::hypot(x.x - s, x.y - yt), std::hypot(x.x - s, x.y + yt)));
+  }
+  return best;
+}
+}  // namespace
+
+TEST(Naca, DistanceMatchesTheAnalyticOutline) {
+  NacaFoil foil(1.0, 0.12, 0.0);
+  EXPECT_NEAR(foil.half_thickness(0.3), 0.06, 0.0005);  // max thickness 12 % near 30 % chord
+  const Vec2 pts[] = {{-0.05, 0.0}, {0.01, 0.03}, {0.3, 0.1}, {0.3, 0.03}, {0.7, -0.05}, {1.02, 0.01}, {0.5, 0.0}, {0.95, 0.002}};
+  for (Vec2 p : pts) {
+    Vec2 n;
+    const double d = foil.distance(p, n);
+    const double ref = brute_naca(0.12, p);
+    const bool inside = p.x > 0 && p.x < 1 && std::abs(p.y) < foil.half_thickness(p.x);
+    EXPECT_NEAR(std::abs(d), ref, 2e-5) << p.x << "," << p.y;
+    EXPECT_EQ(d < 0, inside) << p.x << "," << p.y;
+    EXPECT_NEAR(norm(n), 1.0, 1e-9);
+  }
+  Vec2 n;
+  foil.distance({0.3, 0.2}, n);  // straight above the thickest point: normal ≈ +y
+  EXPECT_NEAR(n.y, 1.0, 1e-3);
+  foil.distance({-0.2, 0.0}, n);  // ahead of the leading edge: normal −x
+  EXPECT_NEAR(n.x, -1.0, 1e-6);
+}
+
+TEST(Naca, PivotShiftsTheBodyFrame) {
+  NacaFoil lead(1.0, 0.16, 0.0), quarter(1.0, 0.16, 0.25);
+  Vec2 n1, n2;
+  EXPECT_NEAR(lead.distance({0.5, 0.1}, n1), quarter.distance({0.25, 0.1}, n2), 1e-12);
+}
+
+TEST(Naca, SectionsOfAStraightFishReproduceTheWholeFoil) {
+  // Three links, each a third of a NACA0012 with capped cut ends: outside the body the union's
+  // distance equals the whole foil's (caps only bulge by ≲ 1e-3 of the chord near the joints).
+  NacaFoil whole(1.0, 0.12, 0.0);
+  NacaFoil a(1.0, 0.12, 0.0, 0, 0.4, 0.0, 1.0 / 3), b(1.0, 0.12, 0.0, 0, 0.4, 1.0 / 3, 2.0 / 3),
+      c(1.0, 0.12, 0.0, 0, 0.4, 2.0 / 3, 1.0);
+  for (double x = -0.05; x < 1.05; x += 0.0173)
+    for (double y : {-0.08, -0.05, 0.04, 0.07, 0.1}) {
+      Vec2 n;
+      const double dw = whole.distance({x, y}, n);
+      if (dw < 0.003) continue;
+      const double du = std::min({a.distance({x, y}, n), b.distance({x, y}, n), c.distance({x, y}, n)});
+      EXPECT_NEAR(du, dw, 1e-3) << x << "," << y;
+    }
+}
+
+TEST(BodyUnion, KeepsPartIdentityAndTakesTheNearest) {
+  auto m1 = std::make_shared<HarmonicMotion>();
+  m1->pivot0 = {0, 0};
+  auto m2 = std::make_shared<HarmonicMotion>();
+  m2->pivot0 = {3, 0};
+  m2->velocity = {1, 0};
+  auto rb = std::make_shared<RigidBody>();
+  rb->add(std::make_shared<Circle>(1.0), m1);
+  auto other = std::make_shared<RigidBody>();
+  other->add(std::make_shared<Circle>(0.5), m2);
+  BodyUnion u;
+  EXPECT_EQ(u.add(rb), 0);
+  EXPECT_EQ(u.add(other), 1);
+  EXPECT_EQ(u.num_parts(), 2);
+  const BodySample near2 = u.sample({2.0, 0}, 0);  // 1.0 from part 0's surface, 0.5 from part 1's
+  EXPECT_NEAR(near2.d, 0.5, 1e-12);
+  EXPECT_NEAR(near2.V.x, 1.0, 1e-12);
+  EXPECT_NEAR(u.sample_part(0, {2.0, 0}, 0).d, 1.0, 1e-12);
+}

@@ -1,0 +1,246 @@
+// Flow: invariants with known answers (free stream, moving-with-the-flow body, hydrostatic force),
+// no allocation inside a step, bit-determinism, and error status instead of aborts.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <new>
+#include <stdexcept>
+#include <numbers>
+
+#include "cfd/flow.h"
+
+using namespace fishrl::cfd;
+
+// Count every allocation of this test binary (replacement new/delete on malloc/free; GCC's
+// -Wmismatched-new-delete cannot see that the pair is consistent).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+static std::atomic<long> g_allocs{0};
+void* operator new(std::size_t n) {
+  ++g_allocs;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++g_allocs;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+FlowParams small_channel() {
+  FlowParams p;
+  p.nx = 128, p.ny = 64;
+  p.cells_per_length = 16;
+  p.nu = 1.0 / 200;
+  return p;
+}
+std::shared_ptr<RigidBody> moving_circle(Vec2 c, double d, Vec2 vel, double heave = 0, double f = 0) {
+  auto body = std::make_shared<RigidBody>();
+  auto m = std::make_shared<HarmonicMotion>();
+  m->pivot0 = c;
+  m->velocity = vel;
+  m->heave_amp = heave;
+  m->frequency = f;
+  body->add(std::make_shared<Circle>(0.5 * d), m);
+  return body;
+}
+double max_abs_diff(const Field& a, double value, const Layout& L, int comp_shift = 0) {
+  double m = 0;
+  for (int j = 0; j < L.ny; ++j)
+    for (int i = 0; i < L.nx + comp_shift; ++i) m = std::max(m, std::abs(a[L.cell(i, j)] - value));
+  return m;
+}
+}  // namespace
+
+TEST(Flow, FreeStreamStaysUniform) {
+  Flow flow(small_channel());
+  ASSERT_EQ(flow.advance_to(1.0), FlowStatus::Ok);
+  EXPECT_LT(max_abs_diff(flow.u(), 1.0, flow.layout()), 1e-5);
+  EXPECT_LT(max_abs_diff(flow.v(), 0.0, flow.layout()), 1e-5);
+}
+
+TEST(Flow, BodyMovingWithTheStreamLeavesItUniform) {
+  // A circle translating at the free-stream velocity is invisible: u ≡ U (WaterLily's invariant).
+  FlowParams p = small_channel();
+  Flow flow(p, moving_circle({2.0, 2.0}, 1.0, {1.0, 0.0}));
+  ASSERT_EQ(flow.advance_to(1.0), FlowStatus::Ok);
+  EXPECT_LT(max_abs_diff(flow.u(), 1.0, flow.layout()), 2e-3);
+  EXPECT_LT(max_abs_diff(flow.v(), 0.0, flow.layout()), 2e-3);
+}
+
+TEST(Flow, AdvanceToLandsExactlyWithEqualCflSubsteps) {
+  Flow flow(small_channel());
+  const double dt_cfl = flow.cfl_dt();
+  ASSERT_EQ(flow.advance(0.1), FlowStatus::Ok);
+  EXPECT_DOUBLE_EQ(flow.time(), 0.1);
+  EXPECT_EQ(flow.steps(), long(std::ceil(0.1 / dt_cfl - 1e-9)));
+}
+
+TEST(Flow, HydrostaticPressureForceIsBuoyancy) {
+  // p = −y (gravity 1 along −y) ⇒ force on the body = −∮ p n ds = −∫ ∇p dV = (0, π R²): buoyancy.
+  FlowParams p = small_channel();
+  p.nx = p.ny = 128;
+  p.cells_per_length = 32;
+  const double R = 0.5;
+  const Vec2 c{2.0 + 0.013, 2.0 + 0.021};
+  Flow flow(p, moving_circle(c, 2 * R, {0, 1}));  // rising at V = (0, 1)
+  flow.set_pressure([](Vec2 x) { return -x.y; });
+  const double A = std::numbers::pi * R * R;
+  const PartLoads l = flow.loads(0, c - Vec2{1, 0});
+  EXPECT_NEAR(l.pressure_force.y / A, 1.0, 0.01);
+  EXPECT_NEAR(l.pressure_force.x / A, 0.0, 0.01);
+  // Moment about a point 1 to the left of the centre: r × F = (1, 0) × (0, A) = +A (counter-clockwise).
+  EXPECT_NEAR(l.moment / A, 1.0, 0.01);
+  // Power into the fluid P = −F·V = −A: buoyancy does work on the rising body.
+  EXPECT_NEAR(l.power / A, -1.0, 0.01);
+}
+
+TEST(Flow, StepDoesNotAllocate) {
+  FlowParams p = small_channel();
+  Flow flow(p, moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}, 0.2, 1.0));
+  ASSERT_EQ(flow.advance_to(0.05), FlowStatus::Ok);
+  const long before = g_allocs.load();
+  for (int i = 0; i < 5; ++i) ASSERT_EQ(flow.step(0.01), FlowStatus::Ok);
+  ASSERT_EQ(flow.advance(0.05), FlowStatus::Ok);
+  (void)flow.loads(0, {2, 2});
+  (void)flow.pressure_at({3, 2});
+  EXPECT_EQ(g_allocs.load() - before, 0);
+}
+
+TEST(Flow, SameInputsGiveBitIdenticalFields) {
+  auto run = [] {
+    auto flow = std::make_unique<Flow>(small_channel(), moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}, 0.25, 0.8));
+    EXPECT_EQ(flow->advance_to(0.5), FlowStatus::Ok);
+    return flow;
+  };
+  auto a = run(), b = run();
+  ASSERT_EQ(a->steps(), b->steps());
+  EXPECT_EQ(std::memcmp(a->u().data(), b->u().data(), a->u().size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(a->v().data(), b->v().data(), a->v().size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(a->p().data(), b->p().data(), a->p().size() * sizeof(float)), 0);
+}
+
+TEST(Flow, NonFiniteVelocityReturnsAStatus) {
+  Flow flow(small_channel());
+  flow.set_velocity([](Vec2 x) {
+    return Vec2{(x.x > 3 && x.x < 3.1 && x.y > 2 && x.y < 2.1) ? std::numeric_limits<double>::quiet_NaN() : 1.0, 0.0};
+  });
+  EXPECT_EQ(flow.advance(0.1), FlowStatus::NonFinite);
+}
+
+TEST(Flow, VelocityBeyondTheLimitReturnsAStatus) {
+  FlowParams p = small_channel();
+  p.velocity_limit = 5;
+  Flow flow(p);
+  flow.set_velocity([](Vec2 x) { return Vec2{1.0, std::abs(x.x - 4) < 0.2 ? 8.0 : 0.0}; });
+  EXPECT_EQ(flow.advance(0.1), FlowStatus::VelocityLimit);
+}
+
+TEST(Flow, ProjectionLeavesADivergenceFreeField) {
+  FlowParams p = small_channel();
+  Flow flow(p, moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}));
+  ASSERT_EQ(flow.advance_to(0.5), FlowStatus::Ok);
+  // Residual tolerance: rms 1e-4, max 1e-3 per cell (grid units) — check the max bound in fluid.
+  EXPECT_LT(flow.last_poisson().r_max, 10 * p.poisson_tol);
+  EXPECT_TRUE(flow.last_poisson().converged);
+}
+
+TEST(Flow, SamplingInterpolatesLinearFieldsExactly) {
+  FlowParams p = small_channel();
+  Flow flow(p);
+  flow.set_velocity([](Vec2 x) { return Vec2{0.5 + 0.1 * x.x, 0.2 * x.y - 0.05 * x.x}; });
+  flow.set_pressure([](Vec2 x) { return 2 * x.x - x.y; });
+  const Vec2 q{3.217, 1.733};
+  EXPECT_NEAR(flow.pressure_at(q), 2 * q.x - q.y, 1e-5);
+  const Vec2 v = flow.velocity_at(q);
+  EXPECT_NEAR(v.x, 0.5 + 0.1 * q.x, 1e-5);
+  EXPECT_NEAR(v.y, 0.2 * q.y - 0.05 * q.x, 1e-5);
+  EXPECT_NEAR(flow.vorticity_cell(40, 30), -0.05, 1e-4);  // ω = ∂v/∂x − ∂u/∂y
+}
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "cfd/output.h"
+
+TEST(Output, VtiHasTheImageDataArraysAndTheirBytes) {
+  FlowParams p = small_channel();
+  Flow flow(p, moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}));
+  ASSERT_EQ(flow.advance_to(0.1), FlowStatus::Ok);
+  const std::string path = (std::filesystem::temp_directory_path() / "fishrl_cfd_test.vti").string();
+  ASSERT_TRUE(write_vti(flow, path));
+  std::ifstream in(path, std::ios::binary);
+  const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* key : {"ImageData", "WholeExtent=\"0 128 0 64 0 1\"", "Name=\"velocity\"", "Name=\"pressure\"",
+                          "Name=\"vorticity\"", "Name=\"mu0\"", "</VTKFile>"})
+    EXPECT_NE(s.find(key), std::string::npos) << key;
+  // Appended block sizes: 4 arrays (3 + 1 + 1 + 1 floats per cell), each with an 8-byte header.
+  const std::size_t cells = 128 * 64;
+  const std::size_t start = s.find("encoding=\"raw\">\n_") + 17;
+  const std::size_t end = s.rfind("\n  </AppendedData>");
+  EXPECT_EQ(end - start, 4 * 8 + 6 * cells * sizeof(float));
+  std::filesystem::remove(path);
+}
+
+TEST(Output, PngIsAValidImageOfTheRightSize) {
+  FlowParams p = small_channel();
+  Flow flow(p, moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}));
+  ASSERT_EQ(flow.advance_to(0.1), FlowStatus::Ok);
+  const std::string path = (std::filesystem::temp_directory_path() / "fishrl_cfd_test.png").string();
+  PngOptions o;
+  o.pixels_per_cell = 2;
+  ASSERT_TRUE(write_png(flow, path, o));
+  std::ifstream in(path, std::ios::binary);
+  unsigned char hdr[24];
+  in.read(reinterpret_cast<char*>(hdr), 24);
+  const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  EXPECT_EQ(std::memcmp(hdr, sig, 8), 0);
+  const unsigned height = (hdr[20] << 24) | (hdr[21] << 16) | (hdr[22] << 8) | hdr[23];
+  EXPECT_EQ(height, 2u * 64u);
+  EXPECT_FALSE(write_png(flow, "/nonexistent-dir/x.png", o));
+  std::filesystem::remove(path);
+}
+
+TEST(Flow, RejectsGridsWithoutMultigridLevels) {
+  FlowParams p = small_channel();
+  p.nx = 127;  // odd: no coarse level
+  EXPECT_THROW(Flow f(p), std::invalid_argument);
+}
+
+TEST(Flow, LoadIntegralsAreTheTrapezoidSumOfTheSubSteps) {
+  // Against an independent sum of loads() sampled after every step of an identical flow.
+  FlowParams p = small_channel();
+  p.integrate_loads = true;
+  FlowParams q = p;
+  q.integrate_loads = false;
+  Flow a(p, moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}, 0.2, 1.0));
+  Flow b(q, moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}, 0.2, 1.0));
+  double ix = 0, w = 0;
+  PartLoads prev = b.loads(0, {0, 0});
+  for (int n = 0; n < 10; ++n) {
+    const double dt = 0.01;
+    ASSERT_EQ(a.step(dt), FlowStatus::Ok);
+    ASSERT_EQ(b.step(dt), FlowStatus::Ok);
+    const PartLoads l = b.loads(0, {0, 0});
+    ix += 0.5 * dt * (prev.force().x + l.force().x);
+    w += 0.5 * dt * (prev.power + l.power);
+    prev = l;
+  }
+  EXPECT_NEAR(a.load_integrals()[0].force().x, ix, 1e-12 + 1e-9 * std::abs(ix));
+  EXPECT_NEAR(a.load_integrals()[0].power, w, 1e-12 + 1e-9 * std::abs(w));
+  EXPECT_NE(ix, 0.0);
+  a.reset_load_integrals();
+  EXPECT_EQ(a.load_integrals()[0].power, 0.0);
+}

@@ -1,0 +1,81 @@
+// Physics validations against known answers (tolerances from validation-data.md / issue 3).
+// Each prints its figures as JSON; resolutions are chosen so the label runs in CI's budget.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "cases.h"
+
+using namespace fishrl::validate;
+
+TEST(Physics, TaylorGreenConvergesAtSecondOrder) {
+  TaylorGreenOptions o;  // Re 1000, 32/64/128 cells per box, t = 1
+  const TaylorGreenResult r = run_taylor_green(o);
+  std::printf("%s\n", r.json.str().c_str());
+  ASSERT_EQ(r.errors.size(), 3u);
+  EXPECT_GE(r.min_order, 1.8);
+  EXPECT_LT(r.errors.back(), 1e-3);
+}
+
+TEST(Physics, MultigridReducesTheResidualMillionfoldInTenCycles) {
+  PoissonOptions o;  // 256 x 256, plain and with an immersed circle
+  const PoissonResult r = run_poisson(o);
+  std::printf("%s\n", r.json.str().c_str());
+  EXPECT_LE(r.cycles_plain, 10);
+  EXPECT_LE(r.reduction_plain, 1e-6);
+  EXPECT_LE(r.cycles_body, 10);
+  EXPECT_LE(r.reduction_body, 1e-6);
+}
+
+TEST(Physics, CylinderRe100SheddingMatchesTheLiterature) {
+  CylinderOptions o;
+  o.resolution = 16;  // 16 cells per D, domain 32 D x 16 D (512 x 256), t = 100, stats over [60, 100]
+  o.t_end = 100;
+  o.t_stats = 60;
+  const CylinderResult r = run_cylinder(o);
+  std::printf("%s\n", r.json.str().c_str());
+  ASSERT_EQ(r.status, "ok");
+  EXPECT_NEAR(r.cd_mean, 1.33, 0.05 * 1.33);
+  EXPECT_NEAR(r.st, 0.165, 0.04 * 0.165);
+  EXPECT_NEAR(r.cl_amp, 0.33, 0.15 * 0.33);
+}
+
+TEST(Physics, AcceleratingCircleHasUnitAddedMass) {
+  AddedMassOptions o;  // D = 64 cells in a 16 D box (confinement adds ≈ 0.8 %), a = 1, t in [0.02, 0.1]
+  const AddedMassResult r = run_added_mass(o);
+  std::printf("%s\n", r.json.str().c_str());
+  EXPECT_NEAR(r.ca, 1.0, 0.05);
+}
+
+TEST(Physics, PitchingFoilProducesThrustWithFroudeEfficiencyBelowOne) {
+  // Sr = 0.3, A_D = 2 (St_A = 0.6) lies well above the drag-to-thrust transition (Lagopoulos
+  // et al. 2019): C_T > 0, the foil works on the fluid (C_P > 0) and 0 < η < 1.
+  for (int res : {16, 32}) {
+    FoilOptions o;
+    o.resolution = res;
+    o.cycles = 4, o.avg_cycles = 2;
+    const FoilResult r = run_pitching_foil(o);
+    std::printf("%s\n", r.json.str().c_str());
+    ASSERT_EQ(r.status, "ok");
+    EXPECT_GT(r.ct, 0);
+    EXPECT_GT(r.cp, 0);
+    EXPECT_GT(r.eta, 0);
+    EXPECT_LT(r.eta, 1);
+  }
+}
+
+TEST(Physics, PitchingFoilHasDragAtSmallAmplitudeAndThrustAtLarge) {
+  // The drag-to-thrust transition lies between: a nearly still foil has drag (C_T < 0), at
+  // A_D = 2 it has thrust. Cheap version of the zero-thrust table (16 cells per chord).
+  FoilOptions o;
+  o.resolution = 16;
+  o.cycles = 4, o.avg_cycles = 2;
+  o.ad = 0.1;
+  const FoilResult lo = run_pitching_foil(o);
+  o.ad = 2.0;
+  const FoilResult hi = run_pitching_foil(o);
+  std::printf("%s\n%s\n", lo.json.str().c_str(), hi.json.str().c_str());
+  EXPECT_LT(lo.ct, 0);
+  EXPECT_GT(hi.ct, 0);
+}

@@ -1,0 +1,119 @@
+// fishrl-bench cfd [--steps N] [--samples S]: ns per cell per time step of the BDIM solver on one
+// thread, split into body measurement / momentum (convection–diffusion + BDIM blend) / projection /
+// rest, for Taylor–Green 256², the Re 100 cylinder and a moving three-part foil on 576 x 288.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <time.h>
+
+#include "bench.h"
+#include "cfd/flow.h"
+
+namespace {
+using namespace fishrl::cfd;
+
+// Thread CPU time in ns (the machine is shared: wall time would include other processes).
+double cpu_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e9 + double(ts.tv_nsec);
+}
+
+struct Case {
+  std::string name;
+  FlowParams params;
+  std::shared_ptr<const Body> body;
+  std::function<Vec2(Vec2)> init;
+  int warmup;
+};
+
+std::vector<Case> make_cases() {
+  std::vector<Case> cases;
+  {  // Taylor–Green 256², periodic, Re 1000 on the box.
+    FlowParams p;
+    p.nx = p.ny = 256;
+    p.cells_per_length = 256;
+    p.nu = 1e-3;
+    p.bx = BoundaryX::Periodic;
+    p.by = BoundaryY::Periodic;
+    const double k = 2 * std::numbers::pi;
+    cases.push_back({"taylor-green 256x256", p, nullptr,
+                     [k](Vec2 x) { return Vec2{std::sin(k * x.x) * std::cos(k * x.y), -std::cos(k * x.x) * std::sin(k * x.y)}; }, 20});
+  }
+  {  // Cylinder Re 100, D = 32 cells, 16 D x 8 D, static body.
+    FlowParams p;
+    p.nx = 512, p.ny = 256;
+    p.cells_per_length = 32;
+    p.nu = 0.01;
+    p.remeasure = false;
+    cases.push_back({"cylinder Re100 512x256", p, make_fixed_circle({4, 4}, 1.0),
+                     [](Vec2 x) { return Vec2{1.0, 0.2 * std::exp(-(x.x - 5) * (x.x - 5) - (x.y - 4) * (x.y - 4))}; }, 300});
+  }
+  {  // Moving body on the fish grid: three NACA0012 sections (a fish at 96 cells per length),
+     // each heaving and pitching with its own phase, Re 6000.
+    FlowParams p;
+    p.nx = 576, p.ny = 288;
+    p.cells_per_length = 96;
+    p.nu = 1.0 / 6000;
+    auto body = std::make_shared<RigidBody>();
+    for (int i = 0; i < 3; ++i) {
+      auto m = std::make_shared<HarmonicMotion>();
+      m->pivot0 = {1.5 + i / 3.0, 1.5};
+      m->frequency = 1.0;
+      m->heave_amp = 0.02 * (i + 1);
+      m->heave_phase = 0.6 * i;
+      m->pitch_amp = 0.1 * (i + 1);
+      m->pitch_phase = 0.6 * i + 0.5;
+      body->add(std::make_shared<NacaFoil>(1.0, 0.12, i / 3.0, 0.0, 0.4, i / 3.0, (i + 1) / 3.0), m);
+    }
+    cases.push_back({"moving 3-part foil 576x288", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
+  }
+  return cases;
+}
+}  // namespace
+
+FISHRL_BENCH(cfd, "[--steps N] [--samples S] [--case NAME]: BDIM solver: ns per cell-step (measure/momentum/projection/rest), V-cycles, bytes per cell") {
+  int steps = 40, samples = 5;
+  std::string only;
+  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+    if (args[i] == "--steps") steps = std::stoi(args[i + 1]);
+    if (args[i] == "--samples") samples = std::stoi(args[i + 1]);
+    if (args[i] == "--case") only = args[i + 1];
+  }
+  std::printf("fishrl-bench cfd: one thread, %d samples of %d steps after warm-up; thread CPU ns per cell per step\n", samples, steps);
+  std::printf("%-28s %9s %8s %8s %8s | %7s %7s %7s %7s | %7s %7s\n", "case", "cells", "min", "median", "max", "measure",
+              "moment.", "project", "rest", "Vcyc/st", "B/cell");
+  for (Case& c : make_cases()) {
+    if (!only.empty() && c.name.find(only) == std::string::npos) continue;
+    Flow flow(c.params, c.body);
+    flow.set_velocity(c.init);
+    for (int i = 0; i < c.warmup; ++i)
+      if (flow.step(flow.cfl_dt()) != FlowStatus::Ok) break;
+    const double cells = double(c.params.nx) * c.params.ny;
+    std::vector<double> per;
+    StepTimers before = flow.timers();
+    for (int s = 0; s < samples; ++s) {
+      const double t0 = cpu_ns();
+      for (int i = 0; i < steps; ++i) flow.step(flow.cfl_dt());
+      per.push_back((cpu_ns() - t0) / (cells * steps));
+    }
+    const StepTimers& t = flow.timers();
+    const double n = double(t.steps - before.steps) * cells;
+    std::vector<double> sorted = per;
+    std::sort(sorted.begin(), sorted.end());
+    std::printf("%-28s %9.0f %8.1f %8.1f %8.1f | %7.1f %7.1f %7.1f %7.1f | %7.2f %7.0f\n", c.name.c_str(), cells, sorted.front(),
+                sorted[sorted.size() / 2], sorted.back(), (t.measure_ns - before.measure_ns) / n,
+                (t.momentum_ns - before.momentum_ns) / n, (t.projection_ns - before.projection_ns) / n,
+                (t.rest_ns - before.rest_ns) / n, double(t.vcycles - before.vcycles) / double(t.steps - before.steps),
+                double(flow.bytes()) / cells);
+  }
+  std::printf("target: <= 40 ns/cell-step for the moving body on one core (WaterLily.jl serial CPU: 150-270, 3D)\n");
+  return 0;
+}

@@ -1,0 +1,124 @@
+// fishrl-validate CASE [--resolution N] [--re RE] [...]: runs one validation case of the BDIM
+// solver and prints one JSON object with its figures. Cases: taylor-green, poisson, cylinder,
+// added-mass, pitching-foil (add --convergence or --zero-thrust for the appendix-A tables).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <sstream>
+
+#include "cases.h"
+
+using namespace fishrl::validate;
+
+namespace {
+std::vector<double> parse_list(const std::string& s) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) v.push_back(std::stod(item));
+  return v;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fishrl-validate: BDIM solver validation cases, one JSON object on stdout"};
+  std::string which;
+  int resolution = 0;
+  double re = 0, t_end = 0, t_stats = -1, domain_x = 0, domain_y = 0, cfl = 0, eps = 0, sr = 0.3, ad = 2.0, cycles = 0;
+  std::string series;
+  std::string resolutions = "16,32,64,96,128", srs = "0.2,0.25,0.3,0.35,0.4,0.5";
+  bool convergence = false, zero_thrust = false;
+  app.add_option("case", which, "taylor-green | poisson | cylinder | added-mass | pitching-foil")->required();
+  app.add_option("--resolution", resolution, "cells per the case's length (box, D, chord)");
+  app.add_option("--re", re, "Reynolds number");
+  app.add_option("--t-end", t_end, "simulated time (case units)");
+  app.add_option("--t-stats", t_stats, "cylinder: start of the statistics window");
+  app.add_option("--domain-x", domain_x, "cylinder: domain length in D");
+  app.add_option("--domain-y", domain_y, "cylinder: domain height in D");
+  app.add_option("--cfl", cfl, "CFL number");
+  app.add_option("--eps", eps, "BDIM kernel half-width in cells");
+  app.add_option("--sr", sr, "pitching-foil: Sr = f D / U");
+  app.add_option("--ad", ad, "pitching-foil: A_D = peak-to-peak TE excursion / D");
+  app.add_option("--cycles", cycles, "pitching-foil: pitching cycles simulated");
+  app.add_option("--resolutions", resolutions, "convergence table / taylor-green resolutions, comma-separated");
+  app.add_option("--srs", srs, "zero-thrust table: Sr values, comma-separated");
+  app.add_option("--series", series, "cylinder: write the force time series to this file");
+  std::string output;
+  app.add_option("--output", output, "cylinder, pitching-foil: write OUTPUT.vti and OUTPUT.png at the end");
+  app.add_flag("--convergence", convergence, "pitching-foil: C_T and eta over --resolutions");
+  app.add_flag("--zero-thrust", zero_thrust, "pitching-foil: A_D of zero thrust over --srs");
+  CLI11_PARSE(app, argc, argv);
+
+  Json out;
+  if (which == "taylor-green") {
+    TaylorGreenOptions o;
+    if (app.count("--resolutions")) {
+      o.resolutions.clear();
+      for (double r : parse_list(resolutions)) o.resolutions.push_back(int(r));
+    } else if (resolution > 0) {
+      o.resolutions = {resolution, 2 * resolution, 4 * resolution};
+    }
+    if (re > 0) o.re = re;
+    if (t_end > 0) o.t_end = t_end;
+    if (cfl > 0) o.cfl = cfl;
+    out = run_taylor_green(o).json;
+  } else if (which == "poisson") {
+    PoissonOptions o;
+    if (resolution > 0) o.n = resolution;
+    out = run_poisson(o).json;
+  } else if (which == "cylinder") {
+    CylinderOptions o;
+    if (resolution > 0) o.resolution = resolution;
+    if (re > 0) o.re = re;
+    if (t_end > 0) o.t_end = t_end;
+    if (t_stats >= 0) o.t_stats = t_stats;
+    if (domain_x > 0) o.domain_x = domain_x;
+    if (domain_y > 0) o.domain_y = domain_y;
+    if (cfl > 0) o.cfl = cfl;
+    if (eps > 0) o.eps = eps;
+    o.series = series;
+    o.output = output;
+    out = run_cylinder(o).json;
+  } else if (which == "added-mass") {
+    AddedMassOptions o;
+    if (resolution > 0) o.resolution = resolution;
+    if (re > 0) o.re = re;
+    out = run_added_mass(o).json;
+  } else if (which == "pitching-foil") {
+    FoilOptions o;
+    if (resolution > 0) o.resolution = resolution;
+    if (re > 0) o.re = re;
+    if (cfl > 0) o.cfl = cfl;
+    if (eps > 0) o.eps = eps;
+    if (cycles > 0) o.cycles = cycles;
+    o.sr = sr, o.ad = ad;
+    o.output = output;
+    if (convergence) {
+      std::vector<Json> rows;
+      for (double r : parse_list(resolutions)) {
+        FoilOptions q = o;
+        q.resolution = int(r);
+        rows.push_back(run_pitching_foil(q).json);
+        std::fprintf(stderr, "%s\n", rows.back().str().c_str());
+      }
+      out.add("case", "pitching-foil-convergence").add("sr", o.sr).add("ad", o.ad).add("re", o.re).add("rows", rows);
+    } else if (zero_thrust) {
+      std::vector<Json> rows;
+      for (double s : parse_list(srs)) {
+        FoilOptions q = o;
+        q.sr = s;
+        const ZeroThrust z = find_zero_thrust(q, 0.25, 4.0, 8);
+        rows.push_back(Json().add("sr", z.sr).add("ad_zero_thrust", z.ad).add("st_a", z.st_a).add("bracketed", z.bracketed)
+                           .add("evaluations", z.evaluations));
+        std::fprintf(stderr, "%s\n", rows.back().str().c_str());
+      }
+      out.add("case", "pitching-foil-zero-thrust").add("resolution", o.resolution).add("re", o.re).add("rows", rows);
+    } else {
+      out = run_pitching_foil(o).json;
+    }
+  } else {
+    std::fprintf(stderr, "unknown case '%s'\n", which.c_str());
+    return 2;
+  }
+  std::printf("%s\n", out.str().c_str());
+  return 0;
+}
