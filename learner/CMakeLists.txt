@@ -7,7 +7,9 @@ add_library(fishrl_learner_lib STATIC
   lease_table.cpp
   message_handler.cpp
   job.cpp
-  ppo_job.cpp)
+  ppo_job.cpp
+  bc_job.cpp
+  trajectory_convert.cpp)
 target_include_directories(fishrl_learner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fishrl_learner_lib PUBLIC fishrl_ppo fishrl_policy fishrl_env fishrl_common cppzmq)
 target_compile_options(fishrl_learner_lib PRIVATE ${FISHRL_WARNINGS})

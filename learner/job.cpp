@@ -1,5 +1,6 @@
 #include "job.h"
 
+#include "bc_job.h"
 #include "ppo_job.h"
 
 #include <spdlog/fmt/fmt.h>
@@ -22,7 +23,10 @@ class RolloutJob final : public Job {
       wire::EpisodeSpec spec;
       spec.set_seed(cfg_.seed() * 1000003ull + queued_);
       *spec.mutable_env() = cfg_.env();
-      *spec.mutable_policy()->mutable_fixed() = cfg_.job().fixed_policy();
+      if (cfg_.job().has_gait())
+        *spec.mutable_policy()->mutable_gait() = cfg_.job().gait();
+      else
+        *spec.mutable_policy()->mutable_fixed() = cfg_.job().fixed_policy();
       spec.set_chunk_frames(cfg_.network().chunk_frames());
       spec.set_tag("rollout");
       table.add_episode(std::move(spec));
@@ -62,6 +66,8 @@ std::unique_ptr<Job> make_job(const RunConfig& cfg, const std::string& run_dir) 
   switch (cfg.job().mode()) {
     case JobConfig::ROLLOUT: return make_rollout_job(cfg);
     case JobConfig::PPO: return make_ppo_job(cfg, PpoJobOptions{run_dir, false, ""});
+    case JobConfig::BC: return make_bc_job(cfg, run_dir);
+    case JobConfig::PIPELINE: return make_pipeline_job(cfg, run_dir);
     default: break;
   }
   throw std::invalid_argument("job.mode " + JobConfig::Mode_Name(cfg.job().mode()) +

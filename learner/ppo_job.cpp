@@ -19,6 +19,7 @@
 #include "ppo_learner.h"
 #include "progress_csv.h"
 #include "tensorboard_writer.h"
+#include "trajectory_convert.h"
 
 namespace fishrl {
 namespace {
@@ -33,25 +34,6 @@ struct EnvShape {
 EnvShape env_shape(const EnvConfig& e) {
   auto env = make_env(e);
   return {env->obs_dim(), env->act_dim(), env->action_low(), env->action_high()};
-}
-
-ppo::Trajectory to_trajectory(const CompletedEpisode& ep) {
-  ppo::Trajectory t;
-  t.episode_id = ep.spec.episode_id();
-  for (const auto& c : ep.chunks)
-    for (const auto& f : c.frames()) {
-      t.obs.insert(t.obs.end(), f.obs().begin(), f.obs().end());
-      t.action.insert(t.action.end(), f.action().begin(), f.action().end());
-      t.raw_action.insert(t.raw_action.end(), f.raw_action().begin(), f.raw_action().end());
-      t.log_prob.push_back(f.log_prob());
-      t.value.push_back(f.value());
-      t.reward.push_back(f.reward());
-      t.weights_version = f.weights_version() ? f.weights_version() - 1 : 0;
-      t.terminated = f.terminated();
-      t.truncated = f.truncated();
-      if (f.next_obs_size()) t.next_obs.assign(f.next_obs().begin(), f.next_obs().end());
-    }
-  return t;
 }
 
 // Wire versions start at 1 (0 means "no network" on the wire); the learner's own count starts at 0.
@@ -99,9 +81,10 @@ class PpoJob final : public Job {
       auto c = L_->counters();
       spdlog::info("resumed from {}: iteration {}, {} steps, weights version {}", opt.run_dir, c.iteration,
                    c.global_step, c.version);
-    } else if (!opt.init_checkpoint.empty()) {
-      L_->load_checkpoint(opt.init_checkpoint);
-      spdlog::info("PPO starts from the weights in {}", opt.init_checkpoint);
+    } else if (!opt.init_checkpoint.empty() || !cfg.job().init_checkpoint().empty()) {
+      const std::string init = opt.init_checkpoint.empty() ? cfg.job().init_checkpoint() : opt.init_checkpoint;
+      L_->load_checkpoint(init);
+      spdlog::info("PPO starts from the weights in {}", init);
     }
     fs::create_directories(opt.run_dir);
     csv_ = std::make_unique<ppo::ProgressCsv>(opt.run_dir + "/progress.csv");
@@ -151,7 +134,7 @@ class PpoJob final : public Job {
                                                       {"charts/episodic_length", double(ep.summary.steps())}};
     for (auto& [k, v] : ep.summary.metrics()) sc.push_back({"physics/" + k, v});
     tb_->scalars(sc, step);
-    ppo::Trajectory t = to_trajectory(ep);
+    ppo::Trajectory t = to_trajectory(ep.spec, ep.chunks);
     if (t.weights_version != L_->version()) {
       ++stale_;
       return;  // synchronous rounds: frames of another version are not trained on

@@ -35,6 +35,7 @@ struct WorkerDaemon::Impl {
   // Episode thread state.
   std::thread runner;
   std::atomic<bool> running{false}, cancel{false};
+  std::atomic<bool> finished{false};  // set by the episode thread when it is done; taken by the I/O loop
   std::atomic<uint64_t> progress{0};
   uint64_t lease_id = 0;
   std::mutex out_mu;
@@ -115,6 +116,7 @@ struct WorkerDaemon::Impl {
       run_episode(lease, hooks);
       ++done_counter;
       running = false;
+      finished = true;
     });
   }
 
@@ -147,7 +149,6 @@ int WorkerDaemon::run() {
   std::mt19937 jitter(std::random_device{}());
   spdlog::info("worker {} connecting to {}", m.opt.id, m.opt.endpoint);
   m.connect();
-  bool was_running = false;
   while (!stop_.load()) {
     zmq::pollitem_t items[] = {{m.sock->handle(), 0, ZMQ_POLLIN, 0}};
     try {
@@ -265,12 +266,11 @@ int WorkerDaemon::run() {
       }
     }
     m.flush_outbox();
-    if (was_running && !m.running) {
+    if (m.finished.exchange(false)) {
       m.join_runner();
       m.flush_outbox();
-      m.send_ready();
+      if (!m.running && !m.waiting_for_weights) m.send_ready();
     }
-    was_running = m.running;
     const auto now = Clock::now();
     if (now - m.last_send >= hb) {
       wire::Envelope env;

@@ -7,3 +7,6 @@ fishrl_test(test_bad_input SOURCES test_bad_input.cpp LIBS fishrl_common cppzmq 
 add_test(NAME integration.ppo_resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ppo_resume.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.ppo_resume PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL ON)
+add_test(NAME integration.pipeline
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.pipeline PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL ON)

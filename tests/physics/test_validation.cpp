@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "cases.h"
 
@@ -30,9 +31,11 @@ TEST(Physics, MultigridReducesTheResidualMillionfoldInTenCycles) {
 
 TEST(Physics, CylinderRe100SheddingMatchesTheLiterature) {
   CylinderOptions o;
-  o.resolution = 16;  // 16 cells per D, domain 32 D x 16 D (512 x 256), t = 100, stats over [60, 100]
-  o.t_end = 100;
-  o.t_stats = 60;
+  o.resolution = 24;  // 24 cells per D, domain 32 D x 24 D (768 x 576, 4 % blockage), cylinder 8 D
+  o.domain_x = 32;    // from the inlet; t = 80 D/U, statistics over [40, 80] (≈ 6.7 periods)
+  o.domain_y = 24;
+  o.t_end = 80;
+  o.t_stats = 40;
   const CylinderResult r = run_cylinder(o);
   std::printf("%s\n", r.json.str().c_str());
   ASSERT_EQ(r.status, "ok");
@@ -48,21 +51,29 @@ TEST(Physics, AcceleratingCircleHasUnitAddedMass) {
   EXPECT_NEAR(r.ca, 1.0, 0.05);
 }
 
-TEST(Physics, PitchingFoilProducesThrustWithFroudeEfficiencyBelowOne) {
-  // Sr = 0.3, A_D = 2 (St_A = 0.6) lies well above the drag-to-thrust transition (Lagopoulos
-  // et al. 2019): C_T > 0, the foil works on the fluid (C_P > 0) and 0 < η < 1.
-  for (int res : {16, 32}) {
+TEST(Physics, PitchingFoilConvergesWithThrustAndFroudeEfficiencyBelowOne) {
+  // Paper appendix A: NACA0016 pitching about the LE, Sr = 0.3, A_D = 2 (St_A = 0.6), Re 6000, at
+  // 16, 32, 64, 96 cells per chord (4 cycles, averages over the last 2; 128 is in the tool).
+  // Known answers: well above the drag-to-thrust transition (Lagopoulos et al. 2019) C_T > 0, the foil
+  // works on the fluid (C_P > 0), 0 < η < 1, and the grid-to-grid change shrinks.
+  std::vector<double> ct;
+  std::printf("cells/chord   C_T      C_P      eta\n");
+  for (int res : {16, 32, 64, 96}) {
     FoilOptions o;
     o.resolution = res;
     o.cycles = 4, o.avg_cycles = 2;
     const FoilResult r = run_pitching_foil(o);
     std::printf("%s\n", r.json.str().c_str());
+    std::printf("%6d   %8.4f %8.4f %8.4f\n", res, r.ct, r.cp, r.eta);
     ASSERT_EQ(r.status, "ok");
     EXPECT_GT(r.ct, 0);
     EXPECT_GT(r.cp, 0);
     EXPECT_GT(r.eta, 0);
     EXPECT_LT(r.eta, 1);
+    ct.push_back(r.ct);
   }
+  EXPECT_LT(std::abs(ct[3] - ct[2]), std::abs(ct[1] - ct[0]));
+  EXPECT_LT(std::abs(ct[3] - ct[2]), 0.1 * ct[3]);
 }
 
 TEST(Physics, PitchingFoilHasDragAtSmallAmplitudeAndThrustAtLarge) {

@@ -1,0 +1,150 @@
+#include "bc_job.h"
+
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <future>
+
+#include "capture_episodes.h"
+#include "env.h"
+#include "policy_runtime.h"
+#include "ppo_job.h"
+#include "ppo_learner.h"
+#include "progress_csv.h"
+#include "trajectory_convert.h"
+
+namespace fishrl {
+namespace {
+
+namespace fs = std::filesystem;
+
+class BcJob final : public Job {
+ public:
+  BcJob(const RunConfig& cfg, const std::string& run_dir) : cfg_(cfg), run_dir_(run_dir) {
+    policy::set_torch_threads(std::max(1, int(std::thread::hardware_concurrency()) - 1), 1);
+    auto env = make_env(cfg.env());
+    ppo::LearnerOptions lo;
+    lo.policy = cfg.policy();
+    lo.ppo = cfg.ppo();
+    lo.bc = cfg.bc();
+    lo.obs_dim = env->obs_dim();
+    lo.act_dim = env->act_dim();
+    lo.low = env->action_low();
+    lo.high = env->action_high();
+    lo.seed = cfg.seed();
+    lo.total_steps = cfg.job().total_steps();
+    L_ = std::make_unique<ppo::PpoLearner>(lo);
+    for (const auto& path : cfg.job().bc_captures()) {
+      auto st = read_captured_episodes(path, [&](CapturedEpisode&& e) {
+        reference_.push_back(to_trajectory(e.spec, e.chunks));
+      });
+      spdlog::info("BC reference: {} episodes ({} frames) from {}{}", st.episodes, st.frames, path,
+                   st.corruptions.empty() ? "" : fmt::format(" ({} corrupt regions skipped)", st.corruptions.size()));
+    }
+    to_lease_ = cfg.job().bc_captures_size() ? 0 : cfg.job().episodes();
+  }
+
+  std::string name() const override { return "bc"; }
+
+  void poll(LeaseTable& table, double) override {
+    if (fit_.valid()) {
+      if (fit_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+      finish(fit_.get());
+      return;
+    }
+    if (done_) return;
+    while (queued_ < to_lease_) {
+      wire::EpisodeSpec spec;
+      spec.set_seed(cfg_.seed() * 1000003ull + 500009ull + queued_);
+      *spec.mutable_env() = cfg_.env();
+      if (cfg_.job().has_gait())
+        *spec.mutable_policy()->mutable_gait() = cfg_.job().gait();
+      else
+        *spec.mutable_policy()->mutable_fixed() = cfg_.job().fixed_policy();
+      spec.set_chunk_frames(cfg_.network().chunk_frames());
+      spec.set_tag("bc-reference");
+      table.add_episode(std::move(spec));
+      ++queued_;
+    }
+    if (received_ >= to_lease_) {
+      if (reference_.empty()) throw std::runtime_error("BC has no reference episodes: set job.bc_captures or job.episodes");
+      spdlog::info("BC: fitting on {} reference episodes", reference_.size());
+      fit_ = std::async(std::launch::async, [this] { return L_->bc_fit(reference_); });
+    }
+  }
+
+  void on_episode(CompletedEpisode&& ep) override {
+    ++received_;
+    reference_.push_back(to_trajectory(ep.spec, ep.chunks));
+  }
+
+  bool done() const override { return done_; }
+  std::string status(double) const override {
+    return fit_.valid() ? "BC fitting" : fmt::format("BC reference episodes {}/{}", received_, to_lease_);
+  }
+
+ private:
+  void finish(const ppo::BcStats& st) {
+    ppo::ProgressCsv csv(run_dir_ + "/bc_progress.csv");
+    for (size_t e = 0; e < st.train_loss.size(); ++e) {
+      std::vector<std::pair<std::string, double>> row = {{"bc/epoch", double(e)}, {"bc/train_loss", st.train_loss[e]}};
+      if (e < st.heldout_loss.size()) row.push_back({"bc/heldout_loss", st.heldout_loss[e]});
+      csv.row(row);
+    }
+    fs::create_directories(run_dir_ + "/bc");
+    const std::string path = L_->save_checkpoint(run_dir_ + "/bc", std::nullopt, {}, 1);
+    spdlog::info("BC done: train MSE {:.5f} -> {:.5f}, held-out {:.5f} ({} / {} frames); weights in {}",
+                 st.train_loss.front(), st.train_loss.back(), st.heldout_loss.empty() ? 0.0 : st.heldout_loss.back(),
+                 st.train_frames, st.heldout_frames, path);
+    done_ = true;
+  }
+
+  RunConfig cfg_;
+  std::string run_dir_;
+  std::unique_ptr<ppo::PpoLearner> L_;
+  std::vector<ppo::Trajectory> reference_;
+  std::future<ppo::BcStats> fit_;
+  uint64_t to_lease_ = 0, queued_ = 0, received_ = 0;
+  bool done_ = false;
+};
+
+// BC first, then PPO from its weights; the daemon sees one job.
+class PipelineJob final : public Job {
+ public:
+  PipelineJob(const RunConfig& cfg, const std::string& run_dir)
+      : cfg_(cfg), run_dir_(run_dir), stage_(make_bc_job(cfg, run_dir)) {}
+  std::string name() const override { return "pipeline"; }
+  void poll(LeaseTable& table, double now_s) override {
+    if (!ppo_ && stage_->done()) {
+      spdlog::info("pipeline: BC finished; PPO starts from {}/bc", run_dir_);
+      stage_ = make_ppo_job(cfg_, PpoJobOptions{run_dir_, false, run_dir_ + "/bc"});
+      ppo_ = true;
+    }
+    stage_->poll(table, now_s);
+  }
+  void on_episode(CompletedEpisode&& ep) override { stage_->on_episode(std::move(ep)); }
+  bool done() const override { return ppo_ && stage_->done(); }
+  const wire::Weights* weights(uint64_t v) const override { return stage_->weights(v); }
+  uint64_t latest_weights_version() const override { return stage_->latest_weights_version(); }
+  std::string status(double now_s) const override { return stage_->status(now_s); }
+  void on_shutdown() override { stage_->on_shutdown(); }
+
+ private:
+  RunConfig cfg_;
+  std::string run_dir_;
+  std::unique_ptr<Job> stage_;
+  bool ppo_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Job> make_bc_job(const RunConfig& cfg, const std::string& run_dir) {
+  return std::make_unique<BcJob>(cfg, run_dir);
+}
+
+std::unique_ptr<Job> make_pipeline_job(const RunConfig& cfg, const std::string& run_dir) {
+  return std::make_unique<PipelineJob>(cfg, run_dir);
+}
+
+}  // namespace fishrl
