@@ -39,7 +39,8 @@ CaptureWriter::CaptureWriter(const std::string& path) : path_(path) {
     while (r.next(&rec)) {
       ++records_;
       if (rec.has_chunk()) max_episode_id_ = std::max<uint64_t>(max_episode_id_, rec.chunk().episode_id());
-      if (rec.has_summary()) max_episode_id_ = std::max<uint64_t>(max_episode_id_, rec.summary().episode_id());
+      if (rec.has_summary())
+        max_episode_id_ = std::max<uint64_t>(max_episode_id_, rec.summary().episode_id());
     }
     keep = r.torn_tail_offset() >= 0 ? uint64_t(r.torn_tail_offset()) : r.offset();
     if (truncate(path.c_str(), off_t(keep)) != 0)

@@ -1,9 +1,9 @@
 // Capture files (RUN_DIR/capture.fishrec): length-delimited protobuf records, each with a CRC-32C.
 //
-// Layout: "FISHREC1" then records of [u32 length][u32 masked crc32c(length)][payload][u32 masked crc32c(payload)],
-// little-endian (TFRecord's framing with 32-bit lengths). A crash mid-write leaves a torn tail, which readers
-// report and skip; a bad CRC with data after it is corruption, reported with its byte offset, and the
-// reader resynchronises on the next valid record.
+// Layout: "FISHREC1" then records of [u32 length][u32 masked crc32c(length)][payload][u32 masked
+// crc32c(payload)], little-endian (TFRecord's framing with 32-bit lengths). A crash mid-write leaves a torn
+// tail, which readers report and skip; a bad CRC with data after it is corruption, reported with its byte
+// offset, and the reader resynchronises on the next valid record.
 #pragma once
 #include <cstdint>
 #include <cstdio>
@@ -30,7 +30,8 @@ class CaptureWriter {
   // Forces the data to disk (fdatasync); called at checkpoints and on shutdown.
   void sync();
   uint64_t records() const { return records_; }
-  // Largest episode id in the file when it was opened (0 for a new file): a resumed learner numbers on from it.
+  // Largest episode id in the file when it was opened (0 for a new file): a resumed learner numbers on from
+  // it.
   uint64_t max_episode_id() const { return max_episode_id_; }
   uint64_t bytes() const { return bytes_; }
   const std::string& path() const { return path_; }

@@ -27,7 +27,9 @@ CaptureStats read_captured_episodes(const std::string& path,
   while (reader.next(&rec)) {
     ++st.records;
     switch (rec.body_case()) {
-      case capture::Record::kHeader: st.header = rec.header(); break;
+      case capture::Record::kHeader:
+        st.header = rec.header();
+        break;
       case capture::Record::kChunk: {
         ++st.chunks;
         st.frames += rec.chunk().frames_size();
@@ -35,7 +37,9 @@ CaptureStats read_captured_episodes(const std::string& path,
         open[key].push_back(std::move(*rec.mutable_chunk()));
         break;
       }
-      case capture::Record::kSpec: specs[rec.spec().episode_id()] = rec.spec(); break;
+      case capture::Record::kSpec:
+        specs[rec.spec().episode_id()] = rec.spec();
+        break;
       case capture::Record::kSummary: {
         const auto& s = rec.summary();
         auto key = std::make_pair(s.episode_id(), s.attempt());
@@ -51,12 +55,14 @@ CaptureStats read_captured_episodes(const std::string& path,
         }
         // Drop chunks of earlier, lost attempts of the same episode.
         for (auto it = open.begin(); it != open.end();)
-          it = it->first.first == s.episode_id() ? (st.orphan_chunks += it->second.size(), open.erase(it)) : ++it;
+          it = it->first.first == s.episode_id() ? (st.orphan_chunks += it->second.size(), open.erase(it))
+                                                 : ++it;
         ++st.episodes;
         on_episode(std::move(ep));
         break;
       }
-      case capture::Record::BODY_NOT_SET: break;
+      case capture::Record::BODY_NOT_SET:
+        break;
     }
   }
   for (auto& [k, v] : open) st.orphan_chunks += v.size();

@@ -34,15 +34,21 @@ double numeric_value(const Message& msg, const Reflection* r, const FieldDescrip
   *ok = true;
   const bool rep = f->is_repeated();
   switch (f->cpp_type()) {
-    case FieldDescriptor::CPPTYPE_INT32: return rep ? r->GetRepeatedInt32(msg, f, index) : r->GetInt32(msg, f);
+    case FieldDescriptor::CPPTYPE_INT32:
+      return rep ? r->GetRepeatedInt32(msg, f, index) : r->GetInt32(msg, f);
     case FieldDescriptor::CPPTYPE_INT64:
       return double(rep ? r->GetRepeatedInt64(msg, f, index) : r->GetInt64(msg, f));
-    case FieldDescriptor::CPPTYPE_UINT32: return rep ? r->GetRepeatedUInt32(msg, f, index) : r->GetUInt32(msg, f);
+    case FieldDescriptor::CPPTYPE_UINT32:
+      return rep ? r->GetRepeatedUInt32(msg, f, index) : r->GetUInt32(msg, f);
     case FieldDescriptor::CPPTYPE_UINT64:
       return double(rep ? r->GetRepeatedUInt64(msg, f, index) : r->GetUInt64(msg, f));
-    case FieldDescriptor::CPPTYPE_FLOAT: return rep ? r->GetRepeatedFloat(msg, f, index) : r->GetFloat(msg, f);
-    case FieldDescriptor::CPPTYPE_DOUBLE: return rep ? r->GetRepeatedDouble(msg, f, index) : r->GetDouble(msg, f);
-    default: *ok = false; return 0;
+    case FieldDescriptor::CPPTYPE_FLOAT:
+      return rep ? r->GetRepeatedFloat(msg, f, index) : r->GetFloat(msg, f);
+    case FieldDescriptor::CPPTYPE_DOUBLE:
+      return rep ? r->GetRepeatedDouble(msg, f, index) : r->GetDouble(msg, f);
+    default:
+      *ok = false;
+      return 0;
   }
 }
 
@@ -73,16 +79,20 @@ void check(const Message& msg, const TextFormat::ParseInfoTree* tree, const std:
       if (!ok) continue;
       const auto& o = f->options();
       std::string why;
-      if (!std::isfinite(v)) why = "value is not finite";
-      else if (o.HasExtension(fishrl::min) && v < o.GetExtension(fishrl::min)) why = "value too small";
+      if (!std::isfinite(v))
+        why = "value is not finite";
+      else if (o.HasExtension(fishrl::min) && v < o.GetExtension(fishrl::min))
+        why = "value too small";
       else if (o.HasExtension(fishrl::min_exclusive) && v <= o.GetExtension(fishrl::min_exclusive))
         why = "value too small";
-      else if (o.HasExtension(fishrl::max) && v > o.GetExtension(fishrl::max)) why = "value too large";
+      else if (o.HasExtension(fishrl::max) && v > o.GetExtension(fishrl::max))
+        why = "value too large";
       if (why.empty()) continue;
       std::ostringstream m;
       m << why << " (" << v << "); " << range_text(o);
       if (o.HasExtension(fishrl::help)) m << "; " << o.GetExtension(fishrl::help);
-      out.push_back({kpath, loc.line >= 0 ? loc.line + 1 : -1, loc.column >= 0 ? loc.column + 1 : -1, m.str()});
+      out.push_back(
+          {kpath, loc.line >= 0 ? loc.line + 1 : -1, loc.column >= 0 ? loc.column + 1 : -1, m.str()});
     }
   }
 }

@@ -9,8 +9,8 @@
 namespace fishrl {
 
 struct FieldProblem {
-  std::string path;     // e.g. "network.heartbeat_interval_ms"
-  int line = -1;        // 1-based, -1 if the field was not in the text (a default)
+  std::string path;  // e.g. "network.heartbeat_interval_ms"
+  int line = -1;     // 1-based, -1 if the field was not in the text (a default)
   int column = -1;
   std::string message;  // what is wrong, with the allowed range
 };

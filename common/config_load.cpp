@@ -20,7 +20,9 @@ class Collector : public google::protobuf::io::ErrorCollector {
     errors_.push_back(source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " +
                       message);
   }
-  void AddWarning(int line, int column, const std::string& message) override { AddError(line, column, message); }
+  void AddWarning(int line, int column, const std::string& message) override {
+    AddError(line, column, message);
+  }
   std::vector<std::string> errors_;
 
  private:
@@ -39,7 +41,8 @@ std::vector<std::string> cross_checks(const RunConfig& c, const std::string& sou
   if (n.reconnect_min_ms() > n.reconnect_max_ms())
     e.push_back(source + ": field network.reconnect_min_ms: must not exceed network.reconnect_max_ms (" +
                 std::to_string(n.reconnect_max_ms()) + ")");
-  if (n.bind().rfind("tcp://", 0) != 0 && n.bind().rfind("ipc://", 0) != 0 && n.bind().rfind("inproc://", 0) != 0)
+  if (n.bind().rfind("tcp://", 0) != 0 && n.bind().rfind("ipc://", 0) != 0 &&
+      n.bind().rfind("inproc://", 0) != 0)
     e.push_back(source + ": field network.bind: '" + n.bind() +
                 "' is not a ZeroMQ endpoint; use tcp://HOST:PORT or ipc://PATH");
   const auto& p = c.policy();
@@ -80,7 +83,9 @@ RunConfig parse_config_text(const std::string& text, const std::string& source) 
 
 RunConfig load_config_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw ConfigError("cannot read config file '" + path + "': check the path (configs live in deploy/configs/)");
+  if (!in)
+    throw ConfigError("cannot read config file '" + path +
+                      "': check the path (configs live in deploy/configs/)");
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_config_text(ss.str(), path);
@@ -104,16 +109,35 @@ std::string config_to_text(const RunConfig& cfg) {
         fill(r->MutableMessage(m, f));
       } else if (!r->HasField(*m, f)) {
         switch (f->cpp_type()) {
-          case google::protobuf::FieldDescriptor::CPPTYPE_INT32: r->SetInt32(m, f, f->default_value_int32()); break;
-          case google::protobuf::FieldDescriptor::CPPTYPE_INT64: r->SetInt64(m, f, f->default_value_int64()); break;
-          case google::protobuf::FieldDescriptor::CPPTYPE_UINT32: r->SetUInt32(m, f, f->default_value_uint32()); break;
-          case google::protobuf::FieldDescriptor::CPPTYPE_UINT64: r->SetUInt64(m, f, f->default_value_uint64()); break;
-          case google::protobuf::FieldDescriptor::CPPTYPE_FLOAT: r->SetFloat(m, f, f->default_value_float()); break;
-          case google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE: r->SetDouble(m, f, f->default_value_double()); break;
-          case google::protobuf::FieldDescriptor::CPPTYPE_BOOL: r->SetBool(m, f, f->default_value_bool()); break;
-          case google::protobuf::FieldDescriptor::CPPTYPE_ENUM: r->SetEnum(m, f, f->default_value_enum()); break;
-          case google::protobuf::FieldDescriptor::CPPTYPE_STRING: r->SetString(m, f, f->default_value_string()); break;
-          default: break;
+          case google::protobuf::FieldDescriptor::CPPTYPE_INT32:
+            r->SetInt32(m, f, f->default_value_int32());
+            break;
+          case google::protobuf::FieldDescriptor::CPPTYPE_INT64:
+            r->SetInt64(m, f, f->default_value_int64());
+            break;
+          case google::protobuf::FieldDescriptor::CPPTYPE_UINT32:
+            r->SetUInt32(m, f, f->default_value_uint32());
+            break;
+          case google::protobuf::FieldDescriptor::CPPTYPE_UINT64:
+            r->SetUInt64(m, f, f->default_value_uint64());
+            break;
+          case google::protobuf::FieldDescriptor::CPPTYPE_FLOAT:
+            r->SetFloat(m, f, f->default_value_float());
+            break;
+          case google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE:
+            r->SetDouble(m, f, f->default_value_double());
+            break;
+          case google::protobuf::FieldDescriptor::CPPTYPE_BOOL:
+            r->SetBool(m, f, f->default_value_bool());
+            break;
+          case google::protobuf::FieldDescriptor::CPPTYPE_ENUM:
+            r->SetEnum(m, f, f->default_value_enum());
+            break;
+          case google::protobuf::FieldDescriptor::CPPTYPE_STRING:
+            r->SetString(m, f, f->default_value_string());
+            break;
+          default:
+            break;
         }
       }
     }

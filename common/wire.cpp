@@ -6,13 +6,20 @@ namespace fishrl {
 
 const char* to_string(DecodeStatus s) {
   switch (s) {
-    case DecodeStatus::kOk: return "ok";
-    case DecodeStatus::kEmpty: return "empty message";
-    case DecodeStatus::kUnparseable: return "unparseable protobuf";
-    case DecodeStatus::kBadVersion: return "wrong protocol version";
-    case DecodeStatus::kNoBody: return "envelope without body";
-    case DecodeStatus::kNonFinite: return "non-finite values";
-    case DecodeStatus::kInconsistent: return "inconsistent fields";
+    case DecodeStatus::kOk:
+      return "ok";
+    case DecodeStatus::kEmpty:
+      return "empty message";
+    case DecodeStatus::kUnparseable:
+      return "unparseable protobuf";
+    case DecodeStatus::kBadVersion:
+      return "wrong protocol version";
+    case DecodeStatus::kNoBody:
+      return "envelope without body";
+    case DecodeStatus::kNonFinite:
+      return "non-finite values";
+    case DecodeStatus::kInconsistent:
+      return "inconsistent fields";
   }
   return "?";
 }
@@ -50,8 +57,9 @@ DecodeStatus decode_envelope(const void* data, size_t size, wire::Envelope* out,
   if (size == 0) return DecodeStatus::kEmpty;
   if (size > size_t(INT32_MAX) || !out->ParseFromArray(data, int(size))) return DecodeStatus::kUnparseable;
   if (out->protocol_version() != kProtocolVersion) {
-    if (detail) *detail = "peer speaks protocol " + std::to_string(out->protocol_version()) + ", this build " +
-                          std::to_string(kProtocolVersion) + "; run the same fishrl version on both sides";
+    if (detail)
+      *detail = "peer speaks protocol " + std::to_string(out->protocol_version()) + ", this build " +
+                std::to_string(kProtocolVersion) + "; run the same fishrl version on both sides";
     return DecodeStatus::kBadVersion;
   }
   if (out->body_case() == wire::Envelope::BODY_NOT_SET) return DecodeStatus::kNoBody;

@@ -36,11 +36,11 @@ class BcJob final : public Job {
     lo.total_steps = cfg.job().total_steps();
     L_ = std::make_unique<ppo::PpoLearner>(lo);
     for (const auto& path : cfg.job().bc_captures()) {
-      auto st = read_captured_episodes(path, [&](CapturedEpisode&& e) {
-        reference_.push_back(to_trajectory(e.spec, e.chunks));
-      });
-      spdlog::info("BC reference: {} episodes ({} frames) from {}{}", st.episodes, st.frames, path,
-                   st.corruptions.empty() ? "" : fmt::format(" ({} corrupt regions skipped)", st.corruptions.size()));
+      auto st = read_captured_episodes(
+          path, [&](CapturedEpisode&& e) { reference_.push_back(to_trajectory(e.spec, e.chunks)); });
+      spdlog::info(
+          "BC reference: {} episodes ({} frames) from {}{}", st.episodes, st.frames, path,
+          st.corruptions.empty() ? "" : fmt::format(" ({} corrupt regions skipped)", st.corruptions.size()));
     }
     to_lease_ = cfg.job().bc_captures_size() ? 0 : cfg.job().episodes();
   }
@@ -68,7 +68,8 @@ class BcJob final : public Job {
       ++queued_;
     }
     if (received_ >= to_lease_) {
-      if (reference_.empty()) throw std::runtime_error("BC has no reference episodes: set job.bc_captures or job.episodes");
+      if (reference_.empty())
+        throw std::runtime_error("BC has no reference episodes: set job.bc_captures or job.episodes");
       spdlog::info("BC: fitting on {} reference episodes", reference_.size());
       fit_ = std::async(std::launch::async, [this] { return L_->bc_fit(reference_); });
     }
@@ -88,15 +89,17 @@ class BcJob final : public Job {
   void finish(const ppo::BcStats& st) {
     ppo::ProgressCsv csv(run_dir_ + "/bc_progress.csv");
     for (size_t e = 0; e < st.train_loss.size(); ++e) {
-      std::vector<std::pair<std::string, double>> row = {{"bc/epoch", double(e)}, {"bc/train_loss", st.train_loss[e]}};
+      std::vector<std::pair<std::string, double>> row = {{"bc/epoch", double(e)},
+                                                         {"bc/train_loss", st.train_loss[e]}};
       if (e < st.heldout_loss.size()) row.push_back({"bc/heldout_loss", st.heldout_loss[e]});
       csv.row(row);
     }
     fs::create_directories(run_dir_ + "/bc");
     const std::string path = L_->save_checkpoint(run_dir_ + "/bc", std::nullopt, {}, 1);
     spdlog::info("BC done: train MSE {:.5f} -> {:.5f}, held-out {:.5f} ({} / {} frames); weights in {}",
-                 st.train_loss.front(), st.train_loss.back(), st.heldout_loss.empty() ? 0.0 : st.heldout_loss.back(),
-                 st.train_frames, st.heldout_frames, path);
+                 st.train_loss.front(), st.train_loss.back(),
+                 st.heldout_loss.empty() ? 0.0 : st.heldout_loss.back(), st.train_frames, st.heldout_frames,
+                 path);
     done_ = true;
   }
 

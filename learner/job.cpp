@@ -45,10 +45,11 @@ class RolloutJob final : public Job {
 
   std::string status(double now_s) const override {
     const double el = start_s_ < 0 ? 0 : now_s - start_s_;
-    const double mean = returns_.empty() ? 0 : std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
+    const double mean =
+        returns_.empty() ? 0 : std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
     const double eta = done_ ? el / done_ * (total_ - done_) : 0;
-    return fmt::format("episodes {}/{} frames {} ({:.0f}/s) mean return(last {}) {:.2f} ETA {:.0f}s", done_, total_,
-                       frames_, el > 0 ? frames_ / el : 0.0, returns_.size(), mean, eta);
+    return fmt::format("episodes {}/{} frames {} ({:.0f}/s) mean return(last {}) {:.2f} ETA {:.0f}s", done_,
+                       total_, frames_, el > 0 ? frames_ / el : 0.0, returns_.size(), mean, eta);
   }
 
  private:
@@ -64,11 +65,16 @@ std::unique_ptr<Job> make_rollout_job(const RunConfig& cfg) { return std::make_u
 
 std::unique_ptr<Job> make_job(const RunConfig& cfg, const std::string& run_dir) {
   switch (cfg.job().mode()) {
-    case JobConfig::ROLLOUT: return make_rollout_job(cfg);
-    case JobConfig::PPO: return make_ppo_job(cfg, PpoJobOptions{run_dir, false, ""});
-    case JobConfig::BC: return make_bc_job(cfg, run_dir);
-    case JobConfig::PIPELINE: return make_pipeline_job(cfg, run_dir);
-    default: break;
+    case JobConfig::ROLLOUT:
+      return make_rollout_job(cfg);
+    case JobConfig::PPO:
+      return make_ppo_job(cfg, PpoJobOptions{run_dir, false, ""});
+    case JobConfig::BC:
+      return make_bc_job(cfg, run_dir);
+    case JobConfig::PIPELINE:
+      return make_pipeline_job(cfg, run_dir);
+    default:
+      break;
   }
   throw std::invalid_argument("job.mode " + JobConfig::Mode_Name(cfg.job().mode()) +
                               " is not available in this build yet");

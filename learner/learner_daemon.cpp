@@ -62,8 +62,8 @@ struct LearnerDaemon::Impl {
     for (auto& c : ep.chunks)
       for (auto& f : c.frames()) ret += f.reward();
     episodes_csv << s.episode_id() << ',' << s.attempt() << ',' << ep.worker << ',' << ep.spec.tag() << ','
-                 << s.steps() << ',' << ret << ',' << s.episode_return() << ',' << int(s.terminated()) << ',' << int(s.truncated())
-                 << ',' << s.early_stop() << ',' << s.wall_s() << '\n';
+                 << s.steps() << ',' << ret << ',' << s.episode_return() << ',' << int(s.terminated()) << ','
+                 << int(s.truncated()) << ',' << s.early_stop() << ',' << s.wall_s() << '\n';
     episodes_csv.flush();
   }
 };
@@ -96,7 +96,9 @@ int LearnerDaemon::run() {
   const bool new_csv = !fs::exists(m.run_dir + "/episodes.csv");
   m.episodes_csv.open(m.run_dir + "/episodes.csv", std::ios::app);
   m.episodes_csv << std::setprecision(10);
-  if (new_csv) m.episodes_csv << "episode_id,attempt,worker,tag,steps,return,reported_return,terminated,truncated,early_stop,wall_s\n";
+  if (new_csv)
+    m.episodes_csv << "episode_id,attempt,worker,tag,steps,return,reported_return,terminated,truncated,early_"
+                      "stop,wall_s\n";
   if (m.cfg.learner().capture()) {
     m.capture = std::make_unique<CaptureWriter>(m.run_dir + "/capture.fishrec");
     if (m.capture->records() == 0) {
@@ -125,7 +127,8 @@ int LearnerDaemon::run() {
     std::lock_guard lk(m.ep_mu);
     m.endpoint = m.router.get(zmq::sockopt::last_endpoint);
   }
-  spdlog::info("learner '{}' job {} listening on {}; run dir {}", m.cfg.name(), m.job->name(), m.endpoint, m.run_dir);
+  spdlog::info("learner '{}' job {} listening on {}; run dir {}", m.cfg.name(), m.job->name(), m.endpoint,
+               m.run_dir);
 
   WorkerRegistry registry(net.max_workers());
   LeaseTable table;
@@ -206,9 +209,11 @@ int LearnerDaemon::run() {
   handler.shutdown_all(stop_reason, out);
   m.send_all(out);
   const auto& st = handler.stats();
-  spdlog::info("learner done ({}): {} episodes, {} frames accepted, {} chunks dropped, {} bad messages, {} workers lost",
-               stop_reason, st.episodes_accepted, st.frames_accepted, st.chunks_dropped, st.bad_messages,
-               st.workers_lost);
+  spdlog::info(
+      "learner done ({}): {} episodes, {} frames accepted, {} chunks dropped, {} bad messages, {} workers "
+      "lost",
+      stop_reason, st.episodes_accepted, st.frames_accepted, st.chunks_dropped, st.bad_messages,
+      st.workers_lost);
   spdlog::info("{}", m.job->status(m.now()));
   m.router.close();
   return exit_code;

@@ -8,9 +8,9 @@
 #include "config_load.h"
 #include "default_config.h"
 #include "job.h"
-#include "ppo_job.h"
 #include "learner_daemon.h"
 #include "log.h"
+#include "ppo_job.h"
 
 namespace {
 fishrl::LearnerDaemon* g_daemon = nullptr;
@@ -23,14 +23,16 @@ int main(int argc, char** argv) {
   setenv("OPENBLAS_NUM_THREADS", "1", 0);
   CLI::App app{"fishrl-learner: the learner daemon (one per run)"};
   std::string config_path, run_dir = "runs/latest", bind, level = "info";
-  app.add_option("--config", config_path,
-                 "RunConfig in protobuf text format (deploy/configs/*.pbtxt); default: the embedded default.pbtxt");
+  app.add_option(
+      "--config", config_path,
+      "RunConfig in protobuf text format (deploy/configs/*.pbtxt); default: the embedded default.pbtxt");
   app.add_option("--run-dir", run_dir, "where capture, metrics and checkpoints go");
   app.add_option("--bind", bind, "ZeroMQ endpoint to bind, overrides network.bind");
   std::string resume, eval;
   uint32_t eval_episodes = 5;
   app.add_option("--resume", resume, "continue the run in this directory from its latest checkpoint");
-  app.add_option("--eval", eval, "evaluate this checkpoint (deterministic episodes through the workers), print JSON");
+  app.add_option("--eval", eval,
+                 "evaluate this checkpoint (deterministic episodes through the workers), print JSON");
   app.add_option("--eval-episodes", eval_episodes, "episodes for --eval")->check(CLI::Range(1u, 100000u));
   app.add_option("--log-level", level, "trace, debug, info, warn, error");
   CLI11_PARSE(app, argc, argv);
@@ -40,9 +42,9 @@ int main(int argc, char** argv) {
       run_dir = resume;
       if (config_path.empty()) config_path = resume + "/config.pbtxt";
     }
-    fishrl::RunConfig cfg = config_path.empty()
-                                ? fishrl::parse_config_text(fishrl::kDefaultConfigText, "<embedded default.pbtxt>")
-                                : fishrl::load_config_file(config_path);
+    fishrl::RunConfig cfg = config_path.empty() ? fishrl::parse_config_text(fishrl::kDefaultConfigText,
+                                                                            "<embedded default.pbtxt>")
+                                                : fishrl::load_config_file(config_path);
     if (!bind.empty()) cfg.mutable_network()->set_bind(bind);
     std::unique_ptr<fishrl::Job> job;
     if (!eval.empty())

@@ -4,12 +4,18 @@ namespace fishrl {
 
 const char* to_string(ChunkVerdict v) {
   switch (v) {
-    case ChunkVerdict::kAccepted: return "accepted";
-    case ChunkVerdict::kDuplicate: return "duplicate";
-    case ChunkVerdict::kStaleAttempt: return "stale attempt";
-    case ChunkVerdict::kUnknownLease: return "unknown lease";
-    case ChunkVerdict::kWrongWorker: return "lease held by another worker";
-    case ChunkVerdict::kOutOfOrder: return "out of order";
+    case ChunkVerdict::kAccepted:
+      return "accepted";
+    case ChunkVerdict::kDuplicate:
+      return "duplicate";
+    case ChunkVerdict::kStaleAttempt:
+      return "stale attempt";
+    case ChunkVerdict::kUnknownLease:
+      return "unknown lease";
+    case ChunkVerdict::kWrongWorker:
+      return "lease held by another worker";
+    case ChunkVerdict::kOutOfOrder:
+      return "out of order";
   }
   return "?";
 }
@@ -23,7 +29,8 @@ uint64_t LeaseTable::add_episode(wire::EpisodeSpec spec) {
   return id;
 }
 
-std::optional<wire::Lease> LeaseTable::issue(const std::string& worker, double now_s, double lease_timeout_s) {
+std::optional<wire::Lease> LeaseTable::issue(const std::string& worker, double now_s,
+                                             double lease_timeout_s) {
   if (queue_.empty() || by_worker_.count(worker)) return std::nullopt;
   const uint64_t eid = queue_.front();
   queue_.pop_front();
@@ -50,7 +57,7 @@ ChunkVerdict LeaseTable::on_chunk(const std::string& worker, const wire::FrameCh
     ++dropped_chunks_;
     if (ep != episodes_.end() && (ep->second.done || c.attempt() < ep->second.attempt))
       return ep->second.done && c.attempt() == ep->second.attempt ? ChunkVerdict::kDuplicate
-                                                                   : ChunkVerdict::kStaleAttempt;
+                                                                  : ChunkVerdict::kStaleAttempt;
     return ChunkVerdict::kUnknownLease;
   }
   auto& l = it->second;
@@ -86,7 +93,8 @@ ChunkVerdict LeaseTable::on_summary(const std::string& worker, const wire::Episo
   auto it = leases_.find(s.lease_id());
   if (it == leases_.end()) {
     auto ep = episodes_.find(s.episode_id());
-    if (ep != episodes_.end() && ep->second.done && ep->second.attempt == s.attempt()) return ChunkVerdict::kDuplicate;
+    if (ep != episodes_.end() && ep->second.done && ep->second.attempt == s.attempt())
+      return ChunkVerdict::kDuplicate;
     return ep != episodes_.end() ? ChunkVerdict::kStaleAttempt : ChunkVerdict::kUnknownLease;
   }
   auto& l = it->second;

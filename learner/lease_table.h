@@ -5,8 +5,8 @@
 // expires or whose worker is lost is reissued with attempt + 1, and the chunks of the lost attempt are thrown
 // away, so they never reach training data. Pure logic, clock passed in: unit-testable without sockets.
 #pragma once
-#include <cstdint>
 #include <algorithm>
+#include <cstdint>
 #include <deque>
 #include <map>
 #include <optional>
@@ -26,11 +26,11 @@ struct CompletedEpisode {
 
 enum class ChunkVerdict {
   kAccepted,
-  kDuplicate,      // same (episode, attempt, chunk_index) seen: dropped silently
-  kStaleAttempt,   // an attempt that was reissued: dropped
-  kUnknownLease,   // no such lease (finished, or never issued)
-  kWrongWorker,    // the lease belongs to another worker
-  kOutOfOrder,     // a gap in chunk_index or steps: the attempt is broken and reissued
+  kDuplicate,     // same (episode, attempt, chunk_index) seen: dropped silently
+  kStaleAttempt,  // an attempt that was reissued: dropped
+  kUnknownLease,  // no such lease (finished, or never issued)
+  kWrongWorker,   // the lease belongs to another worker
+  kOutOfOrder,    // a gap in chunk_index or steps: the attempt is broken and reissued
 };
 const char* to_string(ChunkVerdict v);
 

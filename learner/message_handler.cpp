@@ -38,7 +38,8 @@ void MessageHandler::fault(const std::string& kind, const std::string& peer, con
                  suppressed ? fmt::format(" ({} more suppressed)", suppressed) : "");
 }
 
-void MessageHandler::send(std::vector<Outgoing>& out, const std::string& to, wire::Envelope&& env, double now_s) {
+void MessageHandler::send(std::vector<Outgoing>& out, const std::string& to, wire::Envelope&& env,
+                          double now_s) {
   if (auto* w = registry_.find(to)) w->last_sent_s = now_s;
   out.push_back({to, std::move(env)});
 }
@@ -112,16 +113,24 @@ void MessageHandler::handle(const std::string& peer, const void* data, size_t si
       w->ready = true;
       dispatch(peer, now_s, out);  // at once: a fast environment must not wait for the next tick
       break;
-    case wire::Envelope::kChunk: on_chunk(peer, env.chunk(), now_s, out); break;
-    case wire::Envelope::kSummary: on_summary(peer, env.summary(), now_s, out); break;
-    case wire::Envelope::kWeightsRequest: on_weights_request(peer, env.weights_request().version(), now_s, out); break;
+    case wire::Envelope::kChunk:
+      on_chunk(peer, env.chunk(), now_s, out);
+      break;
+    case wire::Envelope::kSummary:
+      on_summary(peer, env.summary(), now_s, out);
+      break;
+    case wire::Envelope::kWeightsRequest:
+      on_weights_request(peer, env.weights_request().version(), now_s, out);
+      break;
     case wire::Envelope::kError: {
       const auto& e = env.error();
-      spdlog::warn("worker {} reports {}: {}", printable_peer(peer), wire::Error::Code_Name(e.code()), e.message());
+      spdlog::warn("worker {} reports {}: {}", printable_peer(peer), wire::Error::Code_Name(e.code()),
+                   e.message());
       if (e.lease_id() && table_.holds(peer, e.lease_id())) lost(peer, "it gave up its lease");
       break;
     }
-    default: fault("unexpected message", peer, fmt::format("body {} is learner-to-worker", int(env.body_case())));
+    default:
+      fault("unexpected message", peer, fmt::format("body {} is learner-to-worker", int(env.body_case())));
   }
 }
 
@@ -159,7 +168,8 @@ void MessageHandler::on_chunk(const std::string& peer, const wire::FrameChunk& c
   if (v == ChunkVerdict::kDuplicate) return;
   fault(std::string("chunk ") + to_string(v), peer,
         fmt::format("episode {} attempt {} chunk {}", c.episode_id(), c.attempt(), c.chunk_index()));
-  if (v == ChunkVerdict::kOutOfOrder) spdlog::warn("episode {} reissued after a broken chunk stream", c.episode_id());
+  if (v == ChunkVerdict::kOutOfOrder)
+    spdlog::warn("episode {} reissued after a broken chunk stream", c.episode_id());
   // Tell the worker to stop wasting CFD time on an episode we will not accept.
   {
     wire::Envelope e;
@@ -174,7 +184,8 @@ void MessageHandler::on_summary(const std::string& peer, const wire::EpisodeSumm
   const ChunkVerdict v = table_.on_summary(peer, s, &done);
   if (v != ChunkVerdict::kAccepted) {
     if (v != ChunkVerdict::kDuplicate)
-      fault(std::string("summary ") + to_string(v), peer, fmt::format("episode {} attempt {}", s.episode_id(), s.attempt()));
+      fault(std::string("summary ") + to_string(v), peer,
+            fmt::format("episode {} attempt {}", s.episode_id(), s.attempt()));
     return;
   }
   ++stats_.episodes_accepted;
@@ -186,8 +197,8 @@ void MessageHandler::on_weights_request(const std::string& peer, uint64_t versio
                                         std::vector<Outgoing>& out) {
   const wire::Weights* wts = job_.weights(version);
   if (!wts) {
-    send_error(out, peer, wire::Error::BAD_WEIGHTS, fmt::format("weights version {} not available", version), 0,
-               now_s);
+    send_error(out, peer, wire::Error::BAD_WEIGHTS, fmt::format("weights version {} not available", version),
+               0, now_s);
     return;
   }
   wire::Envelope env;
@@ -197,7 +208,8 @@ void MessageHandler::on_weights_request(const std::string& peer, uint64_t versio
 }
 
 void MessageHandler::tick(double now_s, std::vector<Outgoing>& out) {
-  for (auto& id : registry_.purge(now_s, dead_after_s_)) lost(id, "silent for more than heartbeat_liveness intervals");
+  for (auto& id : registry_.purge(now_s, dead_after_s_))
+    lost(id, "silent for more than heartbeat_liveness intervals");
   for (auto eid : table_.expire(now_s)) spdlog::warn("lease of episode {} expired; reissued", eid);
   job_.poll(table_, now_s);
 

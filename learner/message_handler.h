@@ -32,11 +32,13 @@ struct HandlerStats {
 
 class MessageHandler {
  public:
-  MessageHandler(const RunConfig& cfg, WorkerRegistry& registry, LeaseTable& table, Job& job, AcceptSink sink);
+  MessageHandler(const RunConfig& cfg, WorkerRegistry& registry, LeaseTable& table, Job& job,
+                 AcceptSink sink);
 
   // One message from `peer`. Never throws on bad input: faults are counted, logged (rate-limited) and,
   // where the peer can act on it, answered with an Error.
-  void handle(const std::string& peer, const void* data, size_t size, double now_s, std::vector<Outgoing>& out);
+  void handle(const std::string& peer, const void* data, size_t size, double now_s,
+              std::vector<Outgoing>& out);
 
   // Timers: purge silent workers (their leases are reissued), expire leases, hand out work, heartbeat
   // workers we have not talked to for an interval, broadcast new weights.
@@ -51,13 +53,14 @@ class MessageHandler {
  private:
   void fault(const std::string& kind, const std::string& peer, const std::string& detail);
   void send(std::vector<Outgoing>& out, const std::string& to, wire::Envelope&& env, double now_s);
-  void send_error(std::vector<Outgoing>& out, const std::string& to, wire::Error::Code code, const std::string& msg,
-                  uint64_t lease_id, double now_s);
+  void send_error(std::vector<Outgoing>& out, const std::string& to, wire::Error::Code code,
+                  const std::string& msg, uint64_t lease_id, double now_s);
   void on_hello(const std::string& peer, const wire::Hello& h, double now_s, std::vector<Outgoing>& out);
   void on_chunk(const std::string& peer, const wire::FrameChunk& c, double now_s, std::vector<Outgoing>& out);
   void on_summary(const std::string& peer, const wire::EpisodeSummary& s, double now_s,
                   std::vector<Outgoing>& out);
-  void on_weights_request(const std::string& peer, uint64_t version, double now_s, std::vector<Outgoing>& out);
+  void on_weights_request(const std::string& peer, uint64_t version, double now_s,
+                          std::vector<Outgoing>& out);
   void lost(const std::string& worker, const std::string& why);
   // Leases the next queued episode to a ready worker; false if the queue is empty.
   bool dispatch(const std::string& id, double now_s, std::vector<Outgoing>& out);

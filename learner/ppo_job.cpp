@@ -75,14 +75,15 @@ class PpoJob final : public Job {
     if (opt.resume) {
       auto extras = L_->load_checkpoint(opt.run_dir);
       if (auto it = extras.find("config_hash"); it != extras.end() && it->second != config_hash(cfg))
-        spdlog::warn("resuming with a config that differs from the checkpoint's (hash {} vs {})", config_hash(cfg),
-                     it->second);
+        spdlog::warn("resuming with a config that differs from the checkpoint's (hash {} vs {})",
+                     config_hash(cfg), it->second);
       if (auto it = extras.find("episodes"); it != extras.end()) episodes_ = std::stoull(it->second);
       auto c = L_->counters();
       spdlog::info("resumed from {}: iteration {}, {} steps, weights version {}", opt.run_dir, c.iteration,
                    c.global_step, c.version);
     } else if (!opt.init_checkpoint.empty() || !cfg.job().init_checkpoint().empty()) {
-      const std::string init = opt.init_checkpoint.empty() ? cfg.job().init_checkpoint() : opt.init_checkpoint;
+      const std::string init =
+          opt.init_checkpoint.empty() ? cfg.job().init_checkpoint() : opt.init_checkpoint;
       L_->load_checkpoint(init);
       spdlog::info("PPO starts from the weights in {}", init);
     }
@@ -106,7 +107,8 @@ class PpoJob final : public Job {
       std::vector<ppo::Trajectory> batch;
       batch.swap(batch_);
       frames_ = 0;
-      training_ = std::async(std::launch::async, [this, b = std::move(batch)]() mutable { return L_->update(std::move(b)); });
+      training_ = std::async(std::launch::async,
+                             [this, b = std::move(batch)]() mutable { return L_->update(std::move(b)); });
       return;
     }
     // Queue enough episodes to finish the round, assuming each runs to the time limit.
@@ -150,17 +152,21 @@ class PpoJob final : public Job {
       if (w.version() == version) return &w;
     return nullptr;
   }
-  uint64_t latest_weights_version() const override { return published_.empty() ? 0 : published_.back().version(); }
+  uint64_t latest_weights_version() const override {
+    return published_.empty() ? 0 : published_.back().version();
+  }
 
   std::string status(double now_s) const override {
     const auto c = L_->counters();
     const double el = start_s_ < 0 ? 0 : now_s - start_s_;
     const double sps = el > 0 ? double(c.global_step + frames_ - start_steps_) / el : 0;
-    const double mean = returns_.empty() ? 0 : std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
+    const double mean =
+        returns_.empty() ? 0 : std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
     const double left = double(cfg_.job().total_steps()) - double(c.global_step + frames_);
-    return fmt::format("iter {} steps {}/{} episodes {} {:.0f} frames/s mean return(last {}) {:.1f} ETA {:.0f}s{}",
-                       c.iteration, c.global_step, cfg_.job().total_steps(), episodes_, sps, returns_.size(), mean,
-                       sps > 0 ? std::max(0.0, left) / sps : 0.0, training_.valid() ? " [training]" : "");
+    return fmt::format(
+        "iter {} steps {}/{} episodes {} {:.0f} frames/s mean return(last {}) {:.1f} ETA {:.0f}s{}",
+        c.iteration, c.global_step, cfg_.job().total_steps(), episodes_, sps, returns_.size(), mean,
+        sps > 0 ? std::max(0.0, left) / sps : 0.0, training_.valid() ? " [training]" : "");
   }
 
   void on_shutdown() override {
@@ -185,19 +191,22 @@ class PpoJob final : public Job {
 
   void finish_update(ppo::UpdateStats st, double now_s) {
     auto named = st.named();
-    const double mean = returns_.empty() ? 0 : std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
+    const double mean =
+        returns_.empty() ? 0 : std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
     named.push_back({"charts/mean_return_last20", mean});
     named.push_back({"charts/episodes", double(episodes_)});
     named.push_back({"train/stale_episodes_dropped", double(stale_)});
     if (now_s > 0 && start_s_ >= 0)
-      named.push_back({"charts/SPS", double(st.global_step - start_steps_) / std::max(1e-9, now_s - start_s_)});
+      named.push_back(
+          {"charts/SPS", double(st.global_step - start_steps_) / std::max(1e-9, now_s - start_s_)});
     csv_->row(named);
     tb_->scalars(named, int64_t(st.global_step));
     publish();
     if (st.iteration % cfg_.learner().checkpoint_every() == 0) checkpoint();
-    spdlog::info("update {}: steps {} policy_loss {:.4f} value_loss {:.4f} approx_kl {:.4f} clipfrac {:.3f} "
-                 "mean return(last 20) {:.1f}",
-                 st.iteration, st.global_step, st.policy_loss, st.value_loss, st.approx_kl, st.clipfrac, mean);
+    spdlog::info(
+        "update {}: steps {} policy_loss {:.4f} value_loss {:.4f} approx_kl {:.4f} clipfrac {:.3f} "
+        "mean return(last 20) {:.1f}",
+        st.iteration, st.global_step, st.policy_loss, st.value_loss, st.approx_kl, st.clipfrac, mean);
     if (st.global_step >= cfg_.job().total_steps()) {
       done_ = true;
       checkpoint();
@@ -221,7 +230,8 @@ class PpoJob final : public Job {
 
 class EvalJob final : public Job {
  public:
-  EvalJob(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes) : cfg_(cfg), total_(episodes) {
+  EvalJob(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes)
+      : cfg_(cfg), total_(episodes) {
     policy::set_torch_threads(1, 1);
     auto shape = env_shape(cfg.env());
     ppo::LearnerOptions lo;
@@ -253,9 +263,13 @@ class EvalJob final : public Job {
   }
   void on_episode(CompletedEpisode&& ep) override { results_.push_back(ep.summary); }
   bool done() const override { return results_.size() >= total_; }
-  const wire::Weights* weights(uint64_t v) const override { return v == weights_.version() ? &weights_ : nullptr; }
+  const wire::Weights* weights(uint64_t v) const override {
+    return v == weights_.version() ? &weights_ : nullptr;
+  }
   uint64_t latest_weights_version() const override { return weights_.version(); }
-  std::string status(double) const override { return fmt::format("eval {}/{} episodes", results_.size(), total_); }
+  std::string status(double) const override {
+    return fmt::format("eval {}/{} episodes", results_.size(), total_);
+  }
   void on_shutdown() override {
     double sum = 0;
     std::string eps;
@@ -263,13 +277,15 @@ class EvalJob final : public Job {
       sum += s.episode_return();
       std::string m;
       for (auto& [k, v] : s.metrics()) m += fmt::format(",\"{}\":{}", k, v);
-      eps += fmt::format("{}{{\"episode_id\":{},\"return\":{},\"steps\":{},\"early_stop\":{}{}}}", eps.empty() ? "" : ",",
-                         s.episode_id(), s.episode_return(), s.steps(),
+      eps += fmt::format("{}{{\"episode_id\":{},\"return\":{},\"steps\":{},\"early_stop\":{}{}}}",
+                         eps.empty() ? "" : ",", s.episode_id(), s.episode_return(), s.steps(),
                          s.early_stop().empty() ? "null" : "\"" + s.early_stop() + "\"", m);
     }
-    std::printf("{\"checkpoint\":\"%s\",\"weights_version\":%llu,\"episodes\":%zu,\"mean_return\":%.6g,\"results\":[%s]}\n",
-                checkpoint_.c_str(), (unsigned long long)weights_.version(), results_.size(),
-                results_.empty() ? 0.0 : sum / results_.size(), eps.c_str());
+    std::printf(
+        "{\"checkpoint\":\"%s\",\"weights_version\":%llu,\"episodes\":%zu,\"mean_return\":%.6g,\"results\":[%"
+        "s]}\n",
+        checkpoint_.c_str(), (unsigned long long)weights_.version(), results_.size(),
+        results_.empty() ? 0.0 : sum / results_.size(), eps.c_str());
     std::fflush(stdout);
   }
 

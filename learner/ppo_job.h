@@ -11,8 +11,8 @@ namespace fishrl {
 
 struct PpoJobOptions {
   std::string run_dir;
-  bool resume = false;               // continue from the latest checkpoint in run_dir
-  std::string init_checkpoint;       // start from these weights (e.g. after BC), optional
+  bool resume = false;          // continue from the latest checkpoint in run_dir
+  std::string init_checkpoint;  // start from these weights (e.g. after BC), optional
 };
 
 std::unique_ptr<Job> make_ppo_job(const RunConfig& cfg, const PpoJobOptions& opt);

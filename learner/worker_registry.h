@@ -13,9 +13,9 @@ struct WorkerEntry {
   std::string id;  // = the ZeroMQ routing id the worker chose
   wire::Hello hello;
   double registered_s = 0;
-  double last_seen_s = 0;   // any message counts as a heartbeat
-  double last_sent_s = 0;   // when the learner last sent to it (heartbeats fill silence)
-  bool ready = false;       // asked for a lease and has none
+  double last_seen_s = 0;  // any message counts as a heartbeat
+  double last_sent_s = 0;  // when the learner last sent to it (heartbeats fill silence)
+  bool ready = false;      // asked for a lease and has none
   uint64_t weights_version = 0;
   uint64_t episodes_done = 0;
 };

@@ -46,15 +46,17 @@ class Trig final : public ActingPolicy {
   Trig(const TrigGait& g, int act_dim, std::vector<float> low, std::vector<float> high)
       : g_(g), act_dim_(act_dim), low_(std::move(low)), high_(std::move(high)) {
     if (g.amplitude_size() != act_dim || (g.phase_size() != act_dim && g.phase_size() != 0))
-      throw std::invalid_argument("trig gait needs " + std::to_string(act_dim) + " amplitudes and phases, got " +
-                                  std::to_string(g.amplitude_size()) + " and " + std::to_string(g.phase_size()));
+      throw std::invalid_argument("trig gait needs " + std::to_string(act_dim) +
+                                  " amplitudes and phases, got " + std::to_string(g.amplitude_size()) +
+                                  " and " + std::to_string(g.phase_size()));
   }
   void reset(uint64_t) override {}
   Action act(std::span<const float>, uint32_t, double t) override {
     Action a;
     for (int i = 0; i < act_dim_; ++i) {
       const double p = g_.phase_size() ? g_.phase(i) : 0.0;
-      a.action.push_back(std::clamp(float(g_.amplitude(i) * std::cos(g_.omega() * t + p)), low_[i], high_[i]));
+      a.action.push_back(
+          std::clamp(float(g_.amplitude(i) * std::cos(g_.omega() * t + p)), low_[i], high_[i]));
     }
     a.raw_action = a.action;
     return a;

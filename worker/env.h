@@ -12,13 +12,13 @@
 namespace fishrl {
 
 struct StepResult {
-  std::vector<float> obs;                   // observation after the step
+  std::vector<float> obs;  // observation after the step
   double reward = 0;
   std::map<std::string, float> reward_terms;  // parts of the reward, summing to it
-  bool terminated = false;                  // a true end (early stop): no bootstrap
-  bool truncated = false;                   // time limit: bootstrap from obs
-  std::string early_stop;                   // reason when terminated early, else empty
-  std::map<std::string, float> info;        // physics numbers for the frame
+  bool terminated = false;                    // a true end (early stop): no bootstrap
+  bool truncated = false;                     // time limit: bootstrap from obs
+  std::string early_stop;                     // reason when terminated early, else empty
+  std::map<std::string, float> info;          // physics numbers for the frame
 };
 
 class Env {

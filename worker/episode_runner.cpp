@@ -16,18 +16,24 @@ void emit_error(const RunnerHooks& h, uint64_t lease_id, wire::Error::Code code,
   h.emit(std::move(env));
 }
 
-std::unique_ptr<ActingPolicy> make_policy(const wire::EpisodeSpec& spec, const Env& env, const RunnerHooks& h) {
+std::unique_ptr<ActingPolicy> make_policy(const wire::EpisodeSpec& spec, const Env& env,
+                                          const RunnerHooks& h) {
   const auto& p = spec.policy();
   switch (p.kind_case()) {
-    case wire::PolicySpec::kFixed: return make_fixed_policy(p.fixed(), env.act_dim(), env.action_low(), env.action_high());
-    case wire::PolicySpec::kGait: return make_trig_gait(p.gait(), env.act_dim(), env.action_low(), env.action_high());
+    case wire::PolicySpec::kFixed:
+      return make_fixed_policy(p.fixed(), env.act_dim(), env.action_low(), env.action_high());
+    case wire::PolicySpec::kGait:
+      return make_trig_gait(p.gait(), env.act_dim(), env.action_low(), env.action_high());
     case wire::PolicySpec::kNetwork: {
       const wire::Weights* w = h.weights ? h.weights(p.network().weights_version()) : nullptr;
-      if (!w) throw std::runtime_error("weights version " + std::to_string(p.network().weights_version()) + " not held");
+      if (!w)
+        throw std::runtime_error("weights version " + std::to_string(p.network().weights_version()) +
+                                 " not held");
       if (!h.network) throw std::runtime_error("this worker was built without network policies");
       return h.network(*w, p.network(), env);
     }
-    case wire::PolicySpec::KIND_NOT_SET: break;
+    case wire::PolicySpec::KIND_NOT_SET:
+      break;
   }
   throw std::invalid_argument("lease names no policy");
 }
@@ -97,8 +103,8 @@ void run_episode(const wire::Lease& lease, const RunnerHooks& h) {
       if (uint32_t(chunk.frames_size()) >= chunk_frames) flush();
     }
   } catch (const std::exception& e) {
-    spdlog::error("lease {} (episode {}): environment failed at step {}: {}", lease.lease_id(), spec.episode_id(),
-                  step, e.what());
+    spdlog::error("lease {} (episode {}): environment failed at step {}: {}", lease.lease_id(),
+                  spec.episode_id(), step, e.what());
     emit_error(h, lease.lease_id(), wire::Error::ENV_FAILURE, e.what());
     return;
   }

@@ -17,9 +17,9 @@ using NetworkPolicyFactory = std::function<std::unique_ptr<ActingPolicy>(
     const wire::Weights& w, const wire::NetworkPolicy& spec, const Env& env)>;
 
 struct RunnerHooks {
-  std::function<void(wire::Envelope&&)> emit;        // hands a message to the I/O thread
-  const std::atomic<bool>* cancel = nullptr;         // set by the I/O thread to abandon the episode
-  std::atomic<uint64_t>* progress = nullptr;         // steps done, for heartbeats
+  std::function<void(wire::Envelope&&)> emit;             // hands a message to the I/O thread
+  const std::atomic<bool>* cancel = nullptr;              // set by the I/O thread to abandon the episode
+  std::atomic<uint64_t>* progress = nullptr;              // steps done, for heartbeats
   std::function<const wire::Weights*(uint64_t)> weights;  // the policy cache
   NetworkPolicyFactory network;
 };

@@ -29,7 +29,8 @@ class NetworkActor final : public ActingPolicy {
 }  // namespace
 
 NetworkPolicyFactory network_policy_factory() {
-  return [](const wire::Weights& w, const wire::NetworkPolicy& spec, const Env& env) -> std::unique_ptr<ActingPolicy> {
+  return [](const wire::Weights& w, const wire::NetworkPolicy& spec,
+            const Env& env) -> std::unique_ptr<ActingPolicy> {
     // The learner names the architecture as a PolicyConfig in text format; the blob loads into it.
     PolicyConfig cfg;
     if (!google::protobuf::TextFormat::ParseFromString(w.architecture(), &cfg))

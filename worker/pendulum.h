@@ -20,7 +20,9 @@ class Pendulum final : public Env {
   StepResult step(std::span<const float> action) override;
 
   // For golden tests: start from an exact state.
-  void set_state(double theta_rad, double theta_dot_rad_s) { th_ = theta_rad, thdot_ = theta_dot_rad_s, t_ = 0; }
+  void set_state(double theta_rad, double theta_dot_rad_s) {
+    th_ = theta_rad, thdot_ = theta_dot_rad_s, t_ = 0;
+  }
   double theta_rad() const { return th_; }
   double theta_dot_rad_s() const { return thdot_; }
   std::vector<float> observation() const;

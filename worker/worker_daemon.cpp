@@ -130,7 +130,8 @@ struct WorkerDaemon::Impl {
   }
 };
 
-WorkerDaemon::WorkerDaemon(WorkerOptions opt, NetworkPolicyFactory network) : impl_(std::make_unique<Impl>()) {
+WorkerDaemon::WorkerDaemon(WorkerOptions opt, NetworkPolicyFactory network)
+    : impl_(std::make_unique<Impl>()) {
   impl_->opt = std::move(opt);
   if (impl_->opt.id.empty()) impl_->opt.id = default_worker_id();
   impl_->network = std::move(network);
@@ -178,7 +179,8 @@ int WorkerDaemon::run() {
         continue;
       }
       switch (env.body_case()) {
-        case wire::Envelope::kHeartbeat: break;
+        case wire::Envelope::kHeartbeat:
+          break;
         case wire::Envelope::kLease: {
           const auto& lease = env.lease();
           if (m.running || m.waiting_for_weights) {
@@ -188,7 +190,8 @@ int WorkerDaemon::run() {
           }
           if (lease.lease_id() == 0 || !lease.has_spec() || lease.spec().episode_id() == 0) {
             spdlog::warn("garbage lease (id {}): no spec or ids; answered with an Error", lease.lease_id());
-            m.send_error(wire::Error::BAD_LEASE, "lease without spec, lease id or episode id", lease.lease_id());
+            m.send_error(wire::Error::BAD_LEASE, "lease without spec, lease id or episode id",
+                         lease.lease_id());
             m.send_ready();
             break;
           }
@@ -262,7 +265,8 @@ int WorkerDaemon::run() {
           }
           break;
         }
-        default: spdlog::warn("unexpected message type {} from learner", int(env.body_case()));
+        default:
+          spdlog::warn("unexpected message type {} from learner", int(env.body_case()));
       }
     }
     m.flush_outbox();
@@ -285,7 +289,9 @@ int WorkerDaemon::run() {
     if (now - m.last_recv > dead_after) {
       // Paranoid Pirate: a new socket re-registers with a restarted learner; libzmq's reconnect would not.
       auto wait = backoff + std::chrono::milliseconds(jitter() % (backoff.count() / 4 + 1));
-      spdlog::warn("learner silent for {} ms; reconnecting in {} ms", std::chrono::duration_cast<std::chrono::milliseconds>(now - m.last_recv).count(), wait.count());
+      spdlog::warn("learner silent for {} ms; reconnecting in {} ms",
+                   std::chrono::duration_cast<std::chrono::milliseconds>(now - m.last_recv).count(),
+                   wait.count());
       const auto until = Clock::now() + wait;
       while (Clock::now() < until && !stop_.load()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));

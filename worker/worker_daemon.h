@@ -12,12 +12,12 @@ namespace fishrl {
 
 struct WorkerOptions {
   std::string endpoint = "tcp://127.0.0.1:5555";
-  std::string id;                   // routing id; default host:pid
+  std::string id;  // routing id; default host:pid
   uint32_t heartbeat_interval_ms = 1000;
   uint32_t heartbeat_liveness = 5;  // learner silent this many intervals -> reconnect
   uint32_t reconnect_min_ms = 250;
   uint32_t reconnect_max_ms = 8000;
-  bool persist = false;             // on Shutdown keep waiting for a next learner instead of exiting
+  bool persist = false;  // on Shutdown keep waiting for a next learner instead of exiting
   int64_t max_message_bytes = 256 << 20;
   std::function<void(uint64_t version)> on_weights;  // called on the I/O thread when a version is stored
 };

@@ -70,9 +70,11 @@ TEST(BadInput, LearnerKeepsServingAndLosesNothing) {
   const std::string ep = "tcp://127.0.0.1:" + std::to_string(free_port());
   const std::string cfg = std::string(FISHRL_SOURCE_DIR) + "/deploy/configs/pendulum-test.pbtxt";
   const std::string bin = FISHRL_BIN_DIR;
-  pid_t learner = spawn({bin + "/fishrl-learner", "--config", cfg, "--run-dir", (dir.p / "run").string(), "--bind", ep},
-                        (dir.p / "learner.log").string());
-  for (int i = 0; i < 100 && read_file((dir.p / "learner.log").string()).find("listening") == std::string::npos; ++i)
+  pid_t learner =
+      spawn({bin + "/fishrl-learner", "--config", cfg, "--run-dir", (dir.p / "run").string(), "--bind", ep},
+            (dir.p / "learner.log").string());
+  for (int i = 0;
+       i < 100 && read_file((dir.p / "learner.log").string()).find("listening") == std::string::npos; ++i)
     std::this_thread::sleep_for(100ms);
 
   // Hostile peers first, then an honest worker while the hostility goes on.
@@ -86,7 +88,10 @@ TEST(BadInput, LearnerKeepsServingAndLosesNothing) {
       s.connect(ep);
       std::string bytes;
       switch (i % 6) {
-        case 0: bytes.resize(rng() % 500); for (auto& c : bytes) c = char(rng()); break;
+        case 0:
+          bytes.resize(rng() % 500);
+          for (auto& c : bytes) c = char(rng());
+          break;
         case 1: {
           wire::Envelope e;
           e.mutable_hello()->set_worker_id("x");
@@ -101,7 +106,9 @@ TEST(BadInput, LearnerKeepsServingAndLosesNothing) {
           bytes = e.SerializeAsString();
           break;
         }
-        case 3: bytes.assign(70 << 20, 'z'); break;  // oversized: beyond network.max_message_bytes
+        case 3:
+          bytes.assign(70 << 20, 'z');
+          break;  // oversized: beyond network.max_message_bytes
         case 4: {
           wire::Envelope h;
           h.mutable_hello()->set_worker_id("nan");
@@ -170,9 +177,9 @@ TEST(BadInput, WorkerAnswersGarbageLeasesWithErrorsAndStaysUp) {
   zmq::socket_t router(ctx, zmq::socket_type::router);
   router.set(zmq::sockopt::linger, 0);
   router.bind(ep);
-  pid_t worker = spawn({std::string(FISHRL_BIN_DIR) + "/fishrl-worker", "--connect", ep, "--id", "w", "--heartbeat-ms",
-                        "200"},
-                       (dir.p / "worker.log").string());
+  pid_t worker = spawn(
+      {std::string(FISHRL_BIN_DIR) + "/fishrl-worker", "--connect", ep, "--id", "w", "--heartbeat-ms", "200"},
+      (dir.p / "worker.log").string());
   EnvelopeWriter w;
   auto recv_until = [&](auto pred, std::chrono::seconds limit) -> std::optional<wire::Envelope> {
     auto until = std::chrono::steady_clock::now() + limit;

@@ -244,3 +244,34 @@ TEST(Flow, LoadIntegralsAreTheTrapezoidSumOfTheSubSteps) {
   a.reset_load_integrals();
   EXPECT_EQ(a.load_integrals()[0].power, 0.0);
 }
+
+TEST(Flow, PartLoadsOfAStraightThreeLinkFoilAddUpToTheWholeFoil) {
+  // A NACA0012 cut into three capped sections is the same body as the whole foil, so the per-part
+  // loads must add up to the whole foil's (at 2° incidence, t = 0.3 after an impulsive start).
+  FlowParams p;
+  p.nx = 256, p.ny = 128;
+  p.cells_per_length = 64;
+  p.nu = 1.0 / 1000;
+  auto fixed = [](Vec2 x0, double angle) {
+    auto m = std::make_shared<HarmonicMotion>();
+    m->pivot0 = x0;
+    m->angle0 = angle;
+    return m;
+  };
+  const double a = -2.0 * std::numbers::pi / 180;
+  auto whole = std::make_shared<RigidBody>();
+  whole->add(std::make_shared<NacaFoil>(1.0, 0.12, 0.0), fixed({1.0, 1.0}, a));
+  auto links = std::make_shared<RigidBody>();
+  for (int i = 0; i < 3; ++i)
+    links->add(std::make_shared<NacaFoil>(1.0, 0.12, i / 3.0, 0.0, 0.4, i / 3.0, (i + 1) / 3.0),
+               fixed(Vec2{1.0, 1.0} + rotate(Vec2{i / 3.0, 0.0}, a), a));
+  Flow fw(p, whole), fl(p, links);
+  ASSERT_EQ(fw.advance_to(0.3), FlowStatus::Ok);
+  ASSERT_EQ(fl.advance_to(0.3), FlowStatus::Ok);
+  const PartLoads w = fw.loads(0, {1.0, 1.0});
+  const PartLoads sum = fl.total_loads({1.0, 1.0});
+  EXPECT_NEAR(sum.force().x, w.force().x, 0.05 * std::abs(w.force().x));
+  EXPECT_NEAR(sum.force().y, w.force().y, 0.05 * std::abs(w.force().y));
+  EXPECT_NEAR(sum.moment, w.moment, 0.05 * std::abs(w.moment));
+  EXPECT_GT(w.force().y, 0);  // rotated by −2°: trailing edge down, nose-up incidence, lift +y
+}

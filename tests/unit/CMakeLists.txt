@@ -7,3 +7,4 @@ fishrl_test(test_handler_fuzz SOURCES test_handler_fuzz.cpp LIBS fishrl_learner_
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/learning/CMakeLists.txt)
   add_subdirectory(learning)
 endif()
+fishrl_test(test_policy_cache SOURCES test_policy_cache.cpp LIBS fishrl_worker_lib LABEL unit)

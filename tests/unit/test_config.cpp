@@ -68,9 +68,7 @@ TEST(Config, EveryErrorIsListed) {
   EXPECT_NE(e.find("heartbeat_liveness"), std::string::npos);
 }
 
-TEST(Config, MissingFile) {
-  EXPECT_THROW(fishrl::load_config_file("/nonexistent/x.pbtxt"), ConfigError);
-}
+TEST(Config, MissingFile) { EXPECT_THROW(fishrl::load_config_file("/nonexistent/x.pbtxt"), ConfigError); }
 
 TEST(Config, ResolvedTextRoundTripsWithDefaults) {
   auto c = parse_config_text("seed: 9\nenv { pendulum {} }", "a");

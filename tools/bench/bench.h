@@ -25,7 +25,7 @@ struct Register {
 }  // namespace fishrl::bench
 
 // Usage in bench_x.cpp:  FISHRL_BENCH(cfd, "ns per cell-step of the BDIM solver") { ... return 0; }
-#define FISHRL_BENCH(name, help)                                                             \
-  static int bench_##name(const std::vector<std::string>& args);                             \
-  static ::fishrl::bench::Register register_##name(#name, help, bench_##name);               \
+#define FISHRL_BENCH(name, help)                                               \
+  static int bench_##name(const std::vector<std::string>& args);               \
+  static ::fishrl::bench::Register register_##name(#name, help, bench_##name); \
   static int bench_##name([[maybe_unused]] const std::vector<std::string>& args)

@@ -68,13 +68,15 @@ FISHRL_BENCH(ingest, "learner ingest: frames/s accepted from 1, 2, 4 replay proc
   const int episodes_per_run = 1500;  // 300k frames
   const std::string cap = (dir / "source.fishrec").string();
   make_capture(cap, 200, steps, chunk);
-  std::printf("learner ingest, %d-step episodes in chunks of %d frames, 20-float obs, capture on\n", steps, chunk);
+  std::printf("learner ingest, %d-step episodes in chunks of %d frames, 20-float obs, capture on\n", steps,
+              chunk);
   std::printf("%-10s %12s %10s %14s %16s\n", "replayers", "frames", "wall_s", "frames/s", "learner cpu_s");
   for (int n : {1, 2, 4}) {
-    RunConfig cfg = parse_config_text("name: \"bench\" network { heartbeat_interval_ms: 1000 chunk_frames: " +
-                                          std::to_string(chunk) + " } env { pendulum {} max_steps: 200 } job { episodes: " +
-                                          std::to_string(episodes_per_run) + " }",
-                                      "bench");
+    RunConfig cfg = parse_config_text(
+        "name: \"bench\" network { heartbeat_interval_ms: 1000 chunk_frames: " + std::to_string(chunk) +
+            " } env { pendulum {} max_steps: 200 } job { episodes: " + std::to_string(episodes_per_run) +
+            " }",
+        "bench");
     const std::string ep = "tcp://127.0.0.1:" + std::to_string(41000 + n);
     cfg.mutable_network()->set_bind(ep);
     LearnerDaemon daemon(cfg, (dir / ("run" + std::to_string(n))).string(), make_rollout_job(cfg));

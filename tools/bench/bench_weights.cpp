@@ -58,10 +58,12 @@ class PublishJob final : public Job {
 FISHRL_BENCH(weights, "weights broadcast: new version -> every worker holds it, 2 and 8 workers") {
   spdlog::set_level(spdlog::level::warn);
   const fs::path dir = fs::temp_directory_path() / ("fishrl-bench-weights-" + std::to_string(getpid()));
-  std::printf("%-8s %10s %8s %12s %12s %12s\n", "workers", "blob_KiB", "reps", "min_ms", "median_ms", "max_ms");
+  std::printf("%-8s %10s %8s %12s %12s %12s\n", "workers", "blob_KiB", "reps", "min_ms", "median_ms",
+              "max_ms");
   for (int nw : {2, 8}) {
     for (size_t kib : {32, 512, 4096}) {
-      RunConfig cfg = parse_config_text("network { heartbeat_interval_ms: 200 } learner { capture: false }", "bench");
+      RunConfig cfg =
+          parse_config_text("network { heartbeat_interval_ms: 200 } learner { capture: false }", "bench");
       const std::string ep = "tcp://127.0.0.1:" + std::to_string(42000 + nw * 10 + int(kib % 7));
       cfg.mutable_network()->set_bind(ep);
       auto job_owner = std::make_unique<PublishJob>();
@@ -114,7 +116,8 @@ FISHRL_BENCH(weights, "weights broadcast: new version -> every worker holds it, 
         std::printf("%-8d %10zu  no version reached every worker\n", nw, kib);
         continue;
       }
-      std::printf("%-8d %10zu %8zu %12.2f %12.2f %12.2f\n", nw, kib, ms.size(), ms.front(), ms[ms.size() / 2], ms.back());
+      std::printf("%-8d %10zu %8zu %12.2f %12.2f %12.2f\n", nw, kib, ms.size(), ms.front(), ms[ms.size() / 2],
+                  ms.back());
     }
   }
   std::printf("includes the learner's tick (<= 50 ms) that notices the new version\n");

@@ -42,8 +42,8 @@ int export_csv(const std::string& path, const std::string& out_path) {
         out << c.episode_id() << ',' << c.attempt() << ',' << e.spec.tag() << ',' << f.step();
         for (size_t i = 0; i < nobs; ++i) out << ',' << (i < size_t(f.obs_size()) ? f.obs(i) : 0.f);
         for (size_t i = 0; i < nact; ++i) out << ',' << (i < size_t(f.action_size()) ? f.action(i) : 0.f);
-        out << ',' << f.reward() << ',' << int(f.terminated()) << ',' << int(f.truncated()) << ',' << f.log_prob()
-            << ',' << f.value() << ',' << f.weights_version();
+        out << ',' << f.reward() << ',' << int(f.terminated()) << ',' << int(f.truncated()) << ','
+            << f.log_prob() << ',' << f.value() << ',' << f.weights_version();
         for (auto& k : terms) {
           auto it = f.reward_terms().find(k);
           out << ',' << (it == f.reward_terms().end() ? 0.f : it->second);

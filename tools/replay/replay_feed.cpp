@@ -119,7 +119,8 @@ void replay_worker(zmq::context_t& ctx, const FeedOptions& opt, Shared& sh, int 
       chunk->set_attempt(lease.spec().attempt());
       send(ce);
       sent += c.frames_size();
-      if (opt.rate_hz > 0) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(sent / opt.rate_hz));
+      if (opt.rate_hz > 0)
+        std::this_thread::sleep_until(t0 + std::chrono::duration<double>(sent / opt.rate_hz));
     }
     wire::Envelope se;
     auto* sum = se.mutable_summary();
@@ -140,10 +141,11 @@ void replay_worker(zmq::context_t& ctx, const FeedOptions& opt, Shared& sh, int 
 int feed(const std::string& path, const FeedOptions& opt) {
   Shared sh;
   sh.loop = opt.loop;
-  CaptureStats st = read_captured_episodes(path, [&](CapturedEpisode&& e) { sh.episodes.push_back(std::move(e)); });
+  CaptureStats st =
+      read_captured_episodes(path, [&](CapturedEpisode&& e) { sh.episodes.push_back(std::move(e)); });
   if (sh.episodes.empty()) throw std::runtime_error(path + " holds no complete episode to replay");
-  spdlog::info("replaying {} episodes ({} frames) from {} into {} as {} workers", sh.episodes.size(), st.frames, path,
-               opt.endpoint, opt.workers);
+  spdlog::info("replaying {} episodes ({} frames) from {} into {} as {} workers", sh.episodes.size(),
+               st.frames, path, opt.endpoint, opt.workers);
   zmq::context_t ctx(1);
   const auto t0 = Clock::now();
   std::vector<std::thread> th;

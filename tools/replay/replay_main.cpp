@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv, "write one row per frame to this file ('-' for stdout)");
   app.add_option("--to", feed.endpoint, "learner endpoint to replay the captured episodes into");
   app.add_option("--workers", feed.workers, "replay as this many workers")->check(CLI::Range(1u, 1024u));
-  app.add_option("--rate", feed.rate_hz, "frames per second per worker (0 = unlimited)")->check(CLI::Range(0.0, 1e9));
+  app.add_option("--rate", feed.rate_hz, "frames per second per worker (0 = unlimited)")
+      ->check(CLI::Range(0.0, 1e9));
   app.add_flag("--loop", feed.loop, "start over at the end of the capture");
   CLI11_PARSE(app, argc, argv);
   fishrl::init_logging("replay");

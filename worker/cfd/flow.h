@@ -121,8 +121,8 @@ class Flow {
 
   /// loads(part, about) = pressure and viscous force, moment about `about` and power of one part,
   /// from kernel-weighted sums over cells near the part: F_p = −Σ p n kern(d) Δx and
-  /// F_v = Σ 2ν S·n kern(d − ε) Δx (d in cells; see forces.cpp). Cells inside another part are
-  /// weighted by kern0(d_other), so overlapping parts do not count each other's hidden surface.
+  /// F_v = Σ 2ν S·n kern(d − ε) Δx (d in cells; see forces.cpp). Each cell counts for the nearest
+  /// part only, so the parts' loads add up to the union's and hidden (overlapping) surface is skipped.
   PartLoads loads(int part, Vec2 about) const;
   /// total_loads(about) = the sum of loads(k, about) over all parts.
   PartLoads total_loads(Vec2 about) const;

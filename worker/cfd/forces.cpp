@@ -6,8 +6,8 @@
 // The viscous delta sits outside the band because BDIM smooths the velocity over ±ε: inside the
 // band the strain is the smoothed one (the two-sided delta gives about half the skin friction of a
 // Re 100 cylinder, see docs/cfd.md).
-// Cells inside another part of the body are down-weighted by kern0(d_other/Δx), so where two
-// links overlap at a joint neither counts the surface hidden inside the other.
+// Each cell counts for the nearest part only (smallest d), so the parts' loads add up to the
+// union's and where two links overlap at a joint neither counts the surface hidden in the other.
 #include <algorithm>
 #include <cmath>
 
@@ -38,17 +38,19 @@ PartLoads Flow::loads(int part, Vec2 about) const {
       const BodySample s = body_->sample_part(part, x, t_);
       const double dg = s.d / h_;
       if (!(dg > -1 && dg < eps + 1)) continue;
-      double w = kern(dg);         // pressure: two-sided delta at the surface
-      double wv = kern(dg - eps);  // viscous: one-cell delta at the outer edge of the BDIM band
-
-      for (int o = 0; o < nparts && (w > 0 || wv > 0); ++o) {
+      const double w = kern(dg);         // pressure: two-sided delta at the surface
+      const double wv = kern(dg - eps);  // viscous: one-cell delta at the outer edge of the BDIM band
+      // The cell belongs to the nearest part (smallest d, ties to the lower index): the parts'
+      // sums then add up exactly to the union's, and surface hidden inside another part is skipped.
+      bool mine = true;
+      for (int o = 0; o < nparts && mine; ++o) {
         if (o == part) continue;
         const Box bo = body_->bounds_part(o, t_);
         if (x.x < bo.lo.x - m || x.x > bo.hi.x + m || x.y < bo.lo.y - m || x.y > bo.hi.y + m) continue;
-        const double k0 = kern0(body_->sample_part(o, x, t_).d / h_);
-        w *= k0, wv *= k0;
+        const double dog = body_->sample_part(o, x, t_).d / h_;
+        mine = o < part ? dog > dg : dog >= dg;
       }
-      if (w <= 0 && wv <= 0) continue;
+      if (!mine || (w <= 0 && wv <= 0)) continue;
       const int k = lay_.cell(i, j);
       const double p = p_[k];
       const double sxx = u[k + 1] - u[k], syy = v[k + sx] - v[k];
