@@ -97,32 +97,66 @@ class PpoJob final : public Job {
 
   void poll(LeaseTable& table, double now_s) override {
     if (start_s_ < 0) start_s_ = now_s, start_steps_ = L_->counters().global_step;
+    const uint32_t max_lag = cfg_.learner().max_policy_lag();
     if (training_.valid()) {
-      if (training_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
-      finish_update(training_.get(), now_s);
+      if (training_.wait_for(std::chrono::seconds(0)) == std::future_status::ready)
+        finish_update(training_.get(), now_s);
+      else if (max_lag == 0)
+        return;  // synchronous: nothing is leased while the next weights are being made
     }
     if (done_) return;
     const uint64_t need = cfg_.ppo().num_steps();
+    const uint64_t max_steps = cfg_.env().max_steps();
+    if (max_lag > 0) {
+      // Asynchronous: train as soon as a round's frames are in, while episodes of older versions (within
+      // max_policy_lag) keep coming; keep about a round of episodes in flight at all times.
+      if (!training_.valid() && frames_ >= need) start_training();
+      const uint64_t in_flight = std::max<uint64_t>(2, (need + max_steps - 1) / max_steps);
+      while (outstanding_ < in_flight) queue_episode(table);
+      return;
+    }
     if (frames_ >= need && outstanding_ == 0) {
-      std::vector<ppo::Trajectory> batch;
-      batch.swap(batch_);
-      frames_ = 0;
-      training_ = std::async(std::launch::async,
-                             [this, b = std::move(batch)]() mutable { return L_->update(std::move(b)); });
+      start_training();
       return;
     }
     // Queue enough episodes to finish the round, assuming each runs to the time limit.
-    const uint64_t max_steps = cfg_.env().max_steps();
-    while (frames_ + outstanding_ * max_steps < need) {
-      wire::EpisodeSpec spec;
-      spec.set_seed(cfg_.seed() * 1000003ull + next_seed_++ + 7919ull * L_->counters().iteration);
-      *spec.mutable_env() = cfg_.env();
-      spec.mutable_policy()->mutable_network()->set_weights_version(wire_version(*L_));
-      spec.set_chunk_frames(cfg_.network().chunk_frames());
-      spec.set_tag("ppo");
-      table.add_episode(std::move(spec));
-      ++outstanding_;
+    while (frames_ + outstanding_ * max_steps < need) queue_episode(table);
+  }
+
+  void start_training() {
+    // One round's worth of frames, oldest first; in asynchronous mode the rest waits for the next round and
+    // whatever is now beyond the lag bound (relative to the weights being updated) is dropped and counted.
+    std::vector<ppo::Trajectory> batch, rest;
+    const uint64_t current = L_->version(), need = cfg_.ppo().num_steps();
+    uint64_t taken = 0;
+    for (auto& t : batch_) {
+      if (current - t.weights_version > cfg_.learner().max_policy_lag()) {
+        ++stale_;
+        continue;
+      }
+      if (taken < need) {
+        taken += t.size();
+        batch.push_back(std::move(t));
+      } else {
+        rest.push_back(std::move(t));
+      }
     }
+    batch_.swap(rest);
+    frames_ = 0;
+    for (auto& t : batch_) frames_ += t.size();
+    training_ = std::async(std::launch::async,
+                           [this, b = std::move(batch)]() mutable { return L_->update(std::move(b)); });
+  }
+
+  void queue_episode(LeaseTable& table) {
+    wire::EpisodeSpec spec;
+    spec.set_seed(cfg_.seed() * 1000003ull + next_seed_++ + 7919ull * L_->counters().iteration);
+    *spec.mutable_env() = cfg_.env();
+    spec.mutable_policy()->mutable_network()->set_weights_version(wire_version(*L_));
+    spec.set_chunk_frames(cfg_.network().chunk_frames());
+    spec.set_tag("ppo");
+    table.add_episode(std::move(spec));
+    ++outstanding_;
   }
 
   void on_episode(CompletedEpisode&& ep) override {
@@ -137,9 +171,12 @@ class PpoJob final : public Job {
     for (auto& [k, v] : ep.summary.metrics()) sc.push_back({"physics/" + k, v});
     tb_->scalars(sc, step);
     ppo::Trajectory t = to_trajectory(ep.spec, ep.chunks);
-    if (t.weights_version != L_->version()) {
+    // Synchronous rounds train only on the current version; asynchronous mode accepts frames up to
+    // learner.max_policy_lag versions old and drops (and counts) older ones.
+    const uint64_t current = L_->version();
+    if (t.weights_version > current || current - t.weights_version > cfg_.learner().max_policy_lag()) {
       ++stale_;
-      return;  // synchronous rounds: frames of another version are not trained on
+      return;
     }
     frames_ += t.size();
     batch_.push_back(std::move(t));
@@ -178,7 +215,8 @@ class PpoJob final : public Job {
  private:
   void publish() {
     published_.push_back(make_weights(*L_, cfg_.policy()));
-    while (published_.size() > 2) published_.pop_front();
+    // Keep every version a lease in flight may still name.
+    while (published_.size() > 2 + cfg_.learner().max_policy_lag()) published_.pop_front();
   }
 
   void checkpoint() {
