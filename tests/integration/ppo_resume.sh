@@ -30,7 +30,7 @@ echo "first iteration after resume: $next"
 wait_for "! kill -0 $W1 2>/dev/null && ! kill -0 $W2 2>/dev/null" 30 || fail "workers did not exit"
 wait "$W1" || fail "worker w1 failed"
 wait "$W2" || fail "worker w2 failed"
-grep -q "reconnecting" "$WORK/w1.log" || fail "w1 never noticed the learner was gone"
+grep -qE "reconnecting|saying hello again" "$WORK/w1.log" || fail "w1 never noticed the learner was gone"
 rcol=$(head -1 "$RUN/progress.csv" | tr ',' '\n' | grep -n '^charts/mean_return_last20$' | cut -d: -f1)
 final=$(tail -1 "$RUN/progress.csv" | cut -d, -f"$rcol")
 echo "mean return of the last 20 episodes after 40k steps: $final (random policy: about -1230)"
