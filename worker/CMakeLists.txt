@@ -1,6 +1,9 @@
 # BDIM flow solver (no LibTorch): fishrl_cfd
 add_subdirectory(cfd)
 
+# The three-link fish: fishrl_fish
+add_subdirectory(fish)
+
 # Environments behind one interface: fishrl_env
 add_library(fishrl_env STATIC env.cpp pendulum.cpp env_factory.cpp acting_policy.cpp)
 target_include_directories(fishrl_env PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

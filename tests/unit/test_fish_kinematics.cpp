@@ -1,0 +1,58 @@
+// Fish kinematics: joint positions by construction, point velocities against central differences of
+// positions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kinematics.h"
+
+using namespace fishrl::fish;
+
+TEST(FishKinematics, StraightFishSpansOneLength) {
+  Geometry g;
+  g.joint0_home = {1.5, 0};
+  State q;
+  EXPECT_NEAR(head_tip(g, q).x, 1.5 - 1.0 / 3, 1e-15);
+  EXPECT_NEAR(joint1(g, q).x, 1.5 + 1.0 / 3, 1e-15);
+  EXPECT_NEAR(tail_tip(g, q).x - head_tip(g, q).x, 1.0, 1e-15);
+  q.y_links = 2;
+  EXPECT_NEAR(joint0(g, q).y, 2.0 / 3, 1e-15);
+}
+
+TEST(FishKinematics, PointVelocitiesMatchFiniteDifferences) {
+  Geometry g;
+  g.joint0_home = {1.5, 0.1};
+  const double h = 1e-6;
+  for (int trial = 0; trial < 5; ++trial) {
+    auto q_at = [&](double t) {
+      State q;
+      q.theta_rad = {0.3 * std::sin(2 * t + trial), -0.2 * std::cos(3 * t), 0.5 * std::sin(t + 0.4 * trial)};
+      q.y_links = 0.7 * std::sin(1.5 * t);
+      return q;
+    };
+    const double t = 0.37 * trial;
+    Rates r;
+    r.omega_rad = {0.6 * std::cos(2 * t + trial), 0.6 * std::sin(3 * t), 0.5 * std::cos(t + 0.4 * trial)};
+    r.ydot_links = 1.05 * std::cos(1.5 * t);
+    for (int link = 0; link < 3; ++link)
+      for (double a : {0.0, 0.1, 1.0 / 3}) {
+        const P2 p1 = point(g, q_at(t + h), link, a), p0 = point(g, q_at(t - h), link, a);
+        const P2 v = point_velocity(g, q_at(t), r, link, a);
+        // Central differences are O(h^2) ~ 1e-12; round-off of positions / 2h ~ 1e-10.
+        EXPECT_NEAR(v.x, (p1.x - p0.x) / (2 * h), 1e-8) << "link " << link << " a " << a;
+        EXPECT_NEAR(v.y, (p1.y - p0.y) / (2 * h), 1e-8) << "link " << link << " a " << a;
+      }
+  }
+}
+
+TEST(FishKinematics, LinksMeetAtTheJoints) {
+  Geometry g;
+  State q;
+  q.theta_rad = {0.2, -0.4, 0.7};
+  q.y_links = -1.2;
+  const double L = g.link;
+  EXPECT_NEAR(point(g, q, 0, L).x, joint0(g, q).x, 1e-15);
+  EXPECT_NEAR(point(g, q, 0, L).y, joint0(g, q).y, 1e-15);
+  EXPECT_NEAR(point(g, q, 1, L).x, joint1(g, q).x, 1e-15);
+  EXPECT_NEAR(point(g, q, 2, L).y, tail_tip(g, q).y, 1e-15);
+}
