@@ -56,3 +56,38 @@ TEST(FishKinematics, LinksMeetAtTheJoints) {
   EXPECT_NEAR(point(g, q, 1, L).x, joint1(g, q).x, 1e-15);
   EXPECT_NEAR(point(g, q, 2, L).y, tail_tip(g, q).y, 1e-15);
 }
+
+#include "fish_body.h"
+
+// The body's surface velocity is the kinematics' point velocity, and a straight fish is one NACA0012 of
+// length 1: half-thickness 0.06 at 30 % chord, closed at the tail.
+TEST(FishBody, SurfaceMatchesTheProfileAndMovesWithTheLinks) {
+  Geometry g;
+  g.joint0_home = {1.5, 0};
+  FishBody fish(g);
+  const auto& body = *fish.body();
+  ASSERT_EQ(body.num_parts(), 3);
+  const double x_head = 1.5 - 1.0 / 3;
+  // Upper surface at 30 % of the chord (inside the head link): y_t = 5 * 0.12 * poly(0.3) = 0.060025.
+  const double s = 0.3;
+  const double yt =
+      5 * 0.12 *
+      (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
+  auto d = body.sample({x_head + s, yt}, 0).d;
+  EXPECT_NEAR(d, 0.0, 1e-4);
+  EXPECT_LT(body.sample({x_head + 0.5, 0}, 0).d, 0);   // inside the trunk
+  EXPECT_GT(body.sample({x_head + 1.05, 0}, 0).d, 0);  // beyond the tail tip
+  // Moving links: the body velocity at a tail point equals the kinematic point velocity.
+  State q;
+  q.theta_rad = {0.1, -0.2, 0.4};
+  q.y_links = 0.3;
+  Rates r;
+  r.omega_rad = {0.5, -1.0, 2.0};
+  r.ydot_links = 0.7;
+  fish.set(0, q, r);
+  const P2 p = point(g, q, 2, 0.2), v = point_velocity(g, q, r, 2, 0.2);
+  const auto smp = body.sample_part(2, {p.x, p.y}, 0);
+  EXPECT_NEAR(smp.V.x, v.x, 1e-12);
+  EXPECT_NEAR(smp.V.y, v.y, 1e-12);
+  EXPECT_LT(smp.d, 0);  // a midline point is inside its link
+}

@@ -1,0 +1,28 @@
+#include "fish_body.h"
+
+namespace fishrl::fish {
+
+FishBody::FishBody(const Geometry& g, double thickness) : g_(g), body_(std::make_shared<cfd::RigidBody>()) {
+  const double chord = 3 * g.link;
+  for (int k = 0; k < 3; ++k) {
+    // Section [k/3, (k+1)/3] of the chord, its frame origin at the section's leading end (the pivot).
+    auto shape = std::make_shared<cfd::NacaFoil>(chord, thickness, k / 3.0, 0.0, 0.4, k / 3.0, (k + 1) / 3.0);
+    motion_[k] = std::make_shared<cfd::ProgrammedMotion>();
+    body_->add(shape, motion_[k]);
+  }
+  set(0, State{}, Rates{});
+}
+
+void FishBody::set(double t0, const State& q, const Rates& r) {
+  for (int k = 0; k < 3; ++k) {
+    const P2 o = point(g_, q, k, 0.0), v = point_velocity(g_, q, r, k, 0.0);
+    cfd::Pose p;
+    p.origin = {o.x, o.y};
+    p.angle = q.theta_rad[k];
+    p.velocity = {v.x, v.y};
+    p.omega = r.omega_rad[k];
+    motion_[k]->set(t0, p);
+  }
+}
+
+}  // namespace fishrl::fish
