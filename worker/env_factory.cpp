@@ -1,6 +1,7 @@
 #include <stdexcept>
 
 #include "env.h"
+#include "fish/fish_env.h"
 #include "pendulum.h"
 
 namespace fishrl {
@@ -10,7 +11,7 @@ std::unique_ptr<Env> make_env(const EnvConfig& cfg) {
     case EnvConfig::kPendulum:
       return std::make_unique<Pendulum>(cfg.pendulum(), cfg.max_steps());
     case EnvConfig::kFish:
-      throw std::invalid_argument("env.fish: the fish environment is not built into this worker yet");
+      return std::make_unique<fish::FishEnv>(cfg.fish(), cfg.max_steps());
     case EnvConfig::KIND_NOT_SET:
       break;
   }

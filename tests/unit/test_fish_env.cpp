@@ -1,0 +1,58 @@
+// The fish environment on the 16-cells-per-length grid: a straight fish held still feels drag and, by
+// symmetry, no mean lateral force; a gait beyond the hard limits stops early with its reason.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fish/fish_env.h"
+
+using namespace fishrl;
+
+static FishConfig test_config() {
+  FishConfig c;
+  c.set_resolution(16);
+  c.set_spin_up_time(1.0);
+  return c;
+}
+
+// At 16 cells per length the mean lateral force of the straight fish is C_L = 0.035, at 32 it is 0.0145: a
+// first-order asymmetry of the discretisation (it halves with h), so symmetry is checked at 32 cells.
+TEST(FishEnv, StraightFishHeldStillHasDragAndNoMeanLift) {
+  FishConfig c = test_config();
+  c.set_resolution(32);
+  fish::FishEnv env(c, 100);
+  auto obs = env.reset(1);
+  ASSERT_EQ(int(obs.size()), 20);
+  const float zero[4] = {0, 0, 0, 0};
+  StepResult r;
+  for (int i = 0; i < 100; ++i) {
+    r = env.step(zero);
+    ASSERT_FALSE(r.terminated) << r.early_stop;
+  }
+  EXPECT_TRUE(r.truncated);
+  auto m = env.episode_metrics();
+  std::printf("straight fish, 32 cells/L*: C_T %.4f C_L %.5f C_P %.3g\n", m["ct"], m["cl"], m["cp"]);
+  EXPECT_LT(m["ct"], 0);               // net drag
+  EXPECT_LT(std::abs(m["cl"]), 0.02);  // symmetric body, symmetric flow
+  EXPECT_NEAR(m["cp"], 0.0, 1e-6);     // a body at rest puts no power into the fluid
+  for (float v : r.obs) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(FishEnv, GaitBeyondTheHardLimitStopsEarlyWithItsReason) {
+  FishConfig c = test_config();
+  c.set_spin_up_time(0.2);
+  c.set_theta_limit_deg(10);
+  fish::FishEnv env(c, 1000);
+  env.reset(1);
+  const float tail_up[4] = {0, 0, 0.03f, 0};  // 0.03 rad per step: passes 10 degrees after 6 steps
+  StepResult r;
+  int n = 0;
+  do {
+    r = env.step(tail_up);
+    ++n;
+  } while (!r.terminated && n < 100);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_EQ(n, 6);
+  EXPECT_EQ(r.early_stop, "link 3 angle beyond limit");
+  EXPECT_EQ(r.reward_terms.at("early"), -100.f);
+}

@@ -1,0 +1,179 @@
+#include "fish_env.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace fishrl::fish {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+int cells(double length, uint32_t resolution, const char* what) {
+  const double n = length * resolution;
+  const int ni = int(std::lround(n));
+  if (std::abs(n - ni) > 1e-9 || ni % 8 != 0)
+    throw std::invalid_argument(std::string("env.fish: ") + what + " x resolution = " + std::to_string(n) +
+                                " cells must be a whole multiple of 8 (multigrid needs 4 levels)");
+  return ni;
+}
+
+}  // namespace
+
+FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps) : cfg_(cfg), max_steps_(max_steps) {
+  g_.link = 1.0 / 3.0;
+  g_.joint0_home = {cfg.joint0_x(), cfg.domain_width() / 2};
+  if (cfg.joint0_x() - g_.link < 0.1 || cfg.joint0_x() + 2 * g_.link > cfg.domain_length() - 0.1)
+    throw std::invalid_argument("env.fish.joint0_x: the fish must lie inside the domain");
+  rp_.alpha = cfg.alpha();
+  rp_.beta = cfg.beta();
+  rp_.s_thrust = cfg.s_thrust();
+  rp_.s_work = cfg.s_work();
+  // 13 sensors evenly spaced along the straight body's perimeter by arc length (upper side from the head tip
+  // to the tail, then the lower side back), each attached to the link it sits on.
+  const int n = 2000;
+  std::vector<double> xs, ys, arc;
+  const double t = cfg.thickness();
+  auto yt = [t](double s) {
+    return 5 * t *
+           (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s -
+            0.1036 * s * s * s * s);
+  };
+  for (int k = 0; k <= 2 * n; ++k) {
+    const double u = k <= n ? double(k) / n : double(2 * n - k) / n;
+    const double s = u * u;  // dense near the nose
+    xs.push_back(s);
+    ys.push_back(k <= n ? yt(s) : -yt(s));
+  }
+  arc.push_back(0);
+  for (size_t k = 1; k < xs.size(); ++k)
+    arc.push_back(arc.back() + std::hypot(xs[k] - xs[k - 1], ys[k] - ys[k - 1]));
+  for (int i = 0; i < kSensors; ++i) {
+    const double target = arc.back() * (i + 0.5) / kSensors;
+    const size_t k = std::lower_bound(arc.begin(), arc.end(), target) - arc.begin();
+    const double s = std::clamp(xs[std::min(k, xs.size() - 1)], 1e-6, 1.0 - 1e-6);
+    const int link = std::min(2, int(s * 3));
+    sensors_.push_back({link, s - link / 3.0, k <= size_t(n) ? 1.0 : -1.0});
+  }
+}
+
+cfd::Vec2 FishEnv::sensor_point(int i) const {
+  const Sensor& sn = sensors_[i];
+  const P2 p = point(g_, q_, sn.link, sn.a);
+  const double th = q_.theta_rad[sn.link];
+  const double s = sn.link / 3.0 + sn.a;
+  const double t = cfg_.thickness();
+  const double half =
+      5 * t *
+      (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
+  // Just outside the surface: the BDIM band is eps cells wide on each side, sample 2 cells out.
+  const double off = sn.side * (half + 2.0 / cfg_.resolution());
+  return {p.x - off * std::sin(th), p.y + off * std::cos(th)};
+}
+
+std::vector<float> FishEnv::observe() {
+  std::vector<float> o;
+  for (double th : q_.theta_rad) o.push_back(float(th));
+  for (double w : rates_.omega_rad) o.push_back(float(w));
+  o.push_back(float(q_.y_links));
+  if (cfg_.pressure_sensors()) {
+    // Pressure has no fixed level in the projection: refer it to the free stream just inside the inlet.
+    const double p_inf = flow_->pressure_at({0.05, cfg_.domain_width() / 2});
+    for (int i = 0; i < kSensors; ++i)
+      o.push_back(float(2.0 * (flow_->pressure_at(sensor_point(i)) - p_inf)));
+  }
+  return o;
+}
+
+std::vector<float> FishEnv::reset(uint64_t) {
+  q_ = State{};
+  rates_ = Rates{};
+  last_delta_ = {0, 0, 0};
+  steps_ = 0;
+  sum_fx_ = sum_fy_ = sum_p_ = sum_t_ = 0;
+  fish_ = std::make_unique<FishBody>(g_, cfg_.thickness());
+  cfd::FlowParams fp;
+  fp.nx = cells(cfg_.domain_length(), cfg_.resolution(), "domain_length");
+  fp.ny = cells(cfg_.domain_width(), cfg_.resolution(), "domain_width");
+  fp.cells_per_length = cfg_.resolution();
+  fp.nu = cfd::FlowParams::nu_from_re(cfg_.reynolds());
+  fp.cfl = cfg_.cfl();
+  fp.eps = cfg_.eps();
+  fp.velocity_limit = cfg_.velocity_limit();
+  fp.integrate_loads = true;
+  flow_ = std::make_unique<cfd::Flow>(fp, fish_->body());
+  if (cfg_.spin_up_time() > 0) {
+    const auto st = flow_->advance_to(cfg_.spin_up_time());
+    if (st != cfd::FlowStatus::Ok)
+      throw std::runtime_error(std::string("fish spin-up failed: ") + cfd::to_string(st));
+  }
+  return observe();
+}
+
+StepResult FishEnv::step(std::span<const float> action) {
+  std::array<double, 4> d;
+  for (int i = 0; i < 4; ++i) d[i] = std::clamp(double(action[i]), double(-kMaxDelta), double(kMaxDelta));
+  const double dt = cfg_.control_dt();
+  for (int i = 0; i < 3; ++i) rates_.omega_rad[i] = d[i] / dt;
+  rates_.ydot_links = d[3] / dt;
+  const double t0 = flow_->time();
+  fish_->set(t0, q_, rates_);
+  flow_->remeasure();
+  flow_->reset_load_integrals();
+  const cfd::FlowStatus st = flow_->advance_to(t0 + dt);
+  for (int i = 0; i < 3; ++i) q_.theta_rad[i] += d[i];
+  q_.y_links += d[3];
+  ++steps_;
+
+  StepResult r;
+  double impulse_x = 0, impulse_y = 0, work = 0;
+  const auto& li = flow_->load_integrals();
+  for (int k = 0; k < 3; ++k) {
+    const cfd::Vec2 f = li[k].force();
+    impulse_x += -f.x;  // thrust: the upstream component of the force on the body
+    impulse_y += f.y;
+    work += li[k].power;
+    r.info["fx_" + std::to_string(k)] = float(f.x / dt);
+    r.info["fy_" + std::to_string(k)] = float(f.y / dt);
+    r.info["power_" + std::to_string(k)] = float(li[k].power / dt);
+  }
+  sum_fx_ += impulse_x;
+  sum_fy_ += impulse_y;
+  sum_p_ += work;
+  sum_t_ += dt;
+  std::array<double, 3> ddth, th_deg;
+  for (int i = 0; i < 3; ++i) {
+    ddth[i] = d[i] - last_delta_[i];
+    last_delta_[i] = d[i];
+    th_deg[i] = q_.theta_rad[i] * kDeg;
+  }
+  std::string why;
+  if (st != cfd::FlowStatus::Ok) why = std::string("flow: ") + cfd::to_string(st);
+  for (int i = 0; i < 3 && why.empty(); ++i)
+    if (std::abs(th_deg[i]) > cfg_.theta_limit_deg())
+      why = "link " + std::to_string(i + 1) + " angle beyond limit";
+  for (int i = 0; i < 2 && why.empty(); ++i)
+    if (std::abs(th_deg[i + 1] - th_deg[i]) > cfg_.fold_limit_deg()) why = "links folding";
+  if (why.empty() && std::abs(q_.y_links) > cfg_.y_limit()) why = "y beyond limit";
+  const RewardTerms t = step_reward(rp_, impulse_x, work, th_deg, ddth, q_.y_links, !why.empty());
+  r.reward = t.total();
+  r.reward_terms = {{"thrust", float(t.thrust)}, {"work", float(t.work)},       {"posture", float(t.posture)},
+                    {"accel", float(t.accel)},   {"lateral", float(t.lateral)}, {"early", float(t.early)}};
+  r.info["thrust"] = float(impulse_x / dt);
+  r.info["lateral"] = float(impulse_y / dt);
+  r.info["power"] = float(work / dt);
+  r.terminated = !why.empty();
+  r.early_stop = why;
+  r.truncated = !r.terminated && steps_ >= max_steps_;
+  r.obs = st == cfd::FlowStatus::Ok ? observe() : std::vector<float>(obs_dim(), 0.f);
+  return r;
+}
+
+std::map<std::string, double> FishEnv::episode_metrics() const {
+  if (sum_t_ <= 0) return {};
+  const double ct = 2 * sum_fx_ / sum_t_, cl = 2 * sum_fy_ / sum_t_, cp = 2 * sum_p_ / sum_t_;
+  return {{"ct", ct}, {"cl", cl}, {"cp", cp}, {"eta", cp > 0 ? ct / cp : 0.0}};
+}
+
+}  // namespace fishrl::fish

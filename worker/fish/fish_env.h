@@ -1,0 +1,55 @@
+// The three-link fish in BDIM flow as an environment (paper: "Numerical Simulation Model", "Markov Decision
+// Process Formulation", appendix B; DESIGN.md, Physics). Units: L* = 1, U = 1, rho = 1, nu = 1/Re.
+#pragma once
+#include <memory>
+
+#include "cfd/flow.h"
+#include "env.h"
+#include "fish_body.h"
+#include "reward.h"
+
+namespace fishrl::fish {
+
+inline constexpr int kSensors = 13;
+inline constexpr float kMaxDelta = 0.03f;  // action bound per control step (radians; L for y)
+
+class FishEnv final : public Env {
+ public:
+  FishEnv(const FishConfig& cfg, uint32_t max_steps);
+  int obs_dim() const override { return cfg_.pressure_sensors() ? 7 + kSensors : 7; }
+  int act_dim() const override { return 4; }
+  std::vector<float> action_low() const override { return std::vector<float>(4, -kMaxDelta); }
+  std::vector<float> action_high() const override { return std::vector<float>(4, kMaxDelta); }
+  double control_dt() const override { return cfg_.control_dt(); }
+  std::vector<float> reset(uint64_t seed) override;
+  StepResult step(std::span<const float> action) override;
+  // C_T, C_L, C_P, eta over the episode's steps so far (c = 1, L = L*: coefficient = 2 x mean).
+  std::map<std::string, double> episode_metrics() const override;
+
+  const cfd::Flow& flow() const { return *flow_; }
+  const State& state() const { return q_; }
+
+ private:
+  std::vector<float> observe();
+  cfd::Vec2 sensor_point(int i) const;
+
+  FishConfig cfg_;
+  uint32_t max_steps_;
+  Geometry g_;
+  std::unique_ptr<FishBody> fish_;
+  std::unique_ptr<cfd::Flow> flow_;
+  RewardParams rp_;
+  State q_;
+  Rates rates_;
+  std::array<double, 3> last_delta_{0, 0, 0};
+  uint32_t steps_ = 0;
+  // Sensors: link index, arc position from the link's proximal end, side (+1 upper, -1 lower).
+  struct Sensor {
+    int link;
+    double a, side;
+  };
+  std::vector<Sensor> sensors_;
+  double sum_fx_ = 0, sum_fy_ = 0, sum_p_ = 0, sum_t_ = 0;
+};
+
+}  // namespace fishrl::fish
