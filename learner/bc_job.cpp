@@ -23,18 +23,7 @@ class BcJob final : public Job {
  public:
   BcJob(const RunConfig& cfg, const std::string& run_dir) : cfg_(cfg), run_dir_(run_dir) {
     policy::set_torch_threads(std::max(1, int(std::thread::hardware_concurrency()) - 1), 1);
-    auto env = make_env(cfg.env());
-    ppo::LearnerOptions lo;
-    lo.policy = cfg.policy();
-    lo.ppo = cfg.ppo();
-    lo.bc = cfg.bc();
-    lo.obs_dim = env->obs_dim();
-    lo.act_dim = env->act_dim();
-    lo.low = env->action_low();
-    lo.high = env->action_high();
-    lo.seed = cfg.seed();
-    lo.total_steps = cfg.job().total_steps();
-    L_ = std::make_unique<ppo::PpoLearner>(lo);
+    L_ = std::make_unique<ppo::PpoLearner>(learner_options(cfg));
     for (const auto& path : cfg.job().bc_captures()) {
       auto st = read_captured_episodes(
           path, [&](CapturedEpisode&& e) { reference_.push_back(to_trajectory(e.spec, e.chunks)); });

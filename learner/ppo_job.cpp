@@ -26,16 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct EnvShape {
-  int obs_dim, act_dim;
-  std::vector<float> low, high;
-};
-
-EnvShape env_shape(const EnvConfig& e) {
-  auto env = make_env(e);
-  return {env->obs_dim(), env->act_dim(), env->action_low(), env->action_high()};
-}
-
 // Wire versions start at 1 (0 means "no network" on the wire); the learner's own count starts at 0.
 uint64_t wire_version(const ppo::PpoLearner& L) { return L.version() + 1; }
 
@@ -56,22 +46,30 @@ int learner_threads(const RunConfig& cfg) {
   return std::max(1, int(std::thread::hardware_concurrency()) - 1);
 }
 
+}  // namespace
+
+ppo::LearnerOptions learner_options(const RunConfig& cfg) {
+  auto env = make_env(cfg.env());
+  ppo::LearnerOptions lo;
+  lo.policy = cfg.policy();
+  lo.ppo = cfg.ppo();
+  lo.bc = cfg.bc();
+  lo.obs_dim = env->obs_dim();
+  lo.act_dim = env->act_dim();
+  lo.low = env->action_low();
+  lo.high = env->action_high();
+  lo.seed = cfg.seed();
+  lo.total_steps = cfg.job().total_steps();
+  return lo;
+}
+
+namespace {
+
 class PpoJob final : public Job {
  public:
   PpoJob(const RunConfig& cfg, const PpoJobOptions& opt) : cfg_(cfg), opt_(opt) {
     policy::set_torch_threads(learner_threads(cfg), 1);
-    shape_ = env_shape(cfg.env());
-    ppo::LearnerOptions lo;
-    lo.policy = cfg.policy();
-    lo.ppo = cfg.ppo();
-    lo.bc = cfg.bc();
-    lo.obs_dim = shape_.obs_dim;
-    lo.act_dim = shape_.act_dim;
-    lo.low = shape_.low;
-    lo.high = shape_.high;
-    lo.seed = cfg.seed();
-    lo.total_steps = cfg.job().total_steps();
-    L_ = std::make_unique<ppo::PpoLearner>(lo);
+    L_ = std::make_unique<ppo::PpoLearner>(learner_options(cfg));
     if (opt.resume) {
       auto extras = L_->load_checkpoint(opt.run_dir);
       if (auto it = extras.find("config_hash"); it != extras.end() && it->second != config_hash(cfg))
@@ -253,7 +251,6 @@ class PpoJob final : public Job {
 
   RunConfig cfg_;
   PpoJobOptions opt_;
-  EnvShape shape_;
   std::unique_ptr<ppo::PpoLearner> L_;
   std::unique_ptr<ppo::ProgressCsv> csv_;
   std::unique_ptr<ppo::TensorboardWriter> tb_;
@@ -271,15 +268,7 @@ class EvalJob final : public Job {
   EvalJob(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes)
       : cfg_(cfg), total_(episodes) {
     policy::set_torch_threads(1, 1);
-    auto shape = env_shape(cfg.env());
-    ppo::LearnerOptions lo;
-    lo.policy = cfg.policy();
-    lo.ppo = cfg.ppo();
-    lo.obs_dim = shape.obs_dim;
-    lo.act_dim = shape.act_dim;
-    lo.low = shape.low;
-    lo.high = shape.high;
-    ppo::PpoLearner L(lo);
+    ppo::PpoLearner L(learner_options(cfg));
     L.load_checkpoint(checkpoint);
     weights_ = make_weights(L, cfg.policy());
     checkpoint_ = checkpoint;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "job.h"
+#include "ppo_learner.h"
 
 namespace fishrl {
 
@@ -14,6 +15,9 @@ struct PpoJobOptions {
   bool resume = false;          // continue from the latest checkpoint in run_dir
   std::string init_checkpoint;  // start from these weights (e.g. after BC), optional
 };
+
+// The learner options a config implies: policy, PPO and BC settings, the environment's shape and action box.
+ppo::LearnerOptions learner_options(const RunConfig& cfg);
 
 std::unique_ptr<Job> make_ppo_job(const RunConfig& cfg, const PpoJobOptions& opt);
 
