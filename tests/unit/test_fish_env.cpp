@@ -56,3 +56,27 @@ TEST(FishEnv, GaitBeyondTheHardLimitStopsEarlyWithItsReason) {
   EXPECT_EQ(r.early_stop, "link 3 angle beyond limit");
   EXPECT_EQ(r.reward_terms.at("early"), -100.f);
 }
+
+// Energy bookkeeping: each link's x, y and rotation parts add up to the power the solver integrates, to
+// round-off, for a moving fish.
+TEST(FishEnv, PowerPartsSumToTheTotal) {
+  FishConfig c = test_config();
+  c.set_spin_up_time(0.3);
+  fish::FishEnv env(c, 1000);
+  env.reset(1);
+  double scale = 0;
+  for (int n = 0; n < 40; ++n) {
+    const float a[4] = {0.01f * std::sin(0.3f * n), -0.02f * std::cos(0.3f * n),
+                        0.03f * std::sin(0.3f * n + 1), 0.01f * std::cos(0.2f * n)};
+    auto r = env.step(a);
+    ASSERT_FALSE(r.terminated) << r.early_stop;
+    const auto& p = env.last_power();
+    for (int k = 0; k < 3; ++k) {
+      const double parts = p.x[k] + p.y[k] + p.rot[k];
+      const double mag = std::abs(p.x[k]) + std::abs(p.y[k]) + std::abs(p.rot[k]);
+      scale = std::max(scale, mag);
+      EXPECT_NEAR(parts, p.total[k], 1e-9 * mag + 1e-15) << "step " << n << " link " << k;
+    }
+  }
+  EXPECT_GT(scale, 1e-4);  // the fish really moved and did work
+}

@@ -122,6 +122,21 @@ StepResult FishEnv::step(std::span<const float> action) {
   flow_->remeasure();
   flow_->reset_load_integrals();
   const cfd::FlowStatus st = flow_->advance_to(t0 + dt);
+  // Power each link puts into the fluid at the end of the step, split by the rigid motion of its frame:
+  // P = -F.v_o - M_o omega (F, M_o the fluid's load on the link about its moving origin o), so the x, y and
+  // rotation parts add up to the solver's power to round-off.
+  std::array<double, 3> px{}, py{}, prot{}, pinst{};
+  for (int k = 0; k < 3; ++k) {
+    const P2 o0 = point(g_, q_, k, 0.0), v = point_velocity(g_, q_, rates_, k, 0.0);
+    const cfd::Vec2 o{o0.x + v.x * dt, o0.y + v.y * dt};
+    const cfd::PartLoads l = flow_->loads(k, o);
+    const cfd::Vec2 f = l.force();
+    px[k] = -f.x * v.x;
+    py[k] = -f.y * v.y;
+    prot[k] = -l.moment * rates_.omega_rad[k];
+    pinst[k] = l.power;
+  }
+  split_ = {px, py, prot, pinst};
   for (int i = 0; i < 3; ++i) q_.theta_rad[i] += d[i];
   q_.y_links += d[3];
   ++steps_;
@@ -137,6 +152,10 @@ StepResult FishEnv::step(std::span<const float> action) {
     r.info["fx_" + std::to_string(k)] = float(f.x / dt);
     r.info["fy_" + std::to_string(k)] = float(f.y / dt);
     r.info["power_" + std::to_string(k)] = float(li[k].power / dt);
+    r.info["power_x_" + std::to_string(k)] = float(px[k]);
+    r.info["power_y_" + std::to_string(k)] = float(py[k]);
+    r.info["power_rot_" + std::to_string(k)] = float(prot[k]);
+    r.info["power_now_" + std::to_string(k)] = float(pinst[k]);
   }
   sum_fx_ += impulse_x;
   sum_fy_ += impulse_y;

@@ -28,6 +28,11 @@ class FishEnv final : public Env {
 
   const cfd::Flow& flow() const { return *flow_; }
   const State& state() const { return q_; }
+  // Last step's per-link power at its end: x, y and rotation parts and the solver's total (double precision).
+  struct PowerSplit {
+    std::array<double, 3> x{}, y{}, rot{}, total{};
+  };
+  const PowerSplit& last_power() const { return split_; }
 
  private:
   std::vector<float> observe();
@@ -49,6 +54,7 @@ class FishEnv final : public Env {
     double a, side;
   };
   std::vector<Sensor> sensors_;
+  PowerSplit split_;
   double sum_fx_ = 0, sum_fy_ = 0, sum_p_ = 0, sum_t_ = 0;
 };
 
