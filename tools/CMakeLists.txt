@@ -1,5 +1,6 @@
 add_subdirectory(bench)
 add_subdirectory(replay)
+add_subdirectory(episode)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validate/CMakeLists.txt)
   add_subdirectory(validate)
 endif()

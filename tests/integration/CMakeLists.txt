@@ -10,3 +10,9 @@ set_tests_properties(integration.ppo_resume PROPERTIES LABELS integration TIMEOU
 add_test(NAME integration.pipeline
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.pipeline PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL ON)
+# One fish episode on the 16-cells-per-length grid, run by the tool a user would run.
+add_test(NAME integration.fish_episode
+         COMMAND ${CMAKE_BINARY_DIR}/bin/fishrl-episode --config ${CMAKE_SOURCE_DIR}/deploy/configs/fish-test.pbtxt
+                 --gait 0,0.01,0.03,0,12.566,0,0,1.5708,0)
+set_tests_properties(integration.fish_episode PROPERTIES LABELS integration TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "\"ct\":[-0-9.e]+,\"cl\":[-0-9.e]+,\"cp\":[-0-9.e]+,\"eta\":[-0-9.e]+,\"st\":[-0-9.e]+,\"return\":[-0-9.e]+,\"steps\":200,\"early_stop\":null")
