@@ -24,7 +24,7 @@ done
 [[ "$WORKERS" =~ ^[0-9]+$ && "$WORKERS" -ge 1 ]] || { echo "--workers must be a positive integer" >&2; exit 2; }
 RUN_DIR=${RUN_DIR:-$ROOT/runs/$(date +%Y%m%d-%H%M%S)}
 mkdir -p "$RUN_DIR/logs"
-BIND=${BIND:-tcp://127.0.0.1:$((20000 + RANDOM % 20000))}
+BIND=${BIND:-tcp://127.0.0.1:$((20000 + RANDOM % 12000))}  # below the ephemeral port range
 export OPENBLAS_NUM_THREADS=1
 
 args=(--run-dir "$RUN_DIR" --bind "$BIND")

@@ -3,7 +3,8 @@ set -euo pipefail
 BIN=$1
 SRC=$2
 WORK=$(mktemp -d /tmp/fishrl-it.XXXXXX)
-PORT=$((20000 + RANDOM % 20000))
+# Below Linux's ephemeral range (32768-60999), so no outgoing connection holds it; retried if taken.
+PORT=$((20000 + RANDOM % 12000))
 EP="tcp://127.0.0.1:$PORT"
 PIDS=()
 cleanup() {
@@ -22,11 +23,18 @@ wait_for() {
   done
 }
 start_learner() {  # start_learner CONFIG RUN_DIR LOG
-  "$BIN/fishrl-learner" --config "$1" --run-dir "$2" --bind "$EP" >"$3" 2>&1 &
-  LEARNER=$!
-  PIDS+=("$LEARNER")
-  wait_for "grep -q listening '$3' || ! kill -0 $LEARNER 2>/dev/null" 60 || fail "learner did not start"
-  kill -0 "$LEARNER" 2>/dev/null || fail "learner exited at start"
+  local try
+  for try in 1 2 3 4 5; do
+    "$BIN/fishrl-learner" --config "$1" --run-dir "$2" --bind "$EP" >"$3" 2>&1 &
+    LEARNER=$!
+    PIDS+=("$LEARNER")
+    wait_for "grep -q listening '$3' || ! kill -0 $LEARNER 2>/dev/null" 60 || fail "learner did not start"
+    kill -0 "$LEARNER" 2>/dev/null && return 0
+    grep -q "Address already in use" "$3" || fail "learner exited at start"
+    PORT=$((20000 + RANDOM % 12000))
+    EP="tcp://127.0.0.1:$PORT"
+  done
+  fail "no free port for the learner"
 }
 start_worker() {  # start_worker ID LOG
   "$BIN/fishrl-worker" --connect "$EP" --id "$1" --heartbeat-ms 200 >>"$2" 2>&1 &

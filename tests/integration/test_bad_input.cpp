@@ -61,7 +61,8 @@ struct TempDir {
   ~TempDir() { fs::remove_all(p); }
 };
 
-int free_port() { return 30000 + int(getpid() % 20000); }
+// Below Linux's ephemeral port range (32768-60999), so no outgoing connection of another test holds it.
+int free_port() { return 24000 + int(getpid() % 8000); }
 
 }  // namespace
 
