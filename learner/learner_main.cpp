@@ -1,6 +1,4 @@
 // fishrl-learner: serves episodes to workers, accepts their frames, trains, and writes the run directory.
-#include <signal.h>
-
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <iostream>
@@ -11,12 +9,10 @@
 #include "learner_daemon.h"
 #include "log.h"
 #include "ppo_job.h"
+#include "stop_signals.h"
 
 namespace {
 fishrl::LearnerDaemon* g_daemon = nullptr;
-void on_signal(int) {
-  if (g_daemon) g_daemon->stop();
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -55,11 +51,9 @@ int main(int argc, char** argv) {
       job = fishrl::make_job(cfg, run_dir);
     fishrl::LearnerDaemon daemon(cfg, run_dir, std::move(job));
     g_daemon = &daemon;
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigaction(SIGTERM, &sa, nullptr);
-    sigaction(SIGINT, &sa, nullptr);
-    signal(SIGPIPE, SIG_IGN);
+    fishrl::install_stop_signals([] {
+      if (g_daemon) g_daemon->stop();
+    });
     return daemon.run();
   } catch (const fishrl::ConfigError& e) {
     spdlog::error("{}", e.what());

@@ -1,18 +1,14 @@
 // fishrl-worker: connects to a learner and runs the episodes it leases, one at a time, until told to stop.
-#include <signal.h>
-
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 
 #include "log.h"
 #include "network_policy.h"
+#include "stop_signals.h"
 #include "worker_daemon.h"
 
 namespace {
 fishrl::WorkerDaemon* g_daemon = nullptr;
-void on_signal(int) {
-  if (g_daemon) g_daemon->stop();
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -35,11 +31,9 @@ int main(int argc, char** argv) {
   fishrl::init_worker_threads();
   fishrl::WorkerDaemon daemon(opt, fishrl::network_policy_factory());
   g_daemon = &daemon;
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGINT, &sa, nullptr);
-  signal(SIGPIPE, SIG_IGN);
+  fishrl::install_stop_signals([] {
+    if (g_daemon) g_daemon->stop();
+  });
   try {
     return daemon.run();
   } catch (const std::exception& e) {

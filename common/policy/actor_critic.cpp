@@ -37,8 +37,8 @@ TrunkImpl::TrunkImpl(const PolicyConfig& cfg, int obs_dim)
   }
   const int d = int(cfg.d_model());
   if (d % int(cfg.heads()) != 0)
-    throw std::invalid_argument("policy.d_model (" + std::to_string(d) + ") must be a multiple of policy.heads (" +
-                                std::to_string(cfg.heads()) + ")");
+    throw std::invalid_argument("policy.d_model (" + std::to_string(d) +
+                                ") must be a multiple of policy.heads (" + std::to_string(cfg.heads()) + ")");
   embed_ = register_module("embed", torch::nn::Linear(obs_dim, d));
   age_ = register_module("age", torch::nn::Embedding(context_, d));
   {
@@ -48,21 +48,22 @@ TrunkImpl::TrunkImpl(const PolicyConfig& cfg, int obs_dim)
   auto layer = torch::nn::TransformerEncoderLayerOptions(d, int(cfg.heads()))
                    .dim_feedforward(int(cfg.feedforward()))
                    .dropout(0.0);  // dropout must be 0: worker and learner log-probs have to agree
-  encoder_ = register_module("encoder",
-                             torch::nn::TransformerEncoder(torch::nn::TransformerEncoderOptions(layer, int(cfg.layers()))));
+  encoder_ = register_module("encoder", torch::nn::TransformerEncoder(
+                                            torch::nn::TransformerEncoderOptions(layer, int(cfg.layers()))));
   causal_ = torch::full({context_, context_}, -std::numeric_limits<float>::infinity()).triu(1);
   features_ = d;
 }
 
 torch::Tensor TrunkImpl::encode_all(const torch::Tensor& x_n, const torch::Tensor& lengths) {
   const auto N = x_n.size(0), K = x_n.size(1);
-  if (K != context_) throw std::invalid_argument("transformer trunk: window length differs from policy.history");
+  if (K != context_)
+    throw std::invalid_argument("transformer trunk: window length differs from policy.history");
   // age of position i = len - 1 - i (0 = current); padded positions get age 0 (they are never looked at).
   auto pos = torch::arange(K, torch::kLong).unsqueeze(0).expand({N, K});
   auto age = (lengths.unsqueeze(1) - 1 - pos).clamp_min(0);
-  auto h = embed_->forward(x_n) + age_->forward(age);           // [N, K, d]
-  auto out = encoder_->forward(h.transpose(0, 1), causal_);       // [K, N, d] (LibTorch 1.13: no batch_first)
-  return out.transpose(0, 1);                                    // [N, K, d]
+  auto h = embed_->forward(x_n) + age_->forward(age);        // [N, K, d]
+  auto out = encoder_->forward(h.transpose(0, 1), causal_);  // [K, N, d] (LibTorch 1.13: no batch_first)
+  return out.transpose(0, 1);                                // [N, K, d]
 }
 
 torch::Tensor TrunkImpl::forward(const torch::Tensor& x_n, const torch::Tensor& lengths) {
@@ -83,9 +84,11 @@ ActorCriticImpl::ActorCriticImpl(const PolicyConfig& cfg, int obs_dim, int act_d
   if (obs_dim < 1 || act_dim < 1) throw std::invalid_argument("policy: obs_dim and act_dim must be >= 1");
   if (int(low.size()) != act_dim || int(high.size()) != act_dim)
     throw std::invalid_argument("policy: action box has " + std::to_string(low.size()) + "/" +
-                                std::to_string(high.size()) + " bounds for act_dim " + std::to_string(act_dim));
+                                std::to_string(high.size()) + " bounds for act_dim " +
+                                std::to_string(act_dim));
   for (int i = 0; i < act_dim; ++i)
-    if (!(high[i] > low[i])) throw std::invalid_argument("policy: action box needs high > low in every dimension");
+    if (!(high[i] > low[i]))
+      throw std::invalid_argument("policy: action box needs high > low in every dimension");
   auto lo = torch::tensor(low), hi = torch::tensor(high);
   mid_ = (hi + lo) / 2;
   half_ = (hi - lo) / 2;
@@ -140,7 +143,8 @@ torch::Tensor ActorCriticImpl::squash(const torch::Tensor& u) const {
   return mid_ + half_ * (tanh_ ? u.tanh() : u.clamp(-1.0, 1.0));
 }
 
-void ActorCriticImpl::set_obs_stats(const std::vector<double>& mean, const std::vector<double>& var, double count) {
+void ActorCriticImpl::set_obs_stats(const std::vector<double>& mean, const std::vector<double>& var,
+                                    double count) {
   if (int(mean.size()) != obs_dim_ || int(var.size()) != obs_dim_)
     throw std::invalid_argument("set_obs_stats: dimension mismatch");
   torch::NoGradGuard g;
@@ -169,11 +173,13 @@ void ActorCriticImpl::load_blob(const std::string& blob) {
     ar.load_from(payload.data(), payload.size());
     load(ar);
   } catch (const c10::Error& e) {
-    throw std::runtime_error(std::string("weights blob does not load into this policy: ") + e.what_without_backtrace());
+    throw std::runtime_error(std::string("weights blob does not load into this policy: ") +
+                             e.what_without_backtrace());
   }
 }
 
-void fill_window(const float* rows, int n_rows, int end_row, int K, int D, float* out_window, int64_t* out_len) {
+void fill_window(const float* rows, int n_rows, int end_row, int K, int D, float* out_window,
+                 int64_t* out_len) {
   if (end_row < 0 || end_row >= n_rows) throw std::out_of_range("fill_window: end_row out of range");
   const int len = std::min(K, end_row + 1);
   std::memcpy(out_window, rows + size_t(end_row - len + 1) * D, sizeof(float) * size_t(len) * D);

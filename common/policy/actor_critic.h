@@ -5,14 +5,14 @@
 // episode's last len observations (obs_seq[n, len-1] is the current one), positions len..K-1 are padding (any
 // finite value; they are zeroed after normalisation and never reach the output). K = 1 for the MLP.
 //
-// Observation normalisation lives in the module as buffers (obs_mean, obs_var, obs_count) so it ships with the
-// weights: o_n = clamp((o - mean) / sqrt(var + 1e-8), -obs_clip, obs_clip). The learner sets the buffers.
+// Observation normalisation lives in the module as buffers (obs_mean, obs_var, obs_count) so it ships with
+// the weights: o_n = clamp((o - mean) / sqrt(var + 1e-8), -obs_clip, obs_clip). The learner sets the buffers.
 //
-// Transformer: o_n -> Linear(D, d_model) + learned embedding of the observation's age (0 = current) -> post-LN
-// TransformerEncoder (dropout 0) with a float causal mask (0 / -inf; bool masks are ignored in LibTorch 1.13).
-// With left alignment the causal mask alone keeps padding away from the real tokens: token i sees tokens <= i,
-// and every padded token sits after every real one; each token sees itself, so no row of the softmax is all -inf.
-// The output is the encoder state at position len-1.
+// Transformer: o_n -> Linear(D, d_model) + learned embedding of the observation's age (0 = current) ->
+// post-LN TransformerEncoder (dropout 0) with a float causal mask (0 / -inf; bool masks are ignored in
+// LibTorch 1.13). With left alignment the causal mask alone keeps padding away from the real tokens: token i
+// sees tokens <= i, and every padded token sits after every real one; each token sees itself, so no row of
+// the softmax is all -inf. The output is the encoder state at position len-1.
 //
 // Policy: Gaussian over a pre-squash variable u with state-independent log-std; the applied action is
 //   a = mid + half * tanh(u)          (TANH, log-prob includes -sum log(half * (1 - tanh(u)^2)))
@@ -69,7 +69,7 @@ class ActorCriticImpl : public torch::nn::Module {
   PolicyOut forward(const torch::Tensor& obs_seq, const torch::Tensor& lengths);
 
   torch::Tensor normalize(const torch::Tensor& obs_seq, const torch::Tensor& lengths) const;  // [N, K, D]
-  torch::Tensor log_prob(const torch::Tensor& mean, const torch::Tensor& raw) const;        // [N]
+  torch::Tensor log_prob(const torch::Tensor& mean, const torch::Tensor& raw) const;          // [N]
   // Entropy of the Gaussian over u (closed form; independent of the state). With TANH the squashed
   // distribution has no closed-form entropy; the Gaussian one is what is reported and regularised.
   torch::Tensor entropy(const torch::Tensor& mean) const;  // [N]
@@ -85,7 +85,7 @@ class ActorCriticImpl : public torch::nn::Module {
 
   Trunk actor{nullptr}, critic{nullptr};  // critic is null when shared_trunk
   torch::nn::Linear actor_head{nullptr}, critic_head{nullptr};
-  torch::Tensor log_std;                      // parameter [A]
+  torch::Tensor log_std;                       // parameter [A]
   torch::Tensor obs_mean, obs_var, obs_count;  // buffers [D], [D], [1] (float32, float32, float64)
 
  private:
@@ -99,6 +99,7 @@ TORCH_MODULE(ActorCritic);
 
 // Builds [N, K, D] windows + lengths from a single sequence of observations (rows, oldest first):
 // the window for row t holds rows max(0, t-K+1)..t. Used by the learner; the runtime keeps its own ring.
-void fill_window(const float* rows, int n_rows, int end_row, int K, int D, float* out_window, int64_t* out_len);
+void fill_window(const float* rows, int n_rows, int end_row, int K, int D, float* out_window,
+                 int64_t* out_len);
 
 }  // namespace fishrl::policy

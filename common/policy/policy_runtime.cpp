@@ -18,14 +18,16 @@ struct PolicyRuntime::Impl {
   int64_t len = 0;
   std::mt19937_64 rng{0};
   std::normal_distribution<float> normal{0.f, 1.f};
-  Impl(ActorCritic n) : net(std::move(n)), K(net->context()), D(net->obs_dim()), A(net->act_dim()), ring(size_t(K) * D) {}
+  Impl(ActorCritic n)
+      : net(std::move(n)), K(net->context()), D(net->obs_dim()), A(net->act_dim()), ring(size_t(K) * D) {}
 };
 
 PolicyRuntime::PolicyRuntime(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 PolicyRuntime::~PolicyRuntime() = default;
 
 std::unique_ptr<PolicyRuntime> PolicyRuntime::from_blob(const PolicyConfig& cfg, int obs_dim, int act_dim,
-                                                        std::vector<float> act_low, std::vector<float> act_high,
+                                                        std::vector<float> act_low,
+                                                        std::vector<float> act_high,
                                                         const std::string& blob) {
   ActorCritic net(nullptr);
   try {
@@ -83,8 +85,9 @@ PolicyRuntime::Act PolicyRuntime::act(std::span<const float> obs, bool determini
   return a;
 }
 
-std::string initial_weights_blob(const PolicyConfig& cfg, int obs_dim, int act_dim, const std::vector<float>& low,
-                                 const std::vector<float>& high, uint64_t seed) {
+std::string initial_weights_blob(const PolicyConfig& cfg, int obs_dim, int act_dim,
+                                 const std::vector<float>& low, const std::vector<float>& high,
+                                 uint64_t seed) {
   torch::manual_seed(seed);
   ActorCritic net(cfg, obs_dim, act_dim, low, high);
   return net->to_blob();
@@ -92,9 +95,11 @@ std::string initial_weights_blob(const PolicyConfig& cfg, int obs_dim, int act_d
 
 void set_torch_threads(int intra_op, int inter_op) {
   // LibTorch here uses the system BLAS (Debian: an alternative, OpenBLAS when installed), which keeps its own
-  // thread pool; OPENBLAS_NUM_THREADS is read when the library loads, so set it through the API if it is there.
+  // thread pool; OPENBLAS_NUM_THREADS is read when the library loads, so set it through the API if it is
+  // there.
   if (intra_op > 0)
-    if (auto* f = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(intra_op);
+    if (auto* f = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+      f(intra_op);
   static std::atomic<bool> interop_done{false};
   if (intra_op > 0) torch::set_num_threads(intra_op);
   if (inter_op > 0 && !interop_done.exchange(true)) torch::set_num_interop_threads(inter_op);

@@ -41,8 +41,8 @@ class PolicyRuntime {
   void reset_episode(uint64_t seed);
   Act act(std::span<const float> obs, bool deterministic);
 
-  int context() const;                        // K (1 for the MLP)
-  const std::string& architecture() const;    // see weights_blob.h
+  int context() const;                      // K (1 for the MLP)
+  const std::string& architecture() const;  // see weights_blob.h
 
  private:
   struct Impl;
@@ -52,8 +52,9 @@ class PolicyRuntime {
 
 // Fresh (untrained) weights for a config, seeded: CleanRL init (orthogonal, gain sqrt(2) hidden, 0.01 policy
 // head, 1 value head), log-std = init_log_std, identity normaliser. Seeds LibTorch's global generator.
-std::string initial_weights_blob(const PolicyConfig& cfg, int obs_dim, int act_dim, const std::vector<float>& low,
-                                 const std::vector<float>& high, uint64_t seed);
+std::string initial_weights_blob(const PolicyConfig& cfg, int obs_dim, int act_dim,
+                                 const std::vector<float>& low, const std::vector<float>& high,
+                                 uint64_t seed);
 
 // LibTorch thread pools: intra-op threads (and OpenBLAS threads, if OpenBLAS is the BLAS) at any time;
 // inter-op threads on the first call only (LibTorch refuses later changes).

@@ -31,8 +31,8 @@ int context_length(const PolicyConfig& cfg) {
   return cfg.arch() == PolicyConfig::TRANSFORMER ? int(cfg.history()) : 1;
 }
 
-std::string architecture_string(const PolicyConfig& cfg, int obs_dim, int act_dim, const std::vector<float>& low,
-                                const std::vector<float>& high) {
+std::string architecture_string(const PolicyConfig& cfg, int obs_dim, int act_dim,
+                                const std::vector<float>& low, const std::vector<float>& high) {
   std::ostringstream s;
   s.precision(9);
   if (cfg.arch() == PolicyConfig::TRANSFORMER)
@@ -66,21 +66,23 @@ std::string frame_payload(std::string_view magic4, uint32_t arch_hash, std::stri
   return out;
 }
 
-std::string_view unframe_payload(std::string_view magic4, uint32_t expected_arch_hash, std::string_view blob) {
+std::string_view unframe_payload(std::string_view magic4, uint32_t expected_arch_hash,
+                                 std::string_view blob) {
   if (blob.size() < kHeader)
-    throw std::runtime_error("weights blob too short: " + std::to_string(blob.size()) + " bytes, header needs " +
-                             std::to_string(kHeader));
+    throw std::runtime_error("weights blob too short: " + std::to_string(blob.size()) +
+                             " bytes, header needs " + std::to_string(kHeader));
   if (blob.substr(0, 4) != magic4)
-    throw std::runtime_error("not a " + std::string(magic4) + " blob (bad magic '" + std::string(blob.substr(0, 4)) +
-                             "')");
+    throw std::runtime_error("not a " + std::string(magic4) + " blob (bad magic '" +
+                             std::string(blob.substr(0, 4)) + "')");
   const auto arch = get<uint32_t>(blob.data() + 4);
   const auto size = get<uint64_t>(blob.data() + 8);
   const auto crc = get<uint32_t>(blob.data() + 16);
   if (size != blob.size() - kHeader)
-    throw std::runtime_error("blob truncated or padded: header says " + std::to_string(size) + " payload bytes, have " +
-                             std::to_string(blob.size() - kHeader));
+    throw std::runtime_error("blob truncated or padded: header says " + std::to_string(size) +
+                             " payload bytes, have " + std::to_string(blob.size() - kHeader));
   std::string_view payload = blob.substr(kHeader);
-  if (crc32c(payload.data(), payload.size()) != crc) throw std::runtime_error("blob checksum mismatch (corrupted)");
+  if (crc32c(payload.data(), payload.size()) != crc)
+    throw std::runtime_error("blob checksum mismatch (corrupted)");
   if (expected_arch_hash != 0 && arch != expected_arch_hash)
     throw std::runtime_error("blob was made for another policy architecture (hash " + std::to_string(arch) +
                              ", expected " + std::to_string(expected_arch_hash) + ")");

@@ -1,8 +1,8 @@
 // Weight blobs: the bytes that carry a policy from learner to worker (and into checkpoints), self-checking.
 //
-// Layout (little endian): magic "FRW1" | u32 architecture hash | u64 payload size | u32 crc32c(payload) | payload.
-// The payload is torch::save of the ActorCritic module (parameters and buffers, observation normaliser included).
-// No LibTorch in this header.
+// Layout (little endian): magic "FRW1" | u32 architecture hash | u64 payload size | u32 crc32c(payload) |
+// payload. The payload is torch::save of the ActorCritic module (parameters and buffers, observation
+// normaliser included). No LibTorch in this header.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -15,8 +15,8 @@ namespace fishrl::policy {
 
 // One line naming everything that fixes the module tree and its input/output mapping: arch, sizes, dims,
 // squash and action box. Two policies can exchange weights iff their architecture strings are equal.
-std::string architecture_string(const PolicyConfig& cfg, int obs_dim, int act_dim, const std::vector<float>& low,
-                                const std::vector<float>& high);
+std::string architecture_string(const PolicyConfig& cfg, int obs_dim, int act_dim,
+                                const std::vector<float>& low, const std::vector<float>& high);
 
 // Context length K the module reads: cfg.history() for the transformer, 1 for the MLP.
 int context_length(const PolicyConfig& cfg);

@@ -18,7 +18,8 @@ double eval_loss(policy::ActorCritic& net, const BcBatch& b) {
   double sum = 0;
   for (int64_t s = 0; s < N; s += chunk) {
     const int64_t e = std::min(N, s + chunk);
-    sum += bc_loss(net, b.obs_seq.slice(0, s, e), b.lengths.slice(0, s, e), b.target.slice(0, s, e)).item<double>() *
+    sum += bc_loss(net, b.obs_seq.slice(0, s, e), b.lengths.slice(0, s, e), b.target.slice(0, s, e))
+               .item<double>() *
            double(e - s);
   }
   return sum / double(N);

@@ -1,4 +1,5 @@
-// Behaviour cloning (LibTorch): fit the policy's mean action to reference actions. Include only from torch TUs.
+// Behaviour cloning (LibTorch): fit the policy's mean action to reference actions. Include only from torch
+// TUs.
 #pragma once
 #include <torch/torch.h>
 
@@ -19,8 +20,8 @@ torch::Tensor bc_loss(policy::ActorCritic& net, const torch::Tensor& obs_seq, co
                       const torch::Tensor& target);
 
 // cfg.epochs passes of Adam(cfg.learning_rate) over `train` in minibatches of cfg.minibatch_size (fresh
-// permutation each epoch); the loss on train and on heldout is recorded before the first and after every epoch.
-// Afterwards log_std is set to cfg.log_std_after (the exploration floor PPO starts from).
+// permutation each epoch); the loss on train and on heldout is recorded before the first and after every
+// epoch. Afterwards log_std is set to cfg.log_std_after (the exploration floor PPO starts from).
 BcStats bc_fit(policy::ActorCritic& net, const BcBatch& train, const BcBatch& heldout, const BcConfig& cfg,
                at::Generator& gen);
 

@@ -24,7 +24,8 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   const fs::path p(path);
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   fs::create_directories(dir);
-  std::string tmp_name = p.filename().string();  // ".NAME.tmp" (built by append: GCC 12 -Wrestrict false alarm)
+  std::string tmp_name =
+      p.filename().string();  // ".NAME.tmp" (built by append: GCC 12 -Wrestrict false alarm)
   tmp_name.insert(tmp_name.begin(), '.');
   tmp_name.append(".tmp");
   const std::string tmp = (dir / tmp_name).string();
@@ -72,14 +73,17 @@ std::string checkpoint_path(const std::string& dir, uint64_t iteration) {
   return (fs::path(dir) / name).string();
 }
 
-std::string best_checkpoint_path(const std::string& dir) { return (fs::path(dir) / "best.fishckpt").string(); }
+std::string best_checkpoint_path(const std::string& dir) {
+  return (fs::path(dir) / "best.fishckpt").string();
+}
 
 std::vector<std::string> list_checkpoints(const std::string& dir) {
   std::vector<std::string> out;
   if (!fs::is_directory(dir)) return out;
   for (auto& e : fs::directory_iterator(dir)) {
     const std::string n = e.path().filename().string();
-    if (n.size() == 5 + 9 + 9 && n.rfind("ckpt_", 0) == 0 && n.ends_with(".fishckpt")) out.push_back(e.path().string());
+    if (n.size() == 5 + 9 + 9 && n.rfind("ckpt_", 0) == 0 && n.ends_with(".fishckpt"))
+      out.push_back(e.path().string());
   }
   std::sort(out.begin(), out.end());  // zero-padded: lexical order is iteration order
   return out;
@@ -124,8 +128,8 @@ void read_rms(torch::serialize::InputArchive& ar, const std::string& name, Runni
   ar.read(name + "_var", v);
   ar.read(name + "_count", c);
   if (m.numel() != int64_t(r.mean.size()))
-    throw std::runtime_error("checkpoint: " + name + " has dimension " + std::to_string(m.numel()) + ", expected " +
-                             std::to_string(r.mean.size()));
+    throw std::runtime_error("checkpoint: " + name + " has dimension " + std::to_string(m.numel()) +
+                             ", expected " + std::to_string(r.mean.size()));
   r.mean = to_doubles(m);
   r.var = to_doubles(v);
   r.count = to_doubles(c).at(0);
@@ -174,7 +178,8 @@ std::string encode_checkpoint(const LearnerState& s, const std::map<std::string,
   std::string keys;  // one key per line; values under extra_value_<position>
   int i = 0;
   for (auto& [k, v] : extras) {
-    if (k.find('\n') != std::string::npos) throw std::invalid_argument("checkpoint extra keys cannot hold newlines");
+    if (k.find('\n') != std::string::npos)
+      throw std::invalid_argument("checkpoint extra keys cannot hold newlines");
     keys += k + "\n";
     ar.write("extra_value_" + std::to_string(i++), bytes_tensor(v));  // binary-safe
   }
@@ -200,9 +205,10 @@ std::map<std::string, std::string> decode_checkpoint(LearnerState& s, const std:
                                "\n  config:     " + s.net->architecture());
     const std::string hash = read_string(ar, "config_hash");
     if (hash != s.config_hash)
-      spdlog::warn("checkpoint was written with another policy/ppo/bc config (hash {} vs {}); continuing with the "
-                   "current config",
-                   hash, s.config_hash);
+      spdlog::warn(
+          "checkpoint was written with another policy/ppo/bc config (hash {} vs {}); continuing with the "
+          "current config",
+          hash, s.config_hash);
 
     torch::serialize::InputArchive model, optim;
     ar.read("model", model);
@@ -218,7 +224,8 @@ std::map<std::string, std::string> decode_checkpoint(LearnerState& s, const std:
     s.reward_scaler.running_return.clear();
     auto rv = to_doubles(rets);
     auto ic = ids.contiguous();
-    for (int64_t k = 0; k < ic.numel(); ++k) s.reward_scaler.running_return[uint64_t(ic.data_ptr<int64_t>()[k])] = rv[k];
+    for (int64_t k = 0; k < ic.numel(); ++k)
+      s.reward_scaler.running_return[uint64_t(ic.data_ptr<int64_t>()[k])] = rv[k];
 
     torch::Tensor gen_state, counters, best;
     ar.read("generator", gen_state);

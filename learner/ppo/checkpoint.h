@@ -1,6 +1,7 @@
 // Checkpoint files (no LibTorch here): DIR/ckpt_<iteration, 9 digits>.fishckpt, the last K kept, plus
-// DIR/best.fishckpt. Every file is written atomically: DIR/.name.tmp, fsync, rename over name, fsync DIR; a crash
-// leaves either the old file or the new one, never a torn one. Contents: see learner_state.h (encode_checkpoint).
+// DIR/best.fishckpt. Every file is written atomically: DIR/.name.tmp, fsync, rename over name, fsync DIR; a
+// crash leaves either the old file or the new one, never a torn one. Contents: see learner_state.h
+// (encode_checkpoint).
 #pragma once
 #include <cstdint>
 #include <string>
@@ -14,8 +15,10 @@ std::string read_file(const std::string& path);                           // thr
 
 std::string checkpoint_path(const std::string& dir, uint64_t iteration);
 std::string best_checkpoint_path(const std::string& dir);
-std::vector<std::string> list_checkpoints(const std::string& dir);  // ckpt_* only, oldest (lowest iteration) first
-std::string latest_checkpoint(const std::string& dir);              // "" if there is none
-void prune_checkpoints(const std::string& dir, uint32_t keep_last);  // deletes all but the newest keep_last ckpt_*
+std::vector<std::string> list_checkpoints(
+    const std::string& dir);                            // ckpt_* only, oldest (lowest iteration) first
+std::string latest_checkpoint(const std::string& dir);  // "" if there is none
+void prune_checkpoints(const std::string& dir,
+                       uint32_t keep_last);  // deletes all but the newest keep_last ckpt_*
 
 }  // namespace fishrl::ppo

@@ -5,8 +5,9 @@
 
 namespace fishrl::ppo {
 
-GaeResult gae(std::span<const float> rewards, std::span<const float> values, std::span<const float> next_values,
-              std::span<const bool> terminated, std::span<const bool> ended, double gamma, double lambda) {
+GaeResult gae(std::span<const float> rewards, std::span<const float> values,
+              std::span<const float> next_values, std::span<const bool> terminated,
+              std::span<const bool> ended, double gamma, double lambda) {
   const size_t T = rewards.size();
   if (values.size() != T || next_values.size() != T || terminated.size() != T || ended.size() != T)
     throw std::invalid_argument("gae: all inputs need the same length");

@@ -14,12 +14,13 @@ struct GaeResult {
 //   delta_t = r_t + gamma * (1 - terminated_t) * V(s'_t) - V(s_t)
 //   A_t     = delta_t + gamma * lambda * (1 - ended_t) * A_{t+1},   A_T = 0
 // ended_t = the episode ended at step t (terminated or truncated). next_values[t] = V(s'_t).
-GaeResult gae(std::span<const float> rewards, std::span<const float> values, std::span<const float> next_values,
-              std::span<const bool> terminated, std::span<const bool> ended, double gamma, double lambda);
+GaeResult gae(std::span<const float> rewards, std::span<const float> values,
+              std::span<const float> next_values, std::span<const bool> terminated,
+              std::span<const bool> ended, double gamma, double lambda);
 
-// One fragment of one episode: V(s'_t) = values[t+1] inside, bootstrap_value = V(next_obs) after the last step.
-// terminated: no bootstrap; truncated or a fragment end: bootstrap from bootstrap_value (the two differ only
-// in whether the episode goes on, which does not matter inside one fragment).
+// One fragment of one episode: V(s'_t) = values[t+1] inside, bootstrap_value = V(next_obs) after the last
+// step. terminated: no bootstrap; truncated or a fragment end: bootstrap from bootstrap_value (the two differ
+// only in whether the episode goes on, which does not matter inside one fragment).
 GaeResult gae_fragment(std::span<const float> rewards, std::span<const float> values, float bootstrap_value,
                        bool terminated, double gamma, double lambda);
 

@@ -51,7 +51,8 @@ void append_windows(const Trajectory& t, int K, int D, bool with_next, Windows& 
   for (int r = first; r <= last; ++r) {
     w.obs.resize(w.obs.size() + size_t(K) * D);
     w.len.push_back(0);
-    policy::fill_window(rows.data(), n_rows, r, K, D, w.obs.data() + w.obs.size() - size_t(K) * D, &w.len.back());
+    policy::fill_window(rows.data(), n_rows, r, K, D, w.obs.data() + w.obs.size() - size_t(K) * D,
+                        &w.len.back());
   }
 }
 
@@ -65,19 +66,22 @@ torch::Tensor tensor_of(std::vector<float>& v, std::vector<int64_t> shape) {
 void check_fragment(const Trajectory& t, int D, int A, bool need_rl, bool need_actions, size_t index) {
   const size_t T = t.obs.size() / size_t(D);  // rewards etc. are checked against it when they are needed
   auto fail = [&](const std::string& what) {
-    throw std::invalid_argument("trajectory " + std::to_string(index) + " (episode " + std::to_string(t.episode_id) +
-                                ", step " + std::to_string(t.first_step) + "): " + what);
+    throw std::invalid_argument("trajectory " + std::to_string(index) + " (episode " +
+                                std::to_string(t.episode_id) + ", step " + std::to_string(t.first_step) +
+                                "): " + what);
   };
   if (T == 0) fail("no frames");
   if (t.obs.size() % size_t(D) != 0)
-    fail("obs has " + std::to_string(t.obs.size()) + " numbers, not a multiple of obs_dim " + std::to_string(D));
+    fail("obs has " + std::to_string(t.obs.size()) + " numbers, not a multiple of obs_dim " +
+         std::to_string(D));
   if (t.history.size() % size_t(D) != 0) fail("history is not a whole number of observations");
   if (need_actions && t.action.size() != T * A) fail("action has the wrong size");
   if (need_rl) {
     if (t.reward.size() != T) fail("reward has the wrong size");
     if (t.raw_action.size() != T * A) fail("raw_action has the wrong size");
     if (t.log_prob.size() != T || t.value.size() != T) fail("log_prob/value have the wrong size");
-    if (!t.terminated && t.next_obs.size() != size_t(D)) fail("next_obs is needed to bootstrap (not terminated)");
+    if (!t.terminated && t.next_obs.size() != size_t(D))
+      fail("next_obs is needed to bootstrap (not terminated)");
   }
 }
 
@@ -85,12 +89,13 @@ void check_fragment(const Trajectory& t, int D, int A, bool need_rl, bool need_a
 
 PpoLearner::PpoLearner(const LearnerOptions& o) : impl_(std::make_unique<Impl>()) {
   auto& s = impl_->s;
-  if (o.obs_dim < 1 || o.act_dim < 1) throw std::invalid_argument("PpoLearner: obs_dim and act_dim must be >= 1");
+  if (o.obs_dim < 1 || o.act_dim < 1)
+    throw std::invalid_argument("PpoLearner: obs_dim and act_dim must be >= 1");
   if (o.total_steps < 1) throw std::invalid_argument("PpoLearner: total_steps must be >= 1");
   s.policy = o.policy, s.ppo = o.ppo, s.bc = o.bc;
   s.obs_dim = o.obs_dim, s.act_dim = o.act_dim, s.low = o.low, s.high = o.high, s.total_steps = o.total_steps;
-  const std::string cfg = o.policy.SerializeAsString() + "|" + o.ppo.SerializeAsString() + "|" +
-                          o.bc.SerializeAsString();
+  const std::string cfg =
+      o.policy.SerializeAsString() + "|" + o.ppo.SerializeAsString() + "|" + o.bc.SerializeAsString();
   char hex[16];
   std::snprintf(hex, sizeof hex, "%08x", crc32c(cfg));
   s.config_hash = hex;
@@ -173,12 +178,14 @@ UpdateStats PpoLearner::update(std::vector<Trajectory>&& batch) {
   pb.advantage = tensor_of(adv, {b});
   pb.ret = tensor_of(ret, {b});
 
-  // 4. Learning rate: linear annealing over total_steps (CleanRL: frac = 1 - (iteration - 1) / num_iterations,
+  // 4. Learning rate: linear annealing over total_steps (CleanRL: frac = 1 - (iteration - 1) /
+  // num_iterations,
   //    whose last value is 1 / num_iterations; here num_iterations = total_steps / num_steps).
   double lr = s.ppo.learning_rate();
   if (s.ppo.anneal_lr()) {
     const double frac = 1.0 - double(s.global_step) / double(s.total_steps);
-    const double floor = std::max(s.ppo.min_lr_frac(), std::min(1.0, double(s.ppo.num_steps()) / double(s.total_steps)));
+    const double floor =
+        std::max(s.ppo.min_lr_frac(), std::min(1.0, double(s.ppo.num_steps()) / double(s.total_steps)));
     lr *= std::max(frac, floor);
   }
 
@@ -218,8 +225,10 @@ BcStats PpoLearner::bc_fit(const std::vector<Trajectory>& reference) {
   const int64_t n = int64_t(reference.size());
   auto perm = torch::randperm(n, s.gen, torch::TensorOptions().dtype(torch::kLong));
   int64_t n_held = int64_t(double(n) * s.bc.heldout_fraction() + 0.5);
-  if (s.bc.heldout_fraction() > 0 && n >= 2) n_held = std::clamp<int64_t>(n_held, 1, n - 1);
-  else n_held = 0;
+  if (s.bc.heldout_fraction() > 0 && n >= 2)
+    n_held = std::clamp<int64_t>(n_held, 1, n - 1);
+  else
+    n_held = 0;
 
   auto make = [&](int64_t from, int64_t to) {
     Windows w;
@@ -246,7 +255,8 @@ BcStats PpoLearner::bc_fit(const std::vector<Trajectory>& reference) {
 }
 
 std::string PpoLearner::save_checkpoint(const std::string& dir, std::optional<double> metric,
-                                        const std::map<std::string, std::string>& extras, uint32_t keep_last) {
+                                        const std::map<std::string, std::string>& extras,
+                                        uint32_t keep_last) {
   auto& s = impl_->s;
   const bool best = metric && (!s.has_best || *metric > s.best_metric);
   if (best) s.has_best = true, s.best_metric = *metric, impl_->publish();
@@ -278,14 +288,16 @@ PpoLearner::Counters PpoLearner::counters() const {
   return impl_->snapshot;
 }
 
-void PpoLearner::evaluate(const Trajectory& t, std::vector<float>* mean_actions, std::vector<float>* values) const {
+void PpoLearner::evaluate(const Trajectory& t, std::vector<float>* mean_actions,
+                          std::vector<float>* values) const {
   auto& s = impl_->s;
   const int K = s.net->context(), D = s.obs_dim;
   check_fragment(t, D, s.act_dim, false, false, 0);
   Windows w;
   append_row_windows(t, K, D, w);
   torch::NoGradGuard ng;
-  auto out = s.net->forward(tensor_of(w.obs, {int64_t(w.len.size()), K, D}), torch::tensor(w.len, torch::kLong));
+  auto out =
+      s.net->forward(tensor_of(w.obs, {int64_t(w.len.size()), K, D}), torch::tensor(w.len, torch::kLong));
   if (mean_actions) {
     auto a = s.net->squash(out.mean).contiguous();
     mean_actions->assign(a.data_ptr<float>(), a.data_ptr<float>() + a.numel());

@@ -5,9 +5,10 @@
 //                 .total_steps = cfg.job().total_steps()});
 //   if (resume) extras = L.load_checkpoint(run_dir);         // latest ckpt_* in run_dir, or a file
 //   broadcast(L.version(), L.weights_blob());                // workers: PolicyRuntime::from_blob
-//   loop: collect frames acted by L.version() into Trajectory fragments -> auto st = L.update(std::move(batch));
-//         csv.row(st.named()); tb.scalars(st.named(), st.global_step); broadcast(L.version(), L.weights_blob());
-//         every N: L.save_checkpoint(run_dir, mean_return, extras, keep_last);
+//   loop: collect frames acted by L.version() into Trajectory fragments -> auto st =
+//   L.update(std::move(batch));
+//         csv.row(st.named()); tb.scalars(st.named(), st.global_step); broadcast(L.version(),
+//         L.weights_blob()); every N: L.save_checkpoint(run_dir, mean_return, extras, keep_last);
 //
 // Threads: one thread at a time may call the mutating methods (update, bc_fit, save/load_checkpoint) and
 // weights_blob / evaluate / flat_state; version() and counters() are safe from any thread at any time (they
@@ -32,7 +33,7 @@ struct LearnerOptions {
   PpoConfig ppo;
   BcConfig bc;
   int obs_dim = 0, act_dim = 0;
-  std::vector<float> low, high;  // action box
+  std::vector<float> low, high;   // action box
   uint64_t seed = 1;              // initial weights and minibatch permutations
   uint64_t total_steps = 200000;  // the learning-rate schedule anneals over this many frames
 };
@@ -49,16 +50,17 @@ class PpoLearner {
   uint64_t version() const;  // bumped by every update, bc_fit and load_checkpoint changes it to the saved one
   std::string architecture() const;
 
-  // One PPO iteration on these fragments (any order; fragments of one episode in time order). Steps, in order:
-  // bootstrap values V(next_obs) with the current weights; reward scaling (norm_reward); GAE per fragment;
-  // learning rate 1 - global_step / total_steps (floored); ppo_update; then the observation normaliser takes
-  // in the new observations (norm_obs) so the next weights carry it; iteration, global_step, version advance.
-  // Throws std::invalid_argument on inconsistent fragments (sizes, missing next_obs) before changing anything.
+  // One PPO iteration on these fragments (any order; fragments of one episode in time order). Steps, in
+  // order: bootstrap values V(next_obs) with the current weights; reward scaling (norm_reward); GAE per
+  // fragment; learning rate 1 - global_step / total_steps (floored); ppo_update; then the observation
+  // normaliser takes in the new observations (norm_obs) so the next weights carry it; iteration, global_step,
+  // version advance. Throws std::invalid_argument on inconsistent fragments (sizes, missing next_obs) before
+  // changing anything.
   UpdateStats update(std::vector<Trajectory>&& batch);
 
-  // Behaviour cloning on reference fragments (their `action` rows are the targets): the observation normaliser
-  // takes in all their observations, cfg.bc.heldout_fraction of the fragments (seeded shuffle) are held out,
-  // then bc_fit (bc.h) and log-std := bc.log_std_after. version advances.
+  // Behaviour cloning on reference fragments (their `action` rows are the targets): the observation
+  // normaliser takes in all their observations, cfg.bc.heldout_fraction of the fragments (seeded shuffle) are
+  // held out, then bc_fit (bc.h) and log-std := bc.log_std_after. version advances.
   BcStats bc_fit(const std::vector<Trajectory>& reference);
 
   // Writes DIR/ckpt_<iteration>.fishckpt atomically, and DIR/best.fishckpt when metric beats the best so far;

@@ -5,8 +5,8 @@
 
 namespace fishrl::ppo {
 
-UpdateStats ppo_update(policy::ActorCritic& net, torch::optim::Adam& opt, const PpoBatch& b, const PpoConfig& cfg,
-                       double lr, at::Generator& gen) {
+UpdateStats ppo_update(policy::ActorCritic& net, torch::optim::Adam& opt, const PpoBatch& b,
+                       const PpoConfig& cfg, double lr, at::Generator& gen) {
   UpdateStats st;
   const int64_t B = b.obs_seq.size(0);
   st.frames = uint64_t(B);
@@ -89,8 +89,9 @@ UpdateStats ppo_update(policy::ActorCritic& net, torch::optim::Adam& opt, const 
   // explained_variance = 1 - Var(R - V_old) / Var(R) (NaN when Var(R) = 0), as CleanRL.
   {
     const double var_r = b.ret.var(/*unbiased=*/false).item<double>();
-    st.explained_variance = var_r == 0 ? std::numeric_limits<double>::quiet_NaN()
-                                       : 1.0 - (b.ret - b.value).var(/*unbiased=*/false).item<double>() / var_r;
+    st.explained_variance = var_r == 0
+                                ? std::numeric_limits<double>::quiet_NaN()
+                                : 1.0 - (b.ret - b.value).var(/*unbiased=*/false).item<double>() / var_r;
   }
   st.action_std_mean = net->std().mean().item<double>();
   net->eval();

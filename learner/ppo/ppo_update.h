@@ -20,10 +20,11 @@ struct PpoBatch {
 };
 
 // update_epochs passes over the batch in num_minibatches minibatches (a fresh permutation each epoch):
-//   ratio = exp(logp_new - logp_old); approx_kl = mean((ratio - 1) - log ratio); clipfrac = mean(|ratio-1| > clip)
-//   A normalised per minibatch (norm_adv); pg_loss = mean(max(-A ratio, -A clamp(ratio, 1 -+ clip)))
-//   v_loss = 0.5 mean(max((V-R)^2, (V_old + clamp(V - V_old, -+clip) - R)^2))   (clip_vloss; else 0.5 mean((V-R)^2))
-//   loss = pg_loss - ent_coef * entropy + vf_coef * v_loss; clip the global grad norm; Adam step at `lr`.
+//   ratio = exp(logp_new - logp_old); approx_kl = mean((ratio - 1) - log ratio); clipfrac = mean(|ratio-1| >
+//   clip) A normalised per minibatch (norm_adv); pg_loss = mean(max(-A ratio, -A clamp(ratio, 1 -+ clip)))
+//   v_loss = 0.5 mean(max((V-R)^2, (V_old + clamp(V - V_old, -+clip) - R)^2))   (clip_vloss; else 0.5
+//   mean((V-R)^2)) loss = pg_loss - ent_coef * entropy + vf_coef * v_loss; clip the global grad norm; Adam
+//   step at `lr`.
 // Stops after an epoch whose last minibatch had approx_kl > target_kl (if target_kl > 0).
 UpdateStats ppo_update(policy::ActorCritic& net, torch::optim::Adam& opt, const PpoBatch& batch,
                        const PpoConfig& cfg, double lr, at::Generator& gen);

@@ -44,8 +44,10 @@ void ProgressCsv::row(const std::vector<std::pair<std::string, double>>& values)
   for (size_t i = 0; i < columns_.size(); ++i) {
     if (i) std::fputc(',', f_);
     auto it = m.find(columns_[i]);
-    if (it != m.end() && std::isfinite(it->second)) std::fprintf(f_, "%.10g", it->second);
-    else if (it != m.end()) std::fprintf(f_, "nan");
+    if (it != m.end() && std::isfinite(it->second))
+      std::fprintf(f_, "%.10g", it->second);
+    else if (it != m.end())
+      std::fprintf(f_, "nan");
   }
   std::fputc('\n', f_);
   std::fflush(f_);

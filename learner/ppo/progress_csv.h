@@ -1,5 +1,5 @@
-// DIR/progress.csv: one row per iteration (SB3 / CleanRL style). The columns are fixed by the first row (or by
-// the header of an existing file, so a resumed run appends under the same header); keys missing from a row
+// DIR/progress.csv: one row per iteration (SB3 / CleanRL style). The columns are fixed by the first row (or
+// by the header of an existing file, so a resumed run appends under the same header); keys missing from a row
 // are left empty, keys not in the header are dropped (logged once).
 #pragma once
 #include <cstdio>

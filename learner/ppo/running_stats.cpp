@@ -32,14 +32,16 @@ void merge(RunningMeanStd& s, std::span<const T> rows) {
 
 }  // namespace
 
-RunningMeanStd::RunningMeanStd(int dim, double epsilon) : mean(size_t(dim), 0.0), var(size_t(dim), 1.0), count(epsilon) {
+RunningMeanStd::RunningMeanStd(int dim, double epsilon)
+    : mean(size_t(dim), 0.0), var(size_t(dim), 1.0), count(epsilon) {
   if (dim < 1) throw std::invalid_argument("RunningMeanStd: dim must be >= 1");
 }
 
 void RunningMeanStd::update(std::span<const float> rows) { merge(*this, rows); }
 void RunningMeanStd::update(std::span<const double> rows) { merge(*this, rows); }
 
-void RewardScaler::scale(uint64_t episode_id, uint32_t first_step, bool episode_ends, std::span<float> rewards) {
+void RewardScaler::scale(uint64_t episode_id, uint32_t first_step, bool episode_ends,
+                         std::span<float> rewards) {
   double R = 0;
   if (first_step != 0) {
     auto it = running_return.find(episode_id);

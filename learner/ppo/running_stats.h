@@ -23,8 +23,8 @@ struct RunningMeanStd {
 };
 
 // Reward scaling: per episode, R <- gamma R + r (R = 0 at the episode start), return_rms.update(R),
-// r_scaled = clip(r / sqrt(return_rms.var + 1e-8), +-clip). No mean is subtracted. Episodes are keyed by id so
-// fragments of one episode continue its return; an ended episode's return is forgotten.
+// r_scaled = clip(r / sqrt(return_rms.var + 1e-8), +-clip). No mean is subtracted. Episodes are keyed by id
+// so fragments of one episode continue its return; an ended episode's return is forgotten.
 class RewardScaler {
  public:
   RewardScaler(double gamma, double clip) : gamma_(gamma), clip_(clip) {}

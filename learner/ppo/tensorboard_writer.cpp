@@ -52,7 +52,9 @@ void TensorboardWriter::write_record(const std::string& data) {
     throw std::runtime_error("write failed: " + path_);
 }
 
-void TensorboardWriter::scalar(const std::string& tag, double value, int64_t step) { scalars({{tag, value}}, step); }
+void TensorboardWriter::scalar(const std::string& tag, double value, int64_t step) {
+  scalars({{tag, value}}, step);
+}
 
 void TensorboardWriter::scalars(const std::vector<std::pair<std::string, double>>& values, int64_t step) {
   tensorboard::Event ev;
@@ -84,7 +86,8 @@ std::vector<std::string> read_tfrecords(const std::string& path) {
     uint32_t data_crc;
     if (!in.read(data.data(), std::streamsize(len)) || !in.read(reinterpret_cast<char*>(&data_crc), 4))
       throw std::runtime_error("tfrecord: truncated record");
-    if (crc32c_masked(crc32c(data.data(), data.size())) != data_crc) throw std::runtime_error("tfrecord: bad data crc");
+    if (crc32c_masked(crc32c(data.data(), data.size())) != data_crc)
+      throw std::runtime_error("tfrecord: bad data crc");
     out.push_back(std::move(data));
   }
   return out;

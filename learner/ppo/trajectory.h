@@ -1,7 +1,8 @@
 // Trajectory: one fragment of one episode as the learner trains on it (no LibTorch here).
 //
-// Rows are time steps t = 0..T-1 of the fragment; matrices are row-major. A fragment may be a whole episode, its
-// start, its middle or its end. The learner bootstraps from next_obs unless the fragment ends by termination.
+// Rows are time steps t = 0..T-1 of the fragment; matrices are row-major. A fragment may be a whole episode,
+// its start, its middle or its end. The learner bootstraps from next_obs unless the fragment ends by
+// termination.
 #pragma once
 #include <cstddef>
 #include <cstdint>

@@ -27,7 +27,8 @@ struct UpdateStats {
 };
 
 struct BcStats {
-  std::vector<double> train_loss;    // per epoch, MSE over the training frames after the epoch (index 0: before)
+  std::vector<double>
+      train_loss;  // per epoch, MSE over the training frames after the epoch (index 0: before)
   std::vector<double> heldout_loss;  // per epoch, over the held-out frames (empty if nothing is held out)
   uint64_t train_frames = 0, heldout_frames = 0;
   double log_std_after = 0;

@@ -74,7 +74,9 @@ double brute_naca(double t, Vec2 x) {
   double best = 1e300;
   for (int i = 0; i <= n; ++i) {
     const double s = double(i) / n;
-    const double yt = 5 * t * (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
+    const double yt =
+        5 * t *
+        (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
     best = std::min(best, std::min(std::hypot(x.x - s, x.y - yt), std::hypot(x.x - s, x.y + yt)));
   }
   return best;
@@ -84,7 +86,8 @@ double brute_naca(double t, Vec2 x) {
 TEST(Naca, DistanceMatchesTheAnalyticOutline) {
   NacaFoil foil(1.0, 0.12, 0.0);
   EXPECT_NEAR(foil.half_thickness(0.3), 0.06, 0.0005);  // max thickness 12 % near 30 % chord
-  const Vec2 pts[] = {{-0.05, 0.0}, {0.01, 0.03}, {0.3, 0.1}, {0.3, 0.03}, {0.7, -0.05}, {1.02, 0.01}, {0.5, 0.0}, {0.95, 0.002}};
+  const Vec2 pts[] = {{-0.05, 0.0}, {0.01, 0.03}, {0.3, 0.1}, {0.3, 0.03},
+                      {0.7, -0.05}, {1.02, 0.01}, {0.5, 0.0}, {0.95, 0.002}};
   for (Vec2 p : pts) {
     Vec2 n;
     const double d = foil.distance(p, n);

@@ -10,8 +10,8 @@
 #include <limits>
 #include <memory>
 #include <new>
-#include <stdexcept>
 #include <numbers>
+#include <stdexcept>
 
 #include "cfd/flow.h"
 
@@ -119,7 +119,8 @@ TEST(Flow, StepDoesNotAllocate) {
 
 TEST(Flow, SameInputsGiveBitIdenticalFields) {
   auto run = [] {
-    auto flow = std::make_unique<Flow>(small_channel(), moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}, 0.25, 0.8));
+    auto flow =
+        std::make_unique<Flow>(small_channel(), moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}, 0.25, 0.8));
     EXPECT_EQ(flow->advance_to(0.5), FlowStatus::Ok);
     return flow;
   };
@@ -133,7 +134,8 @@ TEST(Flow, SameInputsGiveBitIdenticalFields) {
 TEST(Flow, NonFiniteVelocityReturnsAStatus) {
   Flow flow(small_channel());
   flow.set_velocity([](Vec2 x) {
-    return Vec2{(x.x > 3 && x.x < 3.1 && x.y > 2 && x.y < 2.1) ? std::numeric_limits<double>::quiet_NaN() : 1.0, 0.0};
+    return Vec2{
+        (x.x > 3 && x.x < 3.1 && x.y > 2 && x.y < 2.1) ? std::numeric_limits<double>::quiet_NaN() : 1.0, 0.0};
   });
   EXPECT_EQ(flow.advance(0.1), FlowStatus::NonFinite);
 }
@@ -183,8 +185,8 @@ TEST(Output, VtiHasTheImageDataArraysAndTheirBytes) {
   ASSERT_TRUE(write_vti(flow, path));
   std::ifstream in(path, std::ios::binary);
   const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const char* key : {"ImageData", "WholeExtent=\"0 128 0 64 0 1\"", "Name=\"velocity\"", "Name=\"pressure\"",
-                          "Name=\"vorticity\"", "Name=\"mu0\"", "</VTKFile>"})
+  for (const char* key : {"ImageData", "WholeExtent=\"0 128 0 64 0 1\"", "Name=\"velocity\"",
+                          "Name=\"pressure\"", "Name=\"vorticity\"", "Name=\"mu0\"", "</VTKFile>"})
     EXPECT_NE(s.find(key), std::string::npos) << key;
   // Appended block sizes: 4 arrays (3 + 1 + 1 + 1 floats per cell), each with an 8-byte header.
   const std::size_t cells = 128 * 64;

@@ -44,8 +44,12 @@ std::vector<Case> make_cases() {
     p.bx = BoundaryX::Periodic;
     p.by = BoundaryY::Periodic;
     const double k = 2 * std::numbers::pi;
-    cases.push_back({"taylor-green 256x256", p, nullptr,
-                     [k](Vec2 x) { return Vec2{std::sin(k * x.x) * std::cos(k * x.y), -std::cos(k * x.x) * std::sin(k * x.y)}; }, 20});
+    cases.push_back(
+        {"taylor-green 256x256", p, nullptr,
+         [k](Vec2 x) {
+           return Vec2{std::sin(k * x.x) * std::cos(k * x.y), -std::cos(k * x.x) * std::sin(k * x.y)};
+         },
+         20});
   }
   {  // Cylinder Re 100, D = 32 cells, 16 D x 8 D, static body.
     FlowParams p;
@@ -54,7 +58,10 @@ std::vector<Case> make_cases() {
     p.nu = 0.01;
     p.remeasure = false;
     cases.push_back({"cylinder Re100 512x256", p, make_fixed_circle({4, 4}, 1.0),
-                     [](Vec2 x) { return Vec2{1.0, 0.2 * std::exp(-(x.x - 5) * (x.x - 5) - (x.y - 4) * (x.y - 4))}; }, 300});
+                     [](Vec2 x) {
+                       return Vec2{1.0, 0.2 * std::exp(-(x.x - 5) * (x.x - 5) - (x.y - 4) * (x.y - 4))};
+                     },
+                     300});
   }
   {  // Moving body on the fish grid: three NACA0012 sections (a fish at 96 cells per length),
      // each heaving and pitching with its own phase, Re 6000.
@@ -79,7 +86,9 @@ std::vector<Case> make_cases() {
 }
 }  // namespace
 
-FISHRL_BENCH(cfd, "[--steps N] [--samples S] [--case NAME]: BDIM solver: ns per cell-step (measure/momentum/projection/rest), V-cycles, bytes per cell") {
+FISHRL_BENCH(cfd,
+             "[--steps N] [--samples S] [--case NAME]: BDIM solver: ns per cell-step "
+             "(measure/momentum/projection/rest), V-cycles, bytes per cell") {
   int steps = 40, samples = 5;
   std::string only;
   for (std::size_t i = 0; i + 1 < args.size(); ++i) {
@@ -87,9 +96,11 @@ FISHRL_BENCH(cfd, "[--steps N] [--samples S] [--case NAME]: BDIM solver: ns per 
     if (args[i] == "--samples") samples = std::stoi(args[i + 1]);
     if (args[i] == "--case") only = args[i + 1];
   }
-  std::printf("fishrl-bench cfd: one thread, %d samples of %d steps after warm-up; thread CPU ns per cell per step\n", samples, steps);
-  std::printf("%-28s %9s %8s %8s %8s | %7s %7s %7s %7s | %7s %7s\n", "case", "cells", "min", "median", "max", "measure",
-              "moment.", "project", "rest", "Vcyc/st", "B/cell");
+  std::printf(
+      "fishrl-bench cfd: one thread, %d samples of %d steps after warm-up; thread CPU ns per cell per step\n",
+      samples, steps);
+  std::printf("%-28s %9s %8s %8s %8s | %7s %7s %7s %7s | %7s %7s\n", "case", "cells", "min", "median", "max",
+              "measure", "moment.", "project", "rest", "Vcyc/st", "B/cell");
   for (Case& c : make_cases()) {
     if (!only.empty() && c.name.find(only) == std::string::npos) continue;
     Flow flow(c.params, c.body);
@@ -108,12 +119,14 @@ FISHRL_BENCH(cfd, "[--steps N] [--samples S] [--case NAME]: BDIM solver: ns per 
     const double n = double(t.steps - before.steps) * cells;
     std::vector<double> sorted = per;
     std::sort(sorted.begin(), sorted.end());
-    std::printf("%-28s %9.0f %8.1f %8.1f %8.1f | %7.1f %7.1f %7.1f %7.1f | %7.2f %7.0f\n", c.name.c_str(), cells, sorted.front(),
-                sorted[sorted.size() / 2], sorted.back(), (t.measure_ns - before.measure_ns) / n,
-                (t.momentum_ns - before.momentum_ns) / n, (t.projection_ns - before.projection_ns) / n,
-                (t.rest_ns - before.rest_ns) / n, double(t.vcycles - before.vcycles) / double(t.steps - before.steps),
+    std::printf("%-28s %9.0f %8.1f %8.1f %8.1f | %7.1f %7.1f %7.1f %7.1f | %7.2f %7.0f\n", c.name.c_str(),
+                cells, sorted.front(), sorted[sorted.size() / 2], sorted.back(),
+                (t.measure_ns - before.measure_ns) / n, (t.momentum_ns - before.momentum_ns) / n,
+                (t.projection_ns - before.projection_ns) / n, (t.rest_ns - before.rest_ns) / n,
+                double(t.vcycles - before.vcycles) / double(t.steps - before.steps),
                 double(flow.bytes()) / cells);
   }
-  std::printf("target: <= 40 ns/cell-step for the moving body on one core (WaterLily.jl serial CPU: 150-270, 3D)\n");
+  std::printf(
+      "target: <= 40 ns/cell-step for the moving body on one core (WaterLily.jl serial CPU: 150-270, 3D)\n");
   return 0;
 }

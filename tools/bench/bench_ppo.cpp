@@ -1,8 +1,8 @@
 // fishrl-bench ppo [frames=10000] [repeats=1] [obs=20] [act=4]: PPO update time per 10,000 frames and
-// PolicyRuntime forward time per step, transformer (K=16, d_model 64, 4 heads, 2 layers, ff 128) and MLP (2x64),
-// on the fish's dimensions (20 observations, 4 actions in +-0.03) with CleanRL's update (10 epochs, 32
-// minibatches); plus the process's peak RSS so far (the transformer runs first). One LibTorch/OpenBLAS thread.
-// "update s" is wall time, "cpu-s" the process CPU time (the machine may be shared).
+// PolicyRuntime forward time per step, transformer (K=16, d_model 64, 4 heads, 2 layers, ff 128) and MLP
+// (2x64), on the fish's dimensions (20 observations, 4 actions in +-0.03) with CleanRL's update (10 epochs,
+// 32 minibatches); plus the process's peak RSS so far (the transformer runs first). One LibTorch/OpenBLAS
+// thread. "update s" is wall time, "cpu-s" the process CPU time (the machine may be shared).
 #include <sys/resource.h>
 #include <time.h>
 
@@ -62,8 +62,8 @@ std::vector<fishrl::ppo::Trajectory> synthetic(int frames, int D, int A, std::mt
     t.episode_id = ep;
     for (int i = 0; i < T * D; ++i) t.obs.push_back(n(rng));
     for (int i = 0; i < T * A; ++i) t.raw_action.push_back(n(rng));
-    for (int i = 0; i < T; ++i) t.log_prob.push_back(-4 + 0.1f * n(rng)), t.value.push_back(n(rng)),
-                                t.reward.push_back(n(rng));
+    for (int i = 0; i < T; ++i)
+      t.log_prob.push_back(-4 + 0.1f * n(rng)), t.value.push_back(n(rng)), t.reward.push_back(n(rng));
     t.truncated = true;
     for (int i = 0; i < D; ++i) t.next_obs.push_back(n(rng));
     out.push_back(std::move(t));
@@ -74,22 +74,25 @@ std::vector<fishrl::ppo::Trajectory> synthetic(int frames, int D, int A, std::mt
 
 }  // namespace
 
-FISHRL_BENCH(ppo, "PPO update s per 10k frames, PolicyRuntime us per step (transformer K=16 w=64, MLP), peak RSS") {
+FISHRL_BENCH(
+    ppo, "PPO update s per 10k frames, PolicyRuntime us per step (transformer K=16 w=64, MLP), peak RSS") {
   // args: frames=N repeats=N obs=N act=N
   fishrl::policy::set_torch_threads(1);
   const int frames = std::stoi(arg(args, "frames", "10000"));
   const int repeats = std::stoi(arg(args, "repeats", "1"));
   const int D = std::stoi(arg(args, "obs", "20")), A = std::stoi(arg(args, "act", "4"));
   const std::vector<float> low(size_t(A), -0.03f), high(size_t(A), 0.03f);
-  std::printf("fishrl-bench ppo: obs %d, act %d, %d frames per update, 10 epochs x 32 minibatches, 1 thread\n", D, A,
-              frames);
+  std::printf(
+      "fishrl-bench ppo: obs %d, act %d, %d frames per update, 10 epochs x 32 minibatches, 1 thread\n", D, A,
+      frames);
   std::printf("%-20s %10s %13s %13s %15s %15s %12s\n", "policy", "params+buf", "update s/10k", "update cpu-s",
               "act us/step med", "act us/step p95", "peak RSS MB");
   struct Case {
     const char* name;
     bool transformer, shared;
   };
-  for (Case c : {Case{"transformer", true, false}, Case{"transformer-shared", true, true}, Case{"mlp", false, false}}) {
+  for (Case c : {Case{"transformer", true, false}, Case{"transformer-shared", true, true},
+                 Case{"mlp", false, false}}) {
     const bool transformer = c.transformer;
     fishrl::ppo::LearnerOptions o;
     o.policy = policy(transformer, c.shared);

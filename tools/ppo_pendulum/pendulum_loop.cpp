@@ -23,7 +23,8 @@ Result run(const Options& opt, const std::function<void(const Iteration&)>& on_i
   const int D = env.obs_dim(), A = env.act_dim();
   ppo::LearnerOptions lo;
   lo.policy = opt.policy, lo.ppo = opt.ppo, lo.obs_dim = D, lo.act_dim = A;
-  lo.low = env.action_low(), lo.high = env.action_high(), lo.seed = opt.seed, lo.total_steps = opt.total_steps;
+  lo.low = env.action_low(), lo.high = env.action_high(), lo.seed = opt.seed,
+  lo.total_steps = opt.total_steps;
   ppo::PpoLearner learner(lo);
   auto rt = policy::PolicyRuntime::from_blob(opt.policy, D, A, lo.low, lo.high, learner.weights_blob());
   const int K = rt->context();

@@ -1,6 +1,7 @@
-// In-process PPO on Gymnasium Pendulum-v1: the learner (PpoLearner) and a worker-side PolicyRuntime in one loop,
-// exchanging weights as blobs exactly as the daemons do. Synchronous rounds of ppo.num_steps frames; an episode
-// cut by the end of a round continues in the next one (fragment end: bootstrap, history carried over).
+// In-process PPO on Gymnasium Pendulum-v1: the learner (PpoLearner) and a worker-side PolicyRuntime in one
+// loop, exchanging weights as blobs exactly as the daemons do. Synchronous rounds of ppo.num_steps frames; an
+// episode cut by the end of a round continues in the next one (fragment end: bootstrap, history carried
+// over).
 #pragma once
 #include <cstdint>
 #include <functional>

@@ -37,7 +37,9 @@ TaylorGreenResult run_taylor_green(const TaylorGreenOptions& o) {
     p.bx = BoundaryX::Periodic;
     p.by = BoundaryY::Periodic;
     Flow flow(p);
-    flow.set_velocity([&](Vec2 x) { return Vec2{std::sin(k * x.x) * std::cos(k * x.y), -std::cos(k * x.x) * std::sin(k * x.y)}; });
+    flow.set_velocity([&](Vec2 x) {
+      return Vec2{std::sin(k * x.x) * std::cos(k * x.y), -std::cos(k * x.x) * std::sin(k * x.y)};
+    });
     const auto t0 = std::chrono::steady_clock::now();
     const FlowStatus s = flow.advance_to(o.t_end);
     const double F = std::exp(-2 * nu * k * k * o.t_end);
@@ -54,15 +56,25 @@ TaylorGreenResult run_taylor_green(const TaylorGreenOptions& o) {
       }
     const double err = std::sqrt(e2 / (2.0 * n * n));
     res.errors.push_back(s == FlowStatus::Ok ? err : INFINITY);
-    runs.push_back(Json().add("n", n).add("error_rms", err).add("steps", flow.steps()).add("status", to_string(s)).add("wall_s", wall_since(t0)));
+    runs.push_back(Json()
+                       .add("n", n)
+                       .add("error_rms", err)
+                       .add("steps", flow.steps())
+                       .add("status", to_string(s))
+                       .add("wall_s", wall_since(t0)));
   }
   res.min_order = INFINITY;
   for (std::size_t i = 0; i + 1 < res.errors.size(); ++i) {
     res.orders.push_back(std::log2(res.errors[i] / res.errors[i + 1]));
     res.min_order = std::min(res.min_order, res.orders.back());
   }
-  res.json.add("case", "taylor-green").add("re", o.re).add("t_end", o.t_end).add("cfl", o.cfl).add("runs", runs)
-      .add("orders", res.orders).add("min_order", res.min_order);
+  res.json.add("case", "taylor-green")
+      .add("re", o.re)
+      .add("t_end", o.t_end)
+      .add("cfl", o.cfl)
+      .add("runs", runs)
+      .add("orders", res.orders)
+      .add("min_order", res.min_order);
   return res;
 }
 
@@ -70,8 +82,8 @@ TaylorGreenResult run_taylor_green(const TaylorGreenOptions& o) {
 namespace {
 // Solve A x = b with A from face coefficients (Lx, Ly); b manufactured from x* = cos πx cos πy.
 template <class T>
-void poisson_problem(int n, bool with_body, double reduction, int max_cycles, int& cycles, std::vector<double>& factors,
-                     double& final_red) {
+void poisson_problem(int n, bool with_body, double reduction, int max_cycles, int& cycles,
+                     std::vector<double>& factors, double& final_red) {
   using Array = typename MultiLevelPoissonT<T>::Array;
   const Layout L(n, n, 1);
   Array Lx(L.size(), 0), Ly(L.size(), 0), x(L.size(), 0), b(L.size(), 0);
@@ -85,7 +97,8 @@ void poisson_problem(int n, bool with_body, double reduction, int max_cycles, in
     for (int i = 0; i < n; ++i) Ly[L.cell(i, j)] = (j == 0 || j == n) ? T(0) : mu(i + 0.5, j);
   Array xs(L.size(), 0);
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) xs[L.cell(i, j)] = T(std::cos(kPi * (i + 0.5) / n) * std::cos(kPi * (j + 0.5) / n));
+    for (int i = 0; i < n; ++i)
+      xs[L.cell(i, j)] = T(std::cos(kPi * (i + 0.5) / n) * std::cos(kPi * (j + 0.5) / n));
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const int k = L.cell(i, j);
@@ -106,16 +119,27 @@ void poisson_problem(int n, bool with_body, double reduction, int max_cycles, in
 
 PoissonResult run_poisson(const PoissonOptions& o) {
   PoissonResult res;
-  poisson_problem<double>(o.n, false, o.reduction, o.max_cycles, res.cycles_plain, res.factors_plain, res.reduction_plain);
-  poisson_problem<double>(o.n, true, o.reduction, o.max_cycles, res.cycles_body, res.factors_body, res.reduction_body);
+  poisson_problem<double>(o.n, false, o.reduction, o.max_cycles, res.cycles_plain, res.factors_plain,
+                          res.reduction_plain);
+  poisson_problem<double>(o.n, true, o.reduction, o.max_cycles, res.cycles_body, res.factors_body,
+                          res.reduction_body);
   // The same algorithm in float32 (the flow's storage): reports where round-off stops it.
   int cf = 0;
   std::vector<double> ff;
   double rf = 0;
   poisson_problem<float>(o.n, true, o.reduction, o.max_cycles, cf, ff, rf);
-  res.json.add("case", "poisson").add("n", o.n).add("target_reduction", o.reduction).add("precision", "double")
-      .add("plain", Json().add("cycles", res.cycles_plain).add("reduction", res.reduction_plain).add("factors", res.factors_plain))
-      .add("circle", Json().add("cycles", res.cycles_body).add("reduction", res.reduction_body).add("factors", res.factors_body))
+  res.json.add("case", "poisson")
+      .add("n", o.n)
+      .add("target_reduction", o.reduction)
+      .add("precision", "double")
+      .add("plain", Json()
+                        .add("cycles", res.cycles_plain)
+                        .add("reduction", res.reduction_plain)
+                        .add("factors", res.factors_plain))
+      .add("circle", Json()
+                         .add("cycles", res.cycles_body)
+                         .add("reduction", res.reduction_body)
+                         .add("factors", res.factors_body))
       .add("circle_float32", Json().add("cycles", cf).add("reduction", rf).add("factors", ff));
   return res;
 }
@@ -164,8 +188,8 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
     if (s != FlowStatus::Ok) break;
     if (series) {
       const PartLoads l = flow.loads(0, c);
-      std::fprintf(series, "%.4f %.6f %.6f %d %.3g\n", t, 2 * l.force().x, 2 * l.force().y, flow.last_poisson().cycles,
-                   flow.last_poisson().r_max);
+      std::fprintf(series, "%.4f %.6f %.6f %d %.3g\n", t, 2 * l.force().x, 2 * l.force().y,
+                   flow.last_poisson().cycles, flow.last_poisson().r_max);
     }
     if (t >= o.t_stats) {
       const PartLoads l = flow.loads(0, c);
@@ -188,7 +212,10 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
   res.st = 1.0 / T;
   double lo = INFINITY, hi = -INFINITY, m = 0, mp = 0, ms = 0;
   for (std::size_t i = 0; i < cl.size(); ++i) lo = std::min(lo, cl[i]), hi = std::max(hi, cl[i]);
-  const std::size_t nwin = std::isfinite(T) ? std::min(cd.size(), std::size_t(std::floor((ts.back() - ts.front()) / T) * T / sample_dt)) : cd.size();
+  const std::size_t nwin =
+      std::isfinite(T)
+          ? std::min(cd.size(), std::size_t(std::floor((ts.back() - ts.front()) / T) * T / sample_dt))
+          : cd.size();
   const std::size_t first = cd.size() - nwin;
   for (std::size_t i = first; i < cd.size(); ++i) m += cd[i], mp += cdp[i], ms += cl[i] * cl[i];
   res.cd_mean = nwin ? m / nwin : NAN;
@@ -199,10 +226,22 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
   res.steps = flow.steps();
   res.t_sim = flow.time();
   res.wall_s = wall_since(t0);
-  res.json.add("case", "cylinder").add("re", o.re).add("resolution", o.resolution).add("domain_x", o.domain_x)
-      .add("domain_y", o.domain_y).add("cd_mean", res.cd_mean).add("cd_pressure", res.cd_pressure).add("cl_amp", res.cl_amp)
-      .add("cl_rms", res.cl_rms).add("st", res.st).add("cells", res.cells).add("steps", res.steps).add("t_sim", res.t_sim)
-      .add("t_stats", o.t_stats).add("wall_s", res.wall_s).add("status", res.status)
+  res.json.add("case", "cylinder")
+      .add("re", o.re)
+      .add("resolution", o.resolution)
+      .add("domain_x", o.domain_x)
+      .add("domain_y", o.domain_y)
+      .add("cd_mean", res.cd_mean)
+      .add("cd_pressure", res.cd_pressure)
+      .add("cl_amp", res.cl_amp)
+      .add("cl_rms", res.cl_rms)
+      .add("st", res.st)
+      .add("cells", res.cells)
+      .add("steps", res.steps)
+      .add("t_sim", res.t_sim)
+      .add("t_stats", o.t_stats)
+      .add("wall_s", res.wall_s)
+      .add("status", res.status)
       .add("ns_per_cell_step", res.wall_s * 1e9 / double(res.cells) / double(std::max(1L, res.steps)));
   return res;
 }
@@ -239,9 +278,16 @@ AddedMassResult run_added_mass(const AddedMassOptions& o) {
   res.ca_confined_theory = (b * b + a * a) / (b * b - a * a);  // concentric annulus estimate
   res.steps = flow.steps();
   res.wall_s = wall_since(t0);
-  res.json.add("case", "added-mass").add("resolution", o.resolution).add("box", o.box).add("ca", res.ca)
-      .add("ca_with_viscous", res.ca_total).add("ca_confinement_estimate", res.ca_confined_theory)
-      .add("t0", o.t0).add("t1", o.t1).add("steps", res.steps).add("wall_s", res.wall_s);
+  res.json.add("case", "added-mass")
+      .add("resolution", o.resolution)
+      .add("box", o.box)
+      .add("ca", res.ca)
+      .add("ca_with_viscous", res.ca_total)
+      .add("ca_confinement_estimate", res.ca_confined_theory)
+      .add("t0", o.t0)
+      .add("t1", o.t1)
+      .add("steps", res.steps)
+      .add("wall_s", res.wall_s);
   return res;
 }
 
@@ -296,10 +342,21 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
   res.t_sim = flow.time();
   res.wall_s = wall_since(t0);
   (void)t_end;
-  res.json.add("case", "pitching-foil").add("resolution", o.resolution).add("re", o.re).add("sr", o.sr).add("ad", o.ad)
-      .add("theta0_deg", theta0 * 180 / kPi).add("ct", res.ct).add("cp", res.cp).add("eta", res.eta)
-      .add("cl_rms", res.cl_rms).add("cells", res.cells).add("steps", res.steps).add("t_sim", res.t_sim)
-      .add("wall_s", res.wall_s).add("status", res.status);
+  res.json.add("case", "pitching-foil")
+      .add("resolution", o.resolution)
+      .add("re", o.re)
+      .add("sr", o.sr)
+      .add("ad", o.ad)
+      .add("theta0_deg", theta0 * 180 / kPi)
+      .add("ct", res.ct)
+      .add("cp", res.cp)
+      .add("eta", res.eta)
+      .add("cl_rms", res.cl_rms)
+      .add("cells", res.cells)
+      .add("steps", res.steps)
+      .add("t_sim", res.t_sim)
+      .add("wall_s", res.wall_s)
+      .add("status", res.status);
   return res;
 }
 

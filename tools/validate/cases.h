@@ -41,11 +41,11 @@ PoissonResult run_poisson(const PoissonOptions& o);
 
 /// Flow past a circular cylinder (diameter D = 1, U = 1): mean C_D, C_L amplitude, Strouhal.
 struct CylinderOptions {
-  int resolution = 16;        ///< cells per D
+  int resolution = 16;  ///< cells per D
   double re = 100;
   double domain_x = 32, domain_y = 16;  ///< in D
-  double x_centre = 8;                   ///< from the inlet, in D
-  double t_end = 150, t_stats = 80;      ///< statistics over [t_stats, t_end] in D/U
+  double x_centre = 8;                  ///< from the inlet, in D
+  double t_end = 150, t_stats = 80;     ///< statistics over [t_stats, t_end] in D/U
   double cfl = 0.8;
   double eps = 1.0;
   std::string series;  ///< if set, write "t cd cl cycles" lines to this file
@@ -63,9 +63,9 @@ CylinderResult run_cylinder(const CylinderOptions& o);
 /// Circle (D = 1) accelerating from rest at a = 1 in fluid at rest in a closed box:
 /// C_a = −F_x / (ρ π R² a) from the pressure force, averaged over t in [t0, t1].
 struct AddedMassOptions {
-  int resolution = 64;       ///< cells per D (C_a converges at first order: 1.14, 1.07, 1.04 at 16, 32, 64)
-  double box = 16;           ///< box side in D
-  double re = 1e4;           ///< a D / ν scale: ν = 1/re
+  int resolution = 64;  ///< cells per D (C_a converges at first order: 1.14, 1.07, 1.04 at 16, 32, 64)
+  double box = 16;      ///< box side in D
+  double re = 1e4;      ///< a D / ν scale: ν = 1/re
   double t0 = 0.02, t1 = 0.1;
   double dt = 0.002;
 };

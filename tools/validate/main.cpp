@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   CLI::App app{"fishrl-validate: BDIM solver validation cases, one JSON object on stdout"};
   std::string which;
   int resolution = 0;
-  double re = 0, t_end = 0, t_stats = -1, domain_x = 0, domain_y = 0, cfl = 0, eps = 0, sr = 0.3, ad = 2.0, cycles = 0;
+  double re = 0, t_end = 0, t_stats = -1, domain_x = 0, domain_y = 0, cfl = 0, eps = 0, sr = 0.3, ad = 2.0,
+         cycles = 0;
   std::string series;
   std::string resolutions = "16,32,64,96,128", srs = "0.2,0.25,0.3,0.35,0.4,0.5";
   bool convergence = false, zero_thrust = false;
@@ -39,7 +40,8 @@ int main(int argc, char** argv) {
   app.add_option("--sr", sr, "pitching-foil: Sr = f D / U");
   app.add_option("--ad", ad, "pitching-foil: A_D = peak-to-peak TE excursion / D");
   app.add_option("--cycles", cycles, "pitching-foil: pitching cycles simulated");
-  app.add_option("--resolutions", resolutions, "convergence table / taylor-green resolutions, comma-separated");
+  app.add_option("--resolutions", resolutions,
+                 "convergence table / taylor-green resolutions, comma-separated");
   app.add_option("--srs", srs, "zero-thrust table: Sr values, comma-separated");
   app.add_option("--series", series, "cylinder: write the force time series to this file");
   std::string output;
@@ -100,18 +102,29 @@ int main(int argc, char** argv) {
         rows.push_back(run_pitching_foil(q).json);
         std::fprintf(stderr, "%s\n", rows.back().str().c_str());
       }
-      out.add("case", "pitching-foil-convergence").add("sr", o.sr).add("ad", o.ad).add("re", o.re).add("rows", rows);
+      out.add("case", "pitching-foil-convergence")
+          .add("sr", o.sr)
+          .add("ad", o.ad)
+          .add("re", o.re)
+          .add("rows", rows);
     } else if (zero_thrust) {
       std::vector<Json> rows;
       for (double s : parse_list(srs)) {
         FoilOptions q = o;
         q.sr = s;
         const ZeroThrust z = find_zero_thrust(q, 0.25, 4.0, 8);
-        rows.push_back(Json().add("sr", z.sr).add("ad_zero_thrust", z.ad).add("st_a", z.st_a).add("bracketed", z.bracketed)
+        rows.push_back(Json()
+                           .add("sr", z.sr)
+                           .add("ad_zero_thrust", z.ad)
+                           .add("st_a", z.st_a)
+                           .add("bracketed", z.bracketed)
                            .add("evaluations", z.evaluations));
         std::fprintf(stderr, "%s\n", rows.back().str().c_str());
       }
-      out.add("case", "pitching-foil-zero-thrust").add("resolution", o.resolution).add("re", o.re).add("rows", rows);
+      out.add("case", "pitching-foil-zero-thrust")
+          .add("resolution", o.resolution)
+          .add("re", o.re)
+          .add("rows", rows);
     } else {
       out = run_pitching_foil(o).json;
     }

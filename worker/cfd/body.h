@@ -86,7 +86,11 @@ struct ProgrammedMotion : Motion {
   Pose at_t0;
   double t0 = 0;
   /// set(t0, pose) = the part is at `pose` at time t0 and moves at pose.velocity, pose.omega.
-  void set(double t0_, const Pose& p) { t0 = t0_; at_t0 = p; ++rev_; }
+  void set(double t0_, const Pose& p) {
+    t0 = t0_;
+    at_t0 = p;
+    ++rev_;
+  }
   /// pose(t) = linear extrapolation from t0; revision() counts set() calls.
   Pose pose(double t) const override;
   long revision() const override { return rev_; }
@@ -131,8 +135,8 @@ class Circle : public Shape {
 /// spacing if the section holds the leading edge, else uniform, ~256 per chord).
 class NacaFoil : public Shape {
  public:
-  NacaFoil(double chord, double thickness, double pivot = 0.0, double camber = 0.0,
-           double camber_pos = 0.4, double s0 = 0.0, double s1 = 1.0);
+  NacaFoil(double chord, double thickness, double pivot = 0.0, double camber = 0.0, double camber_pos = 0.4,
+           double s0 = 0.0, double s1 = 1.0);
   /// distance, radius, frame_box: see Shape.
   double distance(Vec2 xi, Vec2& n) const override;
   double radius() const override { return radius_; }
@@ -144,7 +148,7 @@ class NacaFoil : public Shape {
   double chord_, t_, pivot_, m_, p_, s0_, s1_;
   int k0_ = 0, k1_ = 0;  // polyline nodes of the section
   int nseg_ = 0;
-  std::vector<Vec2> upper_, lower_;  // body-frame polylines (leading edge to trailing edge)
+  std::vector<Vec2> upper_, lower_;      // body-frame polylines (leading edge to trailing edge)
   std::vector<double> inv_up_, inv_lo_;  // 1/|segment|²
   Vec2 cap0_{}, cap1_{};
   double cap_r0_ = 0, cap_r1_ = 0;

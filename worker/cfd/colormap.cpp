@@ -19,15 +19,23 @@ Rgb diverging(double s) {
 namespace {
 // 3×5 glyphs, rows top to bottom, 3 bits per row (MSB left).
 int glyph(char ch, int row) {
-  static const int digits[10][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1},
-                                    {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
+  static const int digits[10][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7},
+                                    {5, 5, 7, 1, 1}, {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1},
+                                    {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
   if (ch >= '0' && ch <= '9') return digits[ch - '0'][row];
   switch (ch) {
-    case '.': return row == 4 ? 2 : 0;
-    case '-': return row == 2 ? 7 : 0;
-    case '+': return (row == 1 || row == 3) ? 2 : row == 2 ? 7 : 0;
-    case 'e': { static const int e[5] = {0, 7, 7, 4, 7}; return e[row]; }
-    default: return 0;
+    case '.':
+      return row == 4 ? 2 : 0;
+    case '-':
+      return row == 2 ? 7 : 0;
+    case '+':
+      return (row == 1 || row == 3) ? 2 : row == 2 ? 7 : 0;
+    case 'e': {
+      static const int e[5] = {0, 7, 7, 4, 7};
+      return e[row];
+    }
+    default:
+      return 0;
   }
 }
 }  // namespace

@@ -12,8 +12,8 @@ namespace {
 template <class S>
 void rhs_component(const float* __restrict q, const float* __restrict wx, const float* __restrict wy,
                    const float* __restrict q0, const float* __restrict V, float* __restrict f, int sx, int sa,
-                   int i0, int i1, int j0, int j1, float nu, float dt, float* __restrict fx, float* __restrict lo,
-                   float* __restrict hi) {
+                   int i0, int i1, int j0, int j1, float nu, float dt, float* __restrict fx,
+                   float* __restrict lo, float* __restrict hi) {
   // Lower y-faces of the first row.
   for (int i = i0; i < i1; ++i) lo[i] = flux<S>(q, wy, j0 * sx + i, sx, sa, nu);
   for (int j = j0; j < j1; ++j) {
@@ -39,8 +39,9 @@ void Flow::conv_diff(const std::array<Field, 2>& q, double dt_g) {
     const int sa = a == 0 ? 1 : sx;
     auto run = [&](auto scheme) {
       using S = decltype(scheme);
-      rhs_component<S>(q[a].data(), q[0].data(), q[1].data(), u0_[a].data(), V_[a].data(), f_[a].data(), sx, sa, i0,
-                       i1, j0, j1, float(nu_g_), float(dt_g), flux_x_.data(), flux_lo_.data(), flux_hi_.data());
+      rhs_component<S>(q[a].data(), q[0].data(), q[1].data(), u0_[a].data(), V_[a].data(), f_[a].data(), sx,
+                       sa, i0, i1, j0, j1, float(nu_g_), float(dt_g), flux_x_.data(), flux_lo_.data(),
+                       flux_hi_.data());
     };
     if (prm_.convection == Convection::Quick)
       run(Quick{});

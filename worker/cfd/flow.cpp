@@ -1,11 +1,11 @@
 // Flow: construction, the Heun step, sub-stepping, CFL and health checks.
 #include "cfd/flow.h"
 
+#include <time.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
-#include <time.h>
 
 #include "cfd/reduce.h"
 
@@ -29,17 +29,22 @@ double ns_since(double& t0) {
 
 const char* to_string(FlowStatus s) {
   switch (s) {
-    case FlowStatus::Ok: return "ok";
-    case FlowStatus::NonFinite: return "non-finite";
-    case FlowStatus::VelocityLimit: return "velocity-limit";
+    case FlowStatus::Ok:
+      return "ok";
+    case FlowStatus::NonFinite:
+      return "non-finite";
+    case FlowStatus::VelocityLimit:
+      return "velocity-limit";
   }
   return "?";
 }
 
 Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
     : prm_(params), body_(std::move(body)), lay_(params.nx, params.ny, 2) {
-  if (prm_.nx < 8 || prm_.ny < 8 || prm_.cells_per_length <= 0 || prm_.nu < 0 || prm_.cfl <= 0 || prm_.eps <= 0)
-    throw std::invalid_argument("FlowParams: need nx, ny >= 8, cells_per_length > 0, nu >= 0, cfl > 0, eps > 0");
+  if (prm_.nx < 8 || prm_.ny < 8 || prm_.cells_per_length <= 0 || prm_.nu < 0 || prm_.cfl <= 0 ||
+      prm_.eps <= 0)
+    throw std::invalid_argument(
+        "FlowParams: need nx, ny >= 8, cells_per_length > 0, nu >= 0, cfl > 0, eps > 0");
   h_ = 1.0 / prm_.cells_per_length;
   nu_g_ = prm_.nu / h_;
   px_ = prm_.bx == BoundaryX::Periodic;
@@ -63,7 +68,8 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
   pois_ = std::make_unique<MultiLevelPoisson>(lay_, px_, py_, mu0_[0].data(), mu0_[1].data(), p_.data(),
                                               sigma_.data());
   if (pois_->levels() < 3)
-    throw std::invalid_argument("FlowParams: nx and ny must be a·2^n with at least 3 multigrid levels (e.g. 576 x 288)");
+    throw std::invalid_argument(
+        "FlowParams: nx and ny must be a·2^n with at least 3 multigrid levels (e.g. 576 x 288)");
   std::fill(u_[0].begin(), u_[0].end(), float(prm_.inflow_u));
   apply_bc(u_);
   measure(0.0);
@@ -187,7 +193,8 @@ FlowStatus Flow::check_and_cfl() {
     const float* __restrict u = u_[0].data() + k0;
     const float* __restrict v = u_[1].data() + k0;
     for (int i = 0; i < nx; ++i)
-      out[i] = std::max(0.f, u[i + 1]) + std::max(0.f, -u[i]) + std::max(0.f, v[i + sx]) + std::max(0.f, -v[i]);
+      out[i] =
+          std::max(0.f, u[i + 1]) + std::max(0.f, -u[i]) + std::max(0.f, v[i + sx]) + std::max(0.f, -v[i]);
     acc.add(out, u, nx, lim);
     acc.add(out, v, nx, lim);
   }
@@ -209,7 +216,8 @@ std::size_t Flow::bytes() const {
   std::size_t b = 0;
   for (int a = 0; a < 2; ++a) {
     b += (u_[a].capacity() + u0_[a].capacity() + f_[a].capacity() + V_[a].capacity() + mu0_[a].capacity() +
-          mu1_[a][0].capacity() + mu1_[a][1].capacity()) * sizeof(float);
+          mu1_[a][0].capacity() + mu1_[a][1].capacity()) *
+         sizeof(float);
   }
   b += (p_.capacity() + sigma_.capacity()) * sizeof(float);
   for (int l = 0; l < pois_->levels(); ++l) {

@@ -35,22 +35,22 @@ enum class BoundaryY { FreeSlip, Periodic };
 enum class Convection { Quick, Central };
 
 struct FlowParams {
-  int nx = 576, ny = 288;          ///< interior cells; each a·2ⁿ with ≥ 4 multigrid levels
-  double cells_per_length = 96;    ///< 1/h: cells per reference length
-  double nu = 1.0 / 6000;          ///< kinematic viscosity in U·L (= 1/Re)
-  double inflow_u = 1.0;           ///< inflow speed U (also the convective exit speed)
-  double cfl = 0.8;                ///< dt = cfl / (max_cell Σ outflow velocity + 5 ν_g), grid units
-  double eps = 1.0;                ///< BDIM kernel half-width ε in cells
+  int nx = 576, ny = 288;        ///< interior cells; each a·2ⁿ with ≥ 4 multigrid levels
+  double cells_per_length = 96;  ///< 1/h: cells per reference length
+  double nu = 1.0 / 6000;        ///< kinematic viscosity in U·L (= 1/Re)
+  double inflow_u = 1.0;         ///< inflow speed U (also the convective exit speed)
+  double cfl = 0.8;              ///< dt = cfl / (max_cell Σ outflow velocity + 5 ν_g), grid units
+  double eps = 1.0;              ///< BDIM kernel half-width ε in cells
   Convection convection = Convection::Quick;
   BoundaryX bx = BoundaryX::InflowOutflow;
   BoundaryY by = BoundaryY::FreeSlip;
-  double velocity_limit = 20.0;    ///< a run whose |u| exceeds this (in U) stops with VelocityLimit
-  double poisson_tol = 1e-4;       ///< rms divergence residual per cell (U), max < 10 tol
-  int poisson_max_cycles = 32;     ///< V-cycles per projection at most
-  int poisson_min_cycles = 1;      ///< V-cycles per projection at least (0 lets p lag a step: noisy forces)
-  Vec2 origin{0, 0};               ///< position of the lower-left domain corner
-  bool remeasure = true;           ///< re-measure the body every step (false: static body)
-  bool integrate_loads = false;    ///< accumulate ∫F dt, ∫M dt, ∫P dt per part over every sub-step
+  double velocity_limit = 20.0;  ///< a run whose |u| exceeds this (in U) stops with VelocityLimit
+  double poisson_tol = 1e-4;     ///< rms divergence residual per cell (U), max < 10 tol
+  int poisson_max_cycles = 32;   ///< V-cycles per projection at most
+  int poisson_min_cycles = 1;    ///< V-cycles per projection at least (0 lets p lag a step: noisy forces)
+  Vec2 origin{0, 0};             ///< position of the lower-left domain corner
+  bool remeasure = true;         ///< re-measure the body every step (false: static body)
+  bool integrate_loads = false;  ///< accumulate ∫F dt, ∫M dt, ∫P dt per part over every sub-step
   /// nu_from_re(Re, length, U) = U length / Re.
   static double nu_from_re(double re, double length = 1.0, double u = 1.0) { return u * length / re; }
 };
@@ -65,7 +65,7 @@ struct PartLoads {
   Vec2 pressure_force{0, 0};  ///< F_p = −∮ p n ds  (n outward from the part)
   Vec2 viscous_force{0, 0};   ///< F_v = ∮ 2ν S·n ds
   double moment = 0;          ///< M = ∮ (x − about) × (−p n + 2ν S·n) ds, z-component
-  double power = 0;           ///< P = −∮ (−p n + 2ν S·n)·V_body ds: power the part puts into the fluid
+  double power = 0;  ///< P = −∮ (−p n + 2ν S·n)·V_body ds: power the part puts into the fluid
   /// force() = F_p + F_v.
   Vec2 force() const { return pressure_force + viscous_force; }
 };
@@ -77,7 +77,7 @@ struct StepTimers {
   double projection_ns = 0;  ///< divergence, multigrid solve, pressure correction
   double rest_ns = 0;        ///< boundary conditions, copies, CFL and health check
   long steps = 0;
-  long vcycles = 0;          ///< V-cycles over all projections
+  long vcycles = 0;  ///< V-cycles over all projections
 };
 
 class Flow {
@@ -145,7 +145,9 @@ class Flow {
   Vec2 velocity_cell(int i, int j) const;
   double mu0_cell(int i, int j) const;
   /// cell_centre(i, j) = position of interior cell (i, j).
-  Vec2 cell_centre(int i, int j) const { return {prm_.origin.x + (i + 0.5) * h_, prm_.origin.y + (j + 0.5) * h_}; }
+  Vec2 cell_centre(int i, int j) const {
+    return {prm_.origin.x + (i + 0.5) * h_, prm_.origin.y + (j + 0.5) * h_};
+  }
   /// Raw storage (for tests and writers): layout, u (x-faces), v (y-faces), p (cells).
   const Layout& layout() const { return lay_; }
   const Field& u() const { return u_[0]; }

@@ -12,9 +12,7 @@
 namespace fishrl::cfd {
 
 /// kern(d) = (1 + cos πd)/2 for |d| < 1, else 0.
-inline double kern(double d) {
-  return std::abs(d) >= 1 ? 0.0 : 0.5 * (1 + std::cos(std::numbers::pi * d));
-}
+inline double kern(double d) { return std::abs(d) >= 1 ? 0.0 : 0.5 * (1 + std::cos(std::numbers::pi * d)); }
 /// kern0(d) = ∫_{−1}^{d} kern: 0 in the solid (d ≤ −1), ½ on the surface, 1 in the fluid (d ≥ 1).
 inline double kern0(double d) {
   if (d <= -1) return 0.0;

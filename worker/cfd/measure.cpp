@@ -49,16 +49,20 @@ void Flow::measure(double t) {
   const int nb = std::min(nparts, 64);
   for (int k = 0; k < nb; ++k) {
     const Box b = body_->bounds_part(k, t);
-    IBox ib{std::max(1, to_index(b.lo.x - margin, prm_.origin.x)), std::min(lay_.sx - 2, to_index(b.hi.x + margin, prm_.origin.x) + 1),
-            std::max(1, to_index(b.lo.y - margin, prm_.origin.y)), std::min(lay_.sy - 2, to_index(b.hi.y + margin, prm_.origin.y) + 1)};
+    IBox ib{std::max(1, to_index(b.lo.x - margin, prm_.origin.x)),
+            std::min(lay_.sx - 2, to_index(b.hi.x + margin, prm_.origin.x) + 1),
+            std::max(1, to_index(b.lo.y - margin, prm_.origin.y)),
+            std::min(lay_.sy - 2, to_index(b.hi.y + margin, prm_.origin.y) + 1)};
     boxes[k] = ib;
-    ui0 = std::min(ui0, ib.i0), ui1 = std::max(ui1, ib.i1), uj0 = std::min(uj0, ib.j0), uj1 = std::max(uj1, ib.j1);
+    ui0 = std::min(ui0, ib.i0), ui1 = std::max(ui1, ib.i1), uj0 = std::min(uj0, ib.j0),
+    uj1 = std::max(uj1, ib.j1);
   }
   if (ui1 < ui0 || uj1 < uj0) return;
   band_i0_ = ui0, band_i1_ = ui1, band_j0_ = uj0, band_j1_ = uj1;
   const float inf = std::numeric_limits<float>::infinity();
   for (int a = 0; a < 2; ++a)
-    for (int j = uj0; j <= uj1; ++j) std::fill(f_[a].data() + j * sx + ui0, f_[a].data() + j * sx + ui1 + 1, inf);
+    for (int j = uj0; j <= uj1; ++j)
+      std::fill(f_[a].data() + j * sx + ui0, f_[a].data() + j * sx + ui1 + 1, inf);
   // 3. Sample every part on the faces of its box; the nearest part wins.
   for (int part = 0; part < nparts; ++part) {
     const IBox ib = part < 64 ? boxes[part] : IBox{ui0, ui1, uj0, uj1};

@@ -9,7 +9,8 @@
 namespace fishrl::cfd {
 
 template <class T>
-MultiLevelPoissonT<T>::MultiLevelPoissonT(const Layout& fine, bool periodic_x, bool periodic_y, T* Lx, T* Ly, T* x, T* b)
+MultiLevelPoissonT<T>::MultiLevelPoissonT(const Layout& fine, bool periodic_x, bool periodic_y, T* Lx, T* Ly,
+                                          T* x, T* b)
     : px_(periodic_x), py_(periodic_y) {
   Level l0;
   l0.lay = fine;
@@ -51,9 +52,11 @@ void MultiLevelPoissonT<T>::fill_ghosts(Level& lv, T* a) const {
   }
   if (py_) {
     for (int j = 0; j < L.g; ++j)
-      std::copy(a + std::size_t(j + L.ny) * L.sx, a + std::size_t(j + L.ny + 1) * L.sx, a + std::size_t(j) * L.sx);
+      std::copy(a + std::size_t(j + L.ny) * L.sx, a + std::size_t(j + L.ny + 1) * L.sx,
+                a + std::size_t(j) * L.sx);
     for (int j = L.g + L.ny; j < L.sy; ++j)
-      std::copy(a + std::size_t(j - L.ny) * L.sx, a + std::size_t(j - L.ny + 1) * L.sx, a + std::size_t(j) * L.sx);
+      std::copy(a + std::size_t(j - L.ny) * L.sx, a + std::size_t(j - L.ny + 1) * L.sx,
+                a + std::size_t(j) * L.sx);
   }
 }
 
@@ -151,7 +154,8 @@ void MultiLevelPoissonT<T>::residual(Level& lv, double* rms, double* rmax) {
     const int k0 = L.cell(0, j);
     for (int k = k0; k < k0 + nx; ++k) {
       const T sum = Lx[k] + Lx[k + 1] + Ly[k] + Ly[k + sx];
-      const T Ax = Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1] + Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx] - sum * x[k];
+      const T Ax =
+          Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1] + Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx] - sum * x[k];
       const T res = b[k] - Ax;
       r[k] = res * T(iD[k] != T(0));
     }
@@ -225,7 +229,8 @@ void MultiLevelPoissonT<T>::coarse_solve(Level& lv) {
         const T* Lx = lv.Lx;
         const T* Ly = lv.Ly;
         const T sum = Lx[k] + Lx[k + 1] + Ly[k] + Ly[k + sx];
-        const T Ap = Lx[k] * p[k - 1] + Lx[k + 1] * p[k + 1] + Ly[k] * p[k - sx] + Ly[k + sx] * p[k + sx] - sum * p[k];
+        const T Ap =
+            Lx[k] * p[k - 1] + Lx[k + 1] * p[k + 1] + Ly[k] * p[k - sx] + Ly[k + sx] * p[k + sx] - sum * p[k];
         q[k] = lv.iD[k] != T(0) ? Ap : T(0);
         pq += double(p[k]) * q[k];
       }

@@ -20,10 +20,10 @@ namespace fishrl::cfd {
 
 /// Outcome of one multigrid solve.
 struct PoissonResult {
-  int cycles = 0;          ///< V-cycles taken
-  double r0_rms = 0;       ///< rms residual before the first cycle (times scale)
-  double r_rms = 0;        ///< rms residual at the end (times scale)
-  double r_max = 0;        ///< max |residual| at the end (times scale)
+  int cycles = 0;     ///< V-cycles taken
+  double r0_rms = 0;  ///< rms residual before the first cycle (times scale)
+  double r_rms = 0;   ///< rms residual at the end (times scale)
+  double r_max = 0;   ///< max |residual| at the end (times scale)
   bool converged = false;
 };
 
@@ -41,9 +41,10 @@ class MultiLevelPoissonT {
   /// update(): recompute every level's diagonal and the coarse coefficients from level-0 L.
   void update();
 
-  /// solve(tol, max_cycles, scale, min_cycles): at least min_cycles, then V-cycles on A x = b from the current x (warm start) until
-  /// rms(r)·scale < tol and max|r|·scale < 10 tol. The mean of b over active cells is removed first
-  /// (all-Neumann problem). Writes rms(r)·scale after each cycle to history() (up to 64 cycles).
+  /// solve(tol, max_cycles, scale, min_cycles): at least min_cycles, then V-cycles on A x = b from the
+  /// current x (warm start) until rms(r)·scale < tol and max|r|·scale < 10 tol. The mean of b over active
+  /// cells is removed first (all-Neumann problem). Writes rms(r)·scale after each cycle to history() (up to
+  /// 64 cycles).
   Result solve(double tol, int max_cycles, double scale = 1.0, int min_cycles = 0);
 
   /// history()[c] = rms residual after cycle c (c = 0: before the first), times scale.
@@ -51,8 +52,8 @@ class MultiLevelPoissonT {
   /// levels() = number of grid levels; layout(l) = the layout of level l (0 finest).
   int levels() const { return int(levels_.size()); }
   const Layout& layout(int l) const { return levels_[l].lay; }
-  int post_smooth = 2;  ///< RBGS sweeps after the coarse correction
-  int pre_smooth = 1;   ///< RBGS sweeps before restriction on coarse levels
+  int post_smooth = 2;      ///< RBGS sweeps after the coarse correction
+  int pre_smooth = 1;       ///< RBGS sweeps before restriction on coarse levels
   int pre_smooth_fine = 0;  ///< RBGS sweeps before restriction on level 0 (0: start from r)
 
  private:

@@ -9,7 +9,8 @@ namespace {
 
 double camber_line(double s, double m, double p) {
   if (m == 0 || p <= 0 || p >= 1) return 0;
-  return s < p ? m / (p * p) * (2 * p * s - s * s) : m / ((1 - p) * (1 - p)) * ((1 - 2 * p) + 2 * p * s - s * s);
+  return s < p ? m / (p * p) * (2 * p * s - s * s)
+               : m / ((1 - p) * (1 - p)) * ((1 - 2 * p) + 2 * p * s - s * s);
 }
 }  // namespace
 
@@ -21,7 +22,12 @@ double NacaFoil::half_thickness(double s) const {
 
 NacaFoil::NacaFoil(double chord, double thickness, double pivot, double camber, double camber_pos, double s0,
                    double s1)
-    : chord_(chord), t_(thickness), pivot_(pivot), m_(camber), p_(camber_pos), s0_(std::clamp(s0, 0.0, 1.0)),
+    : chord_(chord),
+      t_(thickness),
+      pivot_(pivot),
+      m_(camber),
+      p_(camber_pos),
+      s0_(std::clamp(s0, 0.0, 1.0)),
       s1_(std::clamp(s1, 0.0, 1.0)) {
   if (s1_ <= s0_) s1_ = std::min(1.0, s0_ + 1e-6);
   // Nodes: quadratic clustering s = s1 (k/M)² with M = 512 when the section contains the leading
@@ -76,10 +82,10 @@ double NacaFoil::distance(Vec2 xi, Vec2& n) const {
   };
   // Surface heights at sc from the polylines (consistent with the segments searched below).
   const int kc = std::clamp(int(index_of(sc)), 0, kSegments - 1);
-  const double w = (upper_[kc + 1].x > upper_[kc].x)
-                       ? std::clamp((sc - pivot_) * chord_ - upper_[kc].x, 0.0, upper_[kc + 1].x - upper_[kc].x) /
-                             (upper_[kc + 1].x - upper_[kc].x)
-                       : 0.0;
+  const double w = (upper_[kc + 1].x > upper_[kc].x) ? std::clamp((sc - pivot_) * chord_ - upper_[kc].x, 0.0,
+                                                                  upper_[kc + 1].x - upper_[kc].x) /
+                                                           (upper_[kc + 1].x - upper_[kc].x)
+                                                     : 0.0;
   const double yu = upper_[kc].y + w * (upper_[kc + 1].y - upper_[kc].y);
   const double yl = lower_[kc].y + w * (lower_[kc + 1].y - lower_[kc].y);
   const bool inside = s >= s0_ && s <= s1_ && xi.y <= yu && xi.y >= yl;

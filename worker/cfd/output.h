@@ -16,9 +16,9 @@ enum class PngField { Vorticity, Pressure };
 
 struct PngOptions {
   PngField field = PngField::Vorticity;
-  double range = 0;       ///< colour scale ±range (0: automatic, the 99th percentile of |value|)
+  double range = 0;  ///< colour scale ±range (0: automatic, the 99th percentile of |value|)
   int pixels_per_cell = 1;
-  bool colorbar = true;   ///< a colour bar with its ±range labels at the right
+  bool colorbar = true;  ///< a colour bar with its ±range labels at the right
 };
 
 /// write_png(flow, path, options): 8-bit RGB picture of vorticity or pressure (pressure relative

@@ -39,7 +39,7 @@ bool write_png(const Flow& flow, const std::string& path, const PngOptions& o) {
     if (!(range > 0)) range = 1;
   }
   const int H = ny * s;
-  const int fs = H >= 200 ? 2 : 1;                          // label font scale
+  const int fs = H >= 200 ? 2 : 1;                                 // label font scale
   const int bar_w = o.colorbar ? 8 + 14 + 3 + 8 * 4 * fs + 4 : 0;  // bar + labels of up to 8 characters
   const int W = nx * s + bar_w;
   std::vector<std::uint8_t> img(std::size_t(W) * H * 3, 255);

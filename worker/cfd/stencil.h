@@ -5,7 +5,9 @@
 namespace fishrl::cfd {
 
 /// median(a, b, c) = the middle value of three.
-inline float median(float a, float b, float c) { return std::max(std::min(a, b), std::min(std::max(a, b), c)); }
+inline float median(float a, float b, float c) {
+  return std::max(std::min(a, b), std::min(std::max(a, b), c));
+}
 
 /// quick(u, c, d): face value between c (upwind cell) and d (downwind), u the cell before c.
 /// κ = 1/3 upwind interpolation (5c + 2d − u)/6 bounded by a median limiter of steepness 10:

@@ -34,7 +34,8 @@ TEST(Gae, TruncationAndFragmentEndBootstrap) {
 TEST(Gae, EpisodeBoundaryInsideTheSequence) {
   // Steps 0,1 are one episode, step 2 starts another. V(s'_t): 1.0, 7.0 (final obs), 2.0.
   const std::vector<float> next = {1.0f, 7.0f, 2.0f};
-  {  // terminated at step 1: delta1 = 2 - 1 = 1, A1 = 1 (nothing flows across), A0 = 1.4 + 0.72 = 2.12; A2 = 3.3
+  {  // terminated at step 1: delta1 = 2 - 1 = 1, A1 = 1 (nothing flows across), A0 = 1.4 + 0.72 = 2.12; A2
+     // = 3.3
     const bool term[] = {false, true, false}, ended[] = {false, true, true};
     auto out = gae(r, v, next, term, ended, g, l);
     expect_near(out.advantages, {2.12, 1.0, 3.3});

@@ -1,6 +1,6 @@
 // PPO with the transformer policy learns Pendulum-v1 in-process, on a small budget that tells learning from
-// chance (random policy about -1230; the mean of the last 20 episodes must beat -700). About 45 s on one core,
-// hence labelled integration; the full 200k-step bar is tools/ppo_pendulum.
+// chance (random policy about -1230; the mean of the last 20 episodes must beat -700). About 45 s on one
+// core, hence labelled integration; the full 200k-step bar is tools/ppo_pendulum.
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
 

@@ -120,10 +120,12 @@ TEST(ActorCritic, CausalMaskKeepsLaterInputsFromEarlierPositions) {
   auto len = torch::tensor({6L, 6L});
   auto h = trunk->encode_all(x, len);
   auto y = x.clone();
-  y.index_put_({torch::indexing::Slice(), 3}, torch::randn({2, 4}) * 10);  // change position 3 ("the future" of 0..2)
+  y.index_put_({torch::indexing::Slice(), 3},
+               torch::randn({2, 4}) * 10);  // change position 3 ("the future" of 0..2)
   auto h2 = trunk->encode_all(y, len);
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(torch::equal(h.select(1, i), h2.select(1, i))) << "position " << i;
-  for (int i = 3; i < 6; ++i) EXPECT_FALSE(torch::allclose(h.select(1, i), h2.select(1, i))) << "position " << i;
+  for (int i = 3; i < 6; ++i)
+    EXPECT_FALSE(torch::allclose(h.select(1, i), h2.select(1, i))) << "position " << i;
 }
 
 TEST(ActorCritic, NoDropoutTrainAndEvalAgree) {
@@ -145,8 +147,9 @@ TEST(WeightsBlob, DetectsCorruptionTruncationAndOtherArchitectures) {
   std::string bad = blob;
   bad[bad.size() / 2] ^= 0x20;
   EXPECT_THROW(fishrl::policy::PolicyRuntime::from_blob(cfg, 3, 1, {-2}, {2}, bad), std::runtime_error);
-  EXPECT_THROW(fishrl::policy::PolicyRuntime::from_blob(cfg, 3, 1, {-2}, {2}, blob.substr(0, blob.size() - 1)),
-               std::runtime_error);
+  EXPECT_THROW(
+      fishrl::policy::PolicyRuntime::from_blob(cfg, 3, 1, {-2}, {2}, blob.substr(0, blob.size() - 1)),
+      std::runtime_error);
   auto other = cfg;
   other.set_hidden(32);
   EXPECT_THROW(fishrl::policy::PolicyRuntime::from_blob(other, 3, 1, {-2}, {2}, blob), std::runtime_error);

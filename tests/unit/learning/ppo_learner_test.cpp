@@ -84,7 +84,7 @@ class BothArchs : public ::testing::TestWithParam<PolicyConfig::Arch> {};
 TEST_P(BothArchs, WeightBlobActsOnTheWorkerAsOnTheLearner) {
   auto o = options(GetParam());
   PpoLearner L(o);
-  L.update(rollout(L, o, 256, 1));  // non-trivial weights and observation normaliser
+  L.update(rollout(L, o, 256, 1));                           // non-trivial weights and observation normaliser
   auto det = rollout(L, o, 150, 2, /*deterministic=*/true);  // one episode of 100, one fragment of 50
   ASSERT_EQ(det.size(), 2u);
   for (const auto& t : det) {
@@ -124,7 +124,9 @@ TEST_P(BothArchs, RatioIsOneOnTheFirstMinibatch) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Learning, BothArchs, ::testing::Values(PolicyConfig::MLP, PolicyConfig::TRANSFORMER),
-                         [](const auto& info) { return info.param == PolicyConfig::MLP ? "Mlp" : "Transformer"; });
+                         [](const auto& info) {
+                           return info.param == PolicyConfig::MLP ? "Mlp" : "Transformer";
+                         });
 
 TEST(PpoLearner, UpdateChangesWeightsAndCounters) {
   auto o = options(PolicyConfig::MLP);
@@ -160,7 +162,8 @@ TEST(Checkpoint, SaveLoadResumesExactly) {
   const auto saved_state = A.flat_state();
   const auto saved = A.counters();
   const std::string blob = A.weights_blob();
-  const std::map<std::string, std::string> extras = {{"ledger", std::string("a\0b\xff", 4)}, {"episodes", "12"}};
+  const std::map<std::string, std::string> extras = {{"ledger", std::string("a\0b\xff", 4)},
+                                                     {"episodes", "12"}};
   A.save_checkpoint(dir.string(), -500.0, extras, 3);
   auto next = rollout(A, o, 256, 3);
   auto next_copy = next;
@@ -203,7 +206,8 @@ TEST(Checkpoint, KeepsLastKAndBestAndRefusesCorruptFiles) {
   B.load_checkpoint(fishrl::ppo::best_checkpoint_path(dir.string()));
   EXPECT_EQ(B.counters().iteration, 2u);  // the -300 one
   EXPECT_EQ(B.counters().best_metric, -300);
-  for (auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos);
+  for (auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos);
 
   std::string bytes = fishrl::ppo::read_file(files.back());
   bytes[bytes.size() / 3] ^= 1;
@@ -236,7 +240,8 @@ TEST(BehaviourCloning, FitsALinearTargetAndSetsLogStd) {
       for (int i = 0; i < 50; ++i) {
         float x[3] = {U(rng) + 0.5f, U(rng), U(rng) * 0.5f};
         t.obs.insert(t.obs.end(), x, x + 3);
-        for (int k = 0; k < 2; ++k) t.action.push_back(W[k][0] * x[0] + W[k][1] * x[1] + W[k][2] * x[2] + b[k]);
+        for (int k = 0; k < 2; ++k)
+          t.action.push_back(W[k][0] * x[0] + W[k][1] * x[1] + W[k][2] * x[2] + b[k]);
         t.reward.push_back(0);
       }
     }

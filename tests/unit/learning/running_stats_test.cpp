@@ -81,9 +81,9 @@ TEST(RewardScaler, FragmentsOfOneEpisodeContinueItsReturn) {
 TEST(RewardScaler, NewEpisodeStartsFromZeroAndClips) {
   RewardScaler sc(0.9, 2.0);
   std::vector<float> e1 = {10, 10};
-  sc.scale(1, 0, false, e1);             // episode 1 still running (R = 19)
+  sc.scale(1, 0, false, e1);  // episode 1 still running (R = 19)
   std::vector<float> e2 = {1};
-  sc.scale(2, 0, true, e2);              // episode 2: R = 1, not 0.9*19 + 1
+  sc.scale(2, 0, true, e2);  // episode 2: R = 1, not 0.9*19 + 1
   // returns seen: 10, 19, 1
   EXPECT_NEAR(e2[0], 1.0 / std::sqrt(pooled_var({10, 19, 1}) + 1e-8), 1e-5);
   EXPECT_FLOAT_EQ(e1[0], 2.0f);  // 10 / sqrt(~1e-4 var... ) clipped at +2
