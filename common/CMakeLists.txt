@@ -4,6 +4,7 @@ add_library(fishrl_common STATIC
   log.cpp
   config_load.cpp
   config_check.cpp
+  gait_search_rules.cpp
   wire.cpp
   capture.cpp
   capture_episodes.cpp

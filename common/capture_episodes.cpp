@@ -18,7 +18,9 @@ uint32_t CapturedEpisode::frames() const {
 }
 
 CaptureStats read_captured_episodes(const std::string& path,
-                                    const std::function<void(CapturedEpisode&&)>& on_episode) {
+                                    const std::function<void(CapturedEpisode&&)>& on_episode,
+                                    const std::set<uint64_t>* only) {
+  auto wanted = [only](uint64_t episode_id) { return !only || only->count(episode_id) > 0; };
   CaptureStats st;
   CaptureReader reader(path);
   std::map<std::pair<uint64_t, uint32_t>, std::vector<wire::FrameChunk>> open;
@@ -31,6 +33,7 @@ CaptureStats read_captured_episodes(const std::string& path,
         st.header = rec.header();
         break;
       case capture::Record::kChunk: {
+        if (!wanted(rec.chunk().episode_id())) break;
         ++st.chunks;
         st.frames += rec.chunk().frames_size();
         auto key = std::make_pair(rec.chunk().episode_id(), rec.chunk().attempt());
@@ -38,10 +41,14 @@ CaptureStats read_captured_episodes(const std::string& path,
         break;
       }
       case capture::Record::kSpec:
-        specs[rec.spec().episode_id()] = rec.spec();
+        if (wanted(rec.spec().episode_id())) specs[rec.spec().episode_id()] = rec.spec();
         break;
       case capture::Record::kSummary: {
         const auto& s = rec.summary();
+        if (!wanted(s.episode_id())) {
+          ++st.skipped_episodes;
+          break;
+        }
         auto key = std::make_pair(s.episode_id(), s.attempt());
         CapturedEpisode ep;
         ep.summary = s;

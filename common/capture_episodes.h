@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@ struct CapturedEpisode {
 struct CaptureStats {
   uint64_t records = 0, chunks = 0, frames = 0, episodes = 0;
   uint64_t orphan_chunks = 0;  // chunks of attempts that never completed (lost workers, or the torn end)
+  uint64_t skipped_episodes = 0;  // accepted episodes left out by the `only` filter
   int64_t torn_tail_offset = -1;
   std::vector<CaptureProblem> corruptions;
   capture::Header header;
@@ -28,7 +30,10 @@ struct CaptureStats {
 
 // Reads the whole capture, calling `on_episode` for each accepted episode in acceptance order.
 // Throws std::runtime_error if the file is not a capture file; corruption and torn tails go into the stats.
+// `only` (optional): deliver just these episode ids; the chunks of others are not kept (a gait search's
+// capture is large and BC wants a few of its episodes), and chunks/frames/episodes count the kept ones.
 CaptureStats read_captured_episodes(const std::string& path,
-                                    const std::function<void(CapturedEpisode&&)>& on_episode);
+                                    const std::function<void(CapturedEpisode&&)>& on_episode,
+                                    const std::set<uint64_t>* only = nullptr);
 
 }  // namespace fishrl

@@ -9,6 +9,7 @@
 
 #include "config_check.h"
 #include "crc32c.h"
+#include "gait_search_rules.h"
 
 namespace fishrl {
 namespace {
@@ -52,9 +53,33 @@ std::vector<std::string> cross_checks(const RunConfig& c, const std::string& sou
   return e;
 }
 
+// "FILE:LINE:COL: field a.b[2].c: " for a rule's field path; the line is that of the deepest part of the path
+// written in the text (a default has none, so its enclosing message is named).
+std::string where_path(const std::string& source, const google::protobuf::TextFormat::ParseInfoTree* tree,
+                       const FieldPath& path) {
+  const google::protobuf::Descriptor* d = RunConfig::descriptor();
+  std::string name;
+  int line = -1, col = -1;
+  for (const auto& [field, index] : path) {
+    if (!name.empty()) name += '.';
+    name += field;
+    if (index >= 0) name += '[' + std::to_string(index) + ']';
+    const auto* f = d ? d->FindFieldByName(field) : nullptr;
+    if (!f) break;
+    if (tree) {
+      const auto loc = tree->GetLocation(f, f->is_repeated() ? std::max(index, 0) : -1);
+      if (loc.line >= 0) line = loc.line + 1, col = loc.column + 1;
+      tree = f->message_type() ? tree->GetTreeForNested(f, f->is_repeated() ? std::max(index, 0) : -1) : nullptr;
+    }
+    d = f->message_type();
+  }
+  return where(source, line, col) + "field " + name + ": ";
+}
+
 }  // namespace
 
-RunConfig parse_config_text(const std::string& text, const std::string& source) {
+RunConfig parse_config_text(const std::string& text, const std::string& source,
+                            const std::function<void(RunConfig&)>& adjust) {
   RunConfig cfg;
   google::protobuf::TextFormat::Parser parser;
   Collector collector(source);
@@ -69,10 +94,12 @@ RunConfig parse_config_text(const std::string& text, const std::string& source) 
     if (collector.errors_.empty()) msg += "\n  could not parse (protobuf text format expected)";
     throw ConfigError(msg);
   }
+  if (adjust) adjust(cfg);
   std::vector<std::string> errors;
   for (auto& p : check_ranges(cfg, &tree))
     errors.push_back(where(source, p.line, p.column) + "field " + p.path + ": " + p.message);
   for (auto& e : cross_checks(cfg, source)) errors.push_back(e);
+  for (auto& p : gait_search_rules(cfg)) errors.push_back(where_path(source, &tree, p.path) + p.message);
   if (!errors.empty()) {
     std::string msg = "bad config " + source + ":";
     for (auto& e : errors) msg += "\n  " + e;
@@ -81,14 +108,14 @@ RunConfig parse_config_text(const std::string& text, const std::string& source) 
   return cfg;
 }
 
-RunConfig load_config_file(const std::string& path) {
+RunConfig load_config_file(const std::string& path, const std::function<void(RunConfig&)>& adjust) {
   std::ifstream in(path);
   if (!in)
     throw ConfigError("cannot read config file '" + path +
                       "': check the path (configs live in deploy/configs/)");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_config_text(ss.str(), path);
+  return parse_config_text(ss.str(), path, adjust);
 }
 
 std::string config_to_text(const RunConfig& cfg) {

@@ -1,5 +1,6 @@
 // Loading a RunConfig from protobuf text format, with errors that name the file, line and field.
 #pragma once
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -14,10 +15,13 @@ struct ConfigError : std::runtime_error {
 
 // Parses text (named `source` in messages), rejects unknown fields, checks every number against its range
 // (field options in config.proto) and the cross-field rules. Throws ConfigError listing every problem.
-RunConfig parse_config_text(const std::string& text, const std::string& source);
+// `adjust` (optional) changes the parsed config before the checks, e.g. a tool that forces job.mode, so the
+// rules judge what will run while errors still point into the file.
+RunConfig parse_config_text(const std::string& text, const std::string& source,
+                            const std::function<void(RunConfig&)>& adjust = {});
 
 // Reads and parses a file; a missing or unreadable file is a ConfigError too.
-RunConfig load_config_file(const std::string& path);
+RunConfig load_config_file(const std::string& path, const std::function<void(RunConfig&)>& adjust = {});
 
 // The resolved config (defaults filled in) in text format, as saved into a run directory.
 std::string config_to_text(const RunConfig& cfg);

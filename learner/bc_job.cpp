@@ -5,9 +5,12 @@
 
 #include <filesystem>
 #include <future>
+#include <set>
 
 #include "capture_episodes.h"
+#include "config_load.h"
 #include "env.h"
+#include "gaits_csv.h"
 #include "policy_runtime.h"
 #include "ppo_job.h"
 #include "ppo_learner.h"
@@ -31,7 +34,8 @@ class BcJob final : public Job {
           "BC reference: {} episodes ({} frames) from {}{}", st.episodes, st.frames, path,
           st.corruptions.empty() ? "" : fmt::format(" ({} corrupt regions skipped)", st.corruptions.size()));
     }
-    to_lease_ = cfg.job().bc_captures_size() ? 0 : cfg.job().episodes();
+    if (!cfg.job().bc_gait_run().empty()) load_best_gaits(cfg.job().bc_gait_run());
+    to_lease_ = cfg.job().bc_captures_size() || !cfg.job().bc_gait_run().empty() ? 0 : cfg.job().episodes();
   }
 
   std::string name() const override { return "bc"; }
@@ -75,6 +79,42 @@ class BcJob final : public Job {
   }
 
  private:
+  // The captured episodes of a gait search's best gaits (job.bc_gait_run; docs/gait-search.md).
+  void load_best_gaits(const std::string& dir) {
+    const auto& gs = cfg_.job().gait_search();
+    const GaitRank by = gait_rank(gs.rank_by());
+    const auto ids = best_gait_episode_ids(dir + "/gaits.csv", by, gs.keep_best());
+    if (ids.empty())
+      throw std::runtime_error(dir + "/gaits.csv has no gait that ran to its time limit" +
+                               std::string(by == GaitRank::kEta ? " with C_T > 0" : "") +
+                               ": finish or widen that search, or set job.gait_search.rank_by");
+    if (by == GaitRank::kReturn) warn_if_other_preference(dir);
+    const std::set<uint64_t> want(ids.begin(), ids.end());
+    const auto st = read_captured_episodes(
+        dir + "/capture.fishrec",
+        [&](CapturedEpisode&& e) { reference_.push_back(to_trajectory(e.spec, e.chunks)); }, &want);
+    if (st.episodes < want.size())
+      spdlog::warn("BC: {} of the best {} gaits' episodes are missing from {}/capture.fishrec (learner.capture off, "
+                   "or the capture was cut)",
+                   want.size() - st.episodes, want.size(), dir);
+    spdlog::info("BC reference: the best {} gaits by {} of {}: {} episodes ({} frames)", ids.size(),
+                 GaitSearch::Rank_Name(gs.rank_by()), dir, st.episodes, st.frames);
+  }
+
+  // Returns in gaits.csv carry the alpha, beta of the search's env; ranking by them serves that preference.
+  void warn_if_other_preference(const std::string& dir) const {
+    try {
+      const RunConfig search = load_config_file(dir + "/config.pbtxt");
+      const auto &a = search.env().fish(), &b = cfg_.env().fish();
+      if (a.alpha() != b.alpha() || a.beta() != b.beta())
+        spdlog::warn("BC: the gaits of {} were ranked by returns with alpha {} beta {}, this run has alpha {} beta "
+                     "{}: the best gaits are that search's preference; rank_by CT or ETA does not depend on it",
+                     dir, a.alpha(), a.beta(), b.alpha(), b.beta());
+    } catch (const std::exception& e) {
+      spdlog::warn("BC: cannot read {}/config.pbtxt to compare reward preferences: {}", dir, e.what());
+    }
+  }
+
   void finish(const ppo::BcStats& st) {
     ppo::ProgressCsv csv(run_dir_ + "/bc_progress.csv");
     for (size_t e = 0; e < st.train_loss.size(); ++e) {

@@ -1,6 +1,7 @@
 #include "job.h"
 
 #include "bc_job.h"
+#include "gaits_job.h"
 #include "ppo_job.h"
 
 #include <spdlog/fmt/fmt.h>
@@ -73,6 +74,8 @@ std::unique_ptr<Job> make_job(const RunConfig& cfg, const std::string& run_dir) 
       return make_bc_job(cfg, run_dir);
     case JobConfig::PIPELINE:
       return make_pipeline_job(cfg, run_dir);
+    case JobConfig::GAITS:
+      return make_gaits_job(cfg, run_dir);
     default:
       break;
   }

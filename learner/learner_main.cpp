@@ -1,19 +1,13 @@
 // fishrl-learner: serves episodes to workers, accepts their frames, trains, and writes the run directory.
 #include <CLI/CLI.hpp>
 #include <cstdlib>
-#include <iostream>
 
 #include "config_load.h"
 #include "default_config.h"
 #include "job.h"
-#include "learner_daemon.h"
+#include "learner_run.h"
 #include "log.h"
 #include "ppo_job.h"
-#include "stop_signals.h"
-
-namespace {
-fishrl::LearnerDaemon* g_daemon = nullptr;
-}  // namespace
 
 int main(int argc, char** argv) {
   setenv("OPENBLAS_NUM_THREADS", "1", 0);
@@ -33,7 +27,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", level, "trace, debug, info, warn, error");
   CLI11_PARSE(app, argc, argv);
   fishrl::init_logging("learner", level);
-  try {
+  return fishrl::guarded_main([&] {
     if (!resume.empty()) {
       run_dir = resume;
       if (config_path.empty()) config_path = resume + "/config.pbtxt";
@@ -48,18 +42,7 @@ int main(int argc, char** argv) {
     else if (!resume.empty() && cfg.job().mode() == fishrl::JobConfig::PPO)
       job = fishrl::make_ppo_job(cfg, fishrl::PpoJobOptions{run_dir, true, ""});
     else
-      job = fishrl::make_job(cfg, run_dir);
-    fishrl::LearnerDaemon daemon(cfg, run_dir, std::move(job));
-    g_daemon = &daemon;
-    fishrl::install_stop_signals([] {
-      if (g_daemon) g_daemon->stop();
-    });
-    return daemon.run();
-  } catch (const fishrl::ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 1;
-  }
+      job = fishrl::make_job(cfg, run_dir);  // GAITS resumes from run_dir by itself
+    return fishrl::serve_job(cfg, run_dir, std::move(job));
+  });
 }

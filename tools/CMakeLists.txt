@@ -1,6 +1,7 @@
 add_subdirectory(bench)
 add_subdirectory(replay)
 add_subdirectory(episode)
+add_subdirectory(flow)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validate/CMakeLists.txt)
   add_subdirectory(validate)
 endif()

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 
+#include "fish/spin_up_cache.h"
 #include "log.h"
 #include "network_policy.h"
 #include "stop_signals.h"
@@ -26,7 +27,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10u, 600000u));
   app.add_flag("--persist", opt.persist, "on Shutdown keep waiting for the next learner (systemd daemons)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error");
+  std::string cache_dir;
+  auto* cache_opt = app.add_option("--cache-dir", cache_dir,
+                                   "developed fish flows kept here (\"\" = off); default $FISHRL_CACHE_DIR, "
+                                   "$XDG_CACHE_HOME/fishrl or ~/.cache/fishrl");
   CLI11_PARSE(app, argc, argv);
+  if (cache_opt->count()) fishrl::fish::set_spin_up_cache_dir(cache_dir);
   fishrl::init_logging("worker", level);
   fishrl::init_worker_threads();
   fishrl::WorkerDaemon daemon(opt, fishrl::network_policy_factory());

@@ -16,3 +16,7 @@ add_test(NAME integration.fish_episode
                  --gait 0,0.01,0.03,0,12.566,0,0,1.5708,0)
 set_tests_properties(integration.fish_episode PROPERTIES LABELS integration TIMEOUT 120
   PASS_REGULAR_EXPRESSION "\"ct\":[-0-9.e]+,\"cl\":[-0-9.e]+,\"cp\":[-0-9.e]+,\"eta\":[-0-9.e]+,\"st\":[-0-9.e]+,\"return\":[-0-9.e]+,\"steps\":200,\"early_stop\":null")
+# A fish gait beyond the hard limits: every episode stops early with its reason; the worker keeps serving.
+add_test(NAME integration.fish_early_stop
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fish_early_stop.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.fish_early_stop PROPERTIES LABELS integration TIMEOUT 200 RUN_SERIAL ON)

@@ -8,3 +8,7 @@ fishrl_test(cfd_physics_tests
   SOURCES test_validation.cpp
   LIBS fishrl_validate_cases fishrl_cfd
   LABEL physics)
+fishrl_test(test_fish_symmetry
+  SOURCES test_fish_symmetry.cpp
+  LIBS fishrl_fish fishrl_env
+  LABEL physics)

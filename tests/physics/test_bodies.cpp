@@ -95,13 +95,40 @@ TEST(Naca, DistanceMatchesTheAnalyticOutline) {
     const bool inside = p.x > 0 && p.x < 1 && std::abs(p.y) < foil.half_thickness(p.x);
     EXPECT_NEAR(std::abs(d), ref, 2e-5) << p.x << "," << p.y;
     EXPECT_EQ(d < 0, inside) << p.x << "," << p.y;
-    EXPECT_NEAR(norm(n), 1.0, 1e-9);
+    if (p.y != 0 || !inside) {
+      EXPECT_NEAR(norm(n), 1.0, 1e-9);
+    }
   }
+  Vec2 n_axis;
+  foil.distance({0.5, 0.0}, n_axis);  // on the chord line, inside: the mean of the two sides' normals
+  EXPECT_EQ(n_axis.y, 0.0);
+  EXPECT_GT(n_axis.x, 0.0);  // the foil thins downstream of 30 % chord: d grows along +x
+  EXPECT_LT(n_axis.x, 0.2);
   Vec2 n;
   foil.distance({0.3, 0.2}, n);  // straight above the thickest point: normal ≈ +y
   EXPECT_NEAR(n.y, 1.0, 1e-3);
   foil.distance({-0.2, 0.0}, n);  // ahead of the leading edge: normal −x
   EXPECT_NEAR(n.x, -1.0, 1e-6);
+}
+
+// A symmetric foil's distance and normal are mirror-symmetric, ξ_y → −ξ_y, to the last bit, also on the
+// chord line, where both sides are equally near and the normal is their mean (n_y = 0): were it either
+// side's, the BDIM first moment μ1 n·∇f would push the flow across a thin foil one way (the straight fish
+// then had C_L = 0.035 at 16 cells per length).
+TEST(Naca, MirrorPointsGetMirrorDistancesAndNormals) {
+  NacaFoil whole(1.0, 0.12, 0.0), trunk(1.0, 0.12, 1.0 / 3, 0, 0.4, 1.0 / 3, 2.0 / 3);
+  for (const NacaFoil* foil : {&whole, &trunk})
+    for (double x = -0.4; x < 1.1; x += 0.0137)
+      for (double y : {0.0, 0.004, 0.021, 0.05, 0.09}) {
+        Vec2 n_up, n_lo;
+        const double d_up = foil->distance({x, y}, n_up), d_lo = foil->distance({x, -y}, n_lo);
+        EXPECT_EQ(d_up, d_lo) << x << "," << y;
+        EXPECT_EQ(n_up.x, n_lo.x) << x << "," << y;
+        EXPECT_EQ(n_up.y, -n_lo.y) << x << "," << y;
+        if (y == 0) {
+          EXPECT_EQ(n_up.y, 0.0) << x;
+        }
+      }
 }
 
 TEST(Naca, PivotShiftsTheBodyFrame) {

@@ -15,11 +15,12 @@ static FishConfig test_config() {
   return c;
 }
 
-// At 16 cells per length the mean lateral force of the straight fish is C_L = 0.035, at 32 it is 0.0145: a
-// first-order asymmetry of the discretisation (it halves with h), so symmetry is checked at 32 cells.
+// The solver is mirror-symmetric about the centre line (tests/physics/test_fish_symmetry.cpp), so the
+// straight fish's C_L is round-off, ~1e-7 at t = 2. (It was 0.035 at 16 cells and 0.0145 at 32 while the
+// foil's distance function gave its chord line the upper side's normal; see docs/cfd.md.) 1e-3 leaves a
+// hundredfold margin for round-off grown by the wake's instability and catches any first-order asymmetry.
 TEST(FishEnv, StraightFishHeldStillHasDragAndNoMeanLift) {
   FishConfig c = test_config();
-  c.set_resolution(32);
   fish::FishEnv env(c, 100);
   auto obs = env.reset(1);
   ASSERT_EQ(int(obs.size()), 20);
@@ -31,9 +32,9 @@ TEST(FishEnv, StraightFishHeldStillHasDragAndNoMeanLift) {
   }
   EXPECT_TRUE(r.truncated);
   auto m = env.episode_metrics();
-  std::printf("straight fish, 32 cells/L*: C_T %.4f C_L %.5f C_P %.3g\n", m["ct"], m["cl"], m["cp"]);
+  std::printf("straight fish, 16 cells/L*: C_T %.4f C_L %.3g C_P %.3g\n", m["ct"], m["cl"], m["cp"]);
   EXPECT_LT(m["ct"], 0);               // net drag
-  EXPECT_LT(std::abs(m["cl"]), 0.02);  // symmetric body, symmetric flow
+  EXPECT_LT(std::abs(m["cl"]), 1e-3);  // symmetric body, symmetric flow
   EXPECT_NEAR(m["cp"], 0.0, 1e-6);     // a body at rest puts no power into the fluid
   for (float v : r.obs) EXPECT_TRUE(std::isfinite(v));
 }

@@ -1,54 +1,83 @@
-// fishrl-episode: one fish episode run locally from a config and a trig gait; prints one JSON object.
-//   fishrl-episode --config FILE [--resolution N] --gait A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 [--csv FILE]
+// fishrl-episode: one fish episode run locally from a config and a trig gait or a trained policy; prints one
+// JSON object.
+//   fishrl-episode --config FILE [--resolution N] (--gait A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 | --checkpoint FILE)
+//                  [--csv FILE] [--snapshots T1,T2,... [--out-dir DIR]]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <numbers>
-#include <sstream>
 
-#include "acting_policy.h"
-#include "config_load.h"
-#include "env.h"
+#include "dominant_period.h"
+#include "episode_source.h"
+#include "fish/fish_env.h"
+#include "json_text.h"
 #include "log.h"
+#include "number_list.h"
+#include "output_dir.h"
+#include "snapshot_files.h"
+#include "step_schedule.h"
+
+namespace {
+
+std::string json_string_list(const std::vector<std::string>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + fishrl::tools::json_quote(v[i]);
+  return s + "]";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"fishrl-episode: run one fish episode locally and print its figures as JSON"};
-  std::string config, gait_text, csv;
-  uint32_t resolution = 0;
-  app.add_option("--config", config, "RunConfig with env { fish { ... } }")->required();
-  app.add_option("--resolution", resolution, "cells per fish length (overrides env.fish.resolution)");
-  app.add_option("--gait", gait_text,
-                 "A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 (radians per step, L per step, rad/time)")
-      ->required();
+  fishrl::tools::EpisodeOptions eo;
+  std::string csv, snapshots_text, out_dir = ".";
+  fishrl::tools::add_episode_options(app, eo);
   app.add_option("--csv", csv,
                  "per-step CSV: q, actions, reward terms, per-link forces and power parts, pressures");
+  app.add_option("--snapshots", snapshots_text,
+                 "episode times T1,T2,...: at the first control step ending at or after each, write the flow "
+                 "as snapshot_tT.vti (VTK image data) and snapshot_tT.png (vorticity)");
+  app.add_option("--out-dir", out_dir, "directory for the snapshots (created if missing)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   fishrl::init_logging("episode", "warn");
   try {
-    fishrl::RunConfig cfg = fishrl::load_config_file(config);
-    if (!cfg.env().has_fish()) throw std::invalid_argument(config + ": env.fish is not set");
-    if (resolution) cfg.mutable_env()->mutable_fish()->set_resolution(resolution);
-    std::vector<double> g;
-    std::stringstream ss(gait_text);
-    for (std::string item; std::getline(ss, item, ',');) g.push_back(std::stod(item));
-    if (g.size() != 9) throw std::invalid_argument("--gait needs 9 numbers: A1,A2,A3,A4,OMEGA,P1,P2,P3,P4");
-    fishrl::TrigGait gait;
-    for (int i = 0; i < 4; ++i) gait.add_amplitude(g[i]), gait.add_phase(g[5 + i]);
-    gait.set_omega(g[4]);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto env = fishrl::make_env(cfg.env());
-    auto policy = fishrl::make_trig_gait(gait, env->act_dim(), env->action_low(), env->action_high());
-    auto obs = env->reset(cfg.seed());
+    auto src = fishrl::tools::make_episode_source(eo);
+    auto& env = src.env;
+    auto* fish = dynamic_cast<fishrl::fish::FishEnv*>(env.get());
+    const double dt = env->control_dt();
+    const uint32_t max_steps = src.cfg.env().max_steps();
+    fishrl::tools::StepSchedule schedule;
+    if (!snapshots_text.empty()) {
+      auto times = fishrl::tools::parse_number_list(snapshots_text, "--snapshots");
+      for (double t : times) {
+        if (t < 0) throw std::invalid_argument(fmt::format("--snapshots: times must be >= 0 (got {})", t));
+        if (t > max_steps * dt * (1 + 1e-9))
+          throw std::invalid_argument(fmt::format(
+              "--snapshots: {} is after the episode's end at {} (env.max_steps {} x control_dt {})", t,
+              max_steps * dt, max_steps, dt));
+      }
+      fishrl::tools::ensure_output_dir(out_dir);
+      schedule = fishrl::tools::StepSchedule(times, dt);
+    }
     std::ofstream out;
-    if (!csv.empty()) out.open(csv);
+    if (!csv.empty()) {
+      out.open(csv);
+      if (!out) throw std::invalid_argument("--csv " + csv + ": cannot be written");
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    auto obs = env->reset(src.cfg.seed());
+    src.policy->reset(src.cfg.seed());
     double ret = 0;
     uint32_t steps = 0;
     std::string early;
     bool header = false;
+    std::vector<double> theta3;  // for the dominant period when no omega is known
+    std::vector<std::string> written;
     for (bool done = false; !done; ++steps) {
-      auto a = policy->act(obs, steps, steps * env->control_dt());
+      auto a = src.policy->act(obs, steps, steps * dt);
       auto r = env->step(a.action);
       ret += r.reward;
       if (out) {
@@ -62,7 +91,7 @@ int main(int argc, char** argv) {
           out << "\n";
           header = true;
         }
-        out << steps << ',' << (steps + 1) * env->control_dt();
+        out << steps << ',' << (steps + 1) * dt;
         for (float v : r.obs) out << ',' << v;
         for (float v : a.action) out << ',' << v;
         out << ',' << r.reward;
@@ -70,19 +99,37 @@ int main(int argc, char** argv) {
         for (auto& [k, v] : r.info) out << ',' << v;
         out << "\n";
       }
+      if (fish) theta3.push_back(fish->state().theta_rad[2]);
+      for (std::size_t i : schedule.due((steps + 1) * dt)) {
+        if (!fish) throw std::invalid_argument("--snapshots needs a fish environment");
+        for (auto& f : fishrl::tools::write_flow_snapshot(fish->flow(), out_dir, schedule.times()[i]))
+          written.push_back(f);
+      }
       obs = r.obs;
       done = r.terminated || r.truncated;
       if (r.terminated) early = r.early_stop;
     }
+    for (std::size_t i : schedule.pending())
+      spdlog::warn("--snapshots: the episode ended (step {}) before t = {}: no snapshot", steps,
+                   schedule.times()[i]);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     auto m = env->episode_metrics();
-    // One omega for every degree of freedom: the motion's period is 2 pi / omega, St = L* / (T U).
-    const double st = g[4] / (2 * std::numbers::pi);
+    // St = L* / (T U) = 1 / T here. The environment's own figure (a whole-period window) comes first; a gait
+    // has one omega for every degree of freedom, T = 2 pi / omega; a network has no omega, so its period is
+    // the dominant one of theta_3.
+    double st = 0;
+    if (auto it = m.find("st"); it != m.end())
+      st = it->second;
+    else if (src.gait)
+      st = src.gait->omega() / (2 * std::numbers::pi);
+    else
+      st = fishrl::tools::dominant_period(theta3, dt).frequency;
     std::printf(
         "{\"ct\":%.6g,\"cl\":%.6g,\"cp\":%.6g,\"eta\":%.6g,\"st\":%.6g,\"return\":%.6g,\"steps\":%u,"
-        "\"early_stop\":%s,\"wall_s\":%.3f}\n",
+        "\"early_stop\":%s,\"wall_s\":%.3f%s}\n",
         m["ct"], m["cl"], m["cp"], m["eta"], st, ret, steps,
-        early.empty() ? "null" : ("\"" + early + "\"").c_str(), wall);
+        early.empty() ? "null" : fishrl::tools::json_quote(early).c_str(), wall,
+        snapshots_text.empty() ? "" : (",\"snapshots\":" + json_string_list(written)).c_str());
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -10,6 +10,7 @@ add_library(fishrl_cfd STATIC
   multigrid.cpp
   projection.cpp
   flow.cpp
+  flow_snapshot.cpp
   forces.cpp
   sampling.cpp
   vti_writer.cpp

@@ -2,7 +2,9 @@
 //
 // Units: positions in units of the reference length (the same as Flow coordinates), time in
 // reference-length / U, velocities in U. The signed distance d is positive in the fluid, negative
-// inside the body; n is the outward unit normal (∇d); V is the velocity of the body material at x,
+// inside the body; n is the outward unit normal (∇d; on a medial axis, where two sides of a shape are
+// equally near and ∇d jumps, the mean of their normals, shorter than 1, so mirror points of a symmetric
+// shape get mirror normals); V is the velocity of the body material at x,
 // taken from the motion itself (analytic), never from differencing positions.
 //
 // A Body may have several parts (e.g. the links of a fish). Every part keeps its identity:
@@ -103,7 +105,8 @@ struct ProgrammedMotion : Motion {
 class Shape {
  public:
   virtual ~Shape() = default;
-  /// distance(ξ, n) = signed distance of ξ, writes the outward unit normal to n.
+  /// distance(ξ, n) = signed distance of ξ, writes the outward unit normal to n (the mean of both sides'
+  /// normals on a medial axis, see the file comment).
   virtual double distance(Vec2 xi, Vec2& n) const = 0;
   /// radius() = max |ξ| over the shape (a bound used for boxes).
   virtual double radius() const = 0;
@@ -132,7 +135,9 @@ class Circle : public Shape {
 /// the chord from the leading edge) is the origin. A section [s0, s1] ⊂ [0, 1] keeps only that
 /// part of the chord; cut ends get a circular cap of the local half-thickness (so bent links of a
 /// fish stay closed at the joints). Distance: exact to a fine polyline (512 segments with s = u²
-/// spacing if the section holds the leading edge, else uniform, ~256 per chord).
+/// spacing if the section holds the leading edge, else uniform, ~256 per chord). Where the upper and
+/// lower sides are equally near (within 1e-9 chord: the chord line of a symmetric foil, where a grid
+/// centred on it has v-faces), n is the mean of the two sides' normals.
 class NacaFoil : public Shape {
  public:
   NacaFoil(double chord, double thickness, double pivot = 0.0, double camber = 0.0, double camber_pos = 0.4,

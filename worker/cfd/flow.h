@@ -153,6 +153,16 @@ class Flow {
   const Field& u() const { return u_[0]; }
   const Field& v() const { return u_[1]; }
   const Field& p() const { return p_; }
+  /// The state that determines the flow's future (velocity, pressure warm start, time, CFL step), for
+  /// caching a developed flow: restore(snapshot()) on a Flow built with the same parameters and body
+  /// continues bit for bit as the original would. restore throws std::invalid_argument on a size mismatch.
+  struct Snapshot {
+    int nx = 0, ny = 0;
+    double t = 0, dt_cfl_g = 0;
+    std::vector<float> u, v, p;
+  };
+  Snapshot snapshot() const;
+  void restore(const Snapshot& s);
   /// bytes() = memory held by fields and multigrid levels.
   std::size_t bytes() const;
   /// max_divergence() = max over interior cells of |∇·u| in grid units (U per cell), a check.

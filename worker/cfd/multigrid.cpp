@@ -17,7 +17,7 @@ MultiLevelPoissonT<T>::MultiLevelPoissonT(const Layout& fine, bool periodic_x, b
   l0.Lx = Lx, l0.Ly = Ly, l0.x = x, l0.b = b;
   l0.iD.assign(fine.size(), T(0));
   l0.r.assign(fine.size(), T(0));
-  l0.row.assign(fine.sx, T(0));
+  l0.row.assign(2 * std::size_t(fine.sx), T(0));  // two row buffers for the smoother
   levels_.push_back(std::move(l0));
   int nx = fine.nx, ny = fine.ny;
   while (nx % 2 == 0 && ny % 2 == 0 && nx / 2 >= 4 && ny / 2 >= 4) {
@@ -26,7 +26,7 @@ MultiLevelPoissonT<T>::MultiLevelPoissonT(const Layout& fine, bool periodic_x, b
     c.lay = Layout(nx, ny, 1);
     const std::size_t n = c.lay.size();
     c.own_Lx.assign(n, T(0)), c.own_Ly.assign(n, T(0)), c.own_x.assign(n, T(0)), c.own_b.assign(n, T(0));
-    c.iD.assign(n, T(0)), c.r.assign(n, T(0)), c.row.assign(c.lay.sx, T(0));
+    c.iD.assign(n, T(0)), c.r.assign(n, T(0)), c.row.assign(2 * std::size_t(c.lay.sx), T(0));
     levels_.push_back(std::move(c));
   }
   for (std::size_t l = 1; l < levels_.size(); ++l) {
@@ -81,7 +81,7 @@ void MultiLevelPoissonT<T>::update() {
     for (int j = 0; j < L.ny; ++j)
       for (int i = 0; i < L.nx; ++i) {
         const int k = L.cell(i, j);
-        const T D = -(c.Lx[k] + c.Lx[k + 1] + c.Ly[k] + c.Ly[k + L.sx]);
+        const T D = -((c.Lx[k] + c.Lx[k + 1]) + (c.Ly[k] + c.Ly[k + L.sx]));
         const bool on = D < -T(1e-5);
         c.iD[k] = on ? T(1) / D : T(0);
         c.active += on;
@@ -90,9 +90,19 @@ void MultiLevelPoissonT<T>::update() {
 }
 
 // Red–black Gauss–Seidel: x_k = iD_k (b_k − Σ L x_nb) on one colour, then the other. A row is
-// computed whole into a buffer (vectorised) and only its cells of the colour are stored. Without
-// y-periodicity one sweep is a single pass (wavefront): red row j+1, then black row j, whose red
-// neighbours are then all updated — the same result as all red, then all black.
+// computed whole into a buffer (vectorised) and only its cells of the colour are stored.
+//
+// The chequerboard is reflected about the centre line: cell (i, j) is red when i + min(j, ny − 1 − j) is
+// even. A plain chequerboard on an even number of rows maps red onto black under the mirror
+// j ↔ ny − 1 − j, so red-first sweeps would smooth the two halves of a mirror-symmetric problem
+// differently and leave an asymmetric error of the size of the residual in every projection (≈ 1e-4 U
+// at the flow's tolerance: a seed for lateral forces and shedding). With the reflected colouring the two
+// centre rows ny/2 − 1 and ny/2 carry the same pattern; both are computed from the old values before
+// either is stored (a Jacobi pair across the centre line), so a sweep commutes with the mirror. Sums
+// are grouped in mirror pairs, (x-faces) + (y-faces), so a mirrored field gives the mirrored result to
+// the last bit. Measured on 576 x 288 (double, no body): V-cycle factors 0.116, 0.049, then ≈ 0.17 (plain
+// chequerboard 0.114, 0.042, ≈ 0.11); relaxing each centre pair exactly (2 x 2 block) is worse (≈ 0.25).
+// The other rows of one colour are independent, so their order does not matter.
 template <class T>
 void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
   const Layout& L = lv.lay;
@@ -102,37 +112,44 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
   const T* __restrict Lx = lv.Lx;
   const T* __restrict Ly = lv.Ly;
   const T* __restrict iD = lv.iD.data();
-  T* __restrict tmp = lv.row.data();
-  auto row = [&](int j, int colour) {
+  T* __restrict tmp0 = lv.row.data();
+  T* __restrict tmp1 = tmp0 + sx;
+  // First row of the reflected upper half (an odd ny needs none: its chequerboard is mirror-symmetric).
+  const bool split = ny % 2 == 0;
+  const int jc = split ? ny / 2 : ny;
+  auto compute = [&](int j, T* __restrict out) {
     const int k0 = L.cell(0, j);
     for (int i = 0; i < nx; ++i) {
       const int k = k0 + i;
-      const T off = Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1] + Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx];
-      tmp[i] = iD[k] * (b[k] - off);
+      const T off = (Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1]) + (Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx]);
+      out[i] = iD[k] * (b[k] - off);
     }
-    const int first = (j + colour) & 1;
-    for (int i = 0; i < nx; ++i) x[k0 + i] = ((i & 1) == first) ? tmp[i] : x[k0 + i];
+  };
+  auto store = [&](int j, int colour, const T* __restrict in) {
+    const int k0 = L.cell(0, j);
+    const int first = (j + (j >= jc) + colour) & 1;
+    for (int i = 0; i < nx; ++i) x[k0 + i] = ((i & 1) == first) ? in[i] : x[k0 + i];
     if (px_) {  // periodic ghost columns of this row
       T* r = x + (j + L.g) * sx;
       for (int g = 0; g < L.g; ++g) r[g] = r[g + nx];
       for (int g = L.g + nx; g < sx; ++g) r[g] = r[g - nx];
     }
   };
-  for (int s = 0; s < sweeps; ++s) {
-    if (py_) {
-      for (int colour = 0; colour < 2; ++colour) {
-        fill_ghosts(lv, x);
-        for (int j = 0; j < ny; ++j) row(j, colour);
-      }
-    } else {
-      fill_ghosts(lv, x);
-      row(0, 0);
+  for (int s = 0; s < sweeps; ++s)
+    for (int colour = 0; colour < 2; ++colour) {
+      fill_ghosts(lv, x);  // periodic ghost rows hold the old values across the wrap (a Jacobi pair too)
       for (int j = 0; j < ny; ++j) {
-        if (j + 1 < ny) row(j + 1, 0);
-        row(j, 1);
+        compute(j, tmp0);
+        if (split && j + 1 == jc) {  // the centre pair
+          compute(j + 1, tmp1);
+          store(j + 1, colour, tmp1);
+          store(j, colour, tmp0);
+          ++j;
+        } else {
+          store(j, colour, tmp0);
+        }
       }
     }
-  }
 }
 
 // r = b − A x (0 in solid cells); optionally its rms over active cells and max |r|.
@@ -153,9 +170,9 @@ void MultiLevelPoissonT<T>::residual(Level& lv, double* rms, double* rmax) {
   for (int j = 0; j < ny; ++j) {
     const int k0 = L.cell(0, j);
     for (int k = k0; k < k0 + nx; ++k) {
-      const T sum = Lx[k] + Lx[k + 1] + Ly[k] + Ly[k + sx];
+      const T sum = (Lx[k] + Lx[k + 1]) + (Ly[k] + Ly[k + sx]);
       const T Ax =
-          Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1] + Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx] - sum * x[k];
+          (Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1]) + (Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx]) - sum * x[k];
       const T res = b[k] - Ax;
       r[k] = res * T(iD[k] != T(0));
     }
@@ -228,9 +245,9 @@ void MultiLevelPoissonT<T>::coarse_solve(Level& lv) {
         const int k = L.cell(i, j);
         const T* Lx = lv.Lx;
         const T* Ly = lv.Ly;
-        const T sum = Lx[k] + Lx[k + 1] + Ly[k] + Ly[k + sx];
+        const T sum = (Lx[k] + Lx[k + 1]) + (Ly[k] + Ly[k + sx]);
         const T Ap =
-            Lx[k] * p[k - 1] + Lx[k + 1] * p[k + 1] + Ly[k] * p[k - sx] + Ly[k + sx] * p[k + sx] - sum * p[k];
+            (Lx[k] * p[k - 1] + Lx[k + 1] * p[k + 1]) + (Ly[k] * p[k - sx] + Ly[k + sx] * p[k + sx]) - sum * p[k];
         q[k] = lv.iD[k] != T(0) ? Ap : T(0);
         pq += double(p[k]) * q[k];
       }

@@ -91,10 +91,8 @@ double NacaFoil::distance(Vec2 xi, Vec2& n) const {
   const bool inside = s >= s0_ && s <= s1_ && xi.y <= yu && xi.y >= yl;
   // Nearest point on each polyline: walk from the segment under the point while the distance
   // decreases (unimodal along a smooth outline for points within its curvature radius).
-  const double xs = (sc - pivot_) * chord_;
-  double best2 = 1e300;
-  Vec2 q = {xs, (xi.y - yl < yu - xi.y) ? yl : yu};
-  Vec2 seg_n{0, 1};
+  double d2s[2];
+  Vec2 cs[2], segn[2];
   for (int side = 0; side < 2; ++side) {
     const std::vector<Vec2>& line = side == 0 ? upper_ : lower_;
     const std::vector<double>& inv = side == 0 ? inv_up_ : inv_lo_;
@@ -119,22 +117,26 @@ double NacaFoil::distance(Vec2 xi, Vec2& n) const {
       if (!(dn < d2)) break;
       d2 = dn, c = cn, k += step;
     }
-    if (d2 < best2) {
-      best2 = d2;
-      q = c;
-      const Vec2 ab = line[k + 1] - line[k];
-      seg_n = side == 0 ? Vec2{-ab.y, ab.x} : Vec2{ab.y, -ab.x};  // outward: left of upper, right of lower
-    }
+    const Vec2 ab = line[k + 1] - line[k];
+    d2s[side] = d2, cs[side] = c;
+    segn[side] = side == 0 ? Vec2{-ab.y, ab.x} : Vec2{ab.y, -ab.x};  // outward: left of upper, right of lower
   }
-  double d = std::sqrt(best2);
-  const Vec2 e = xi - q;
-  const double m = norm(e);
-  if (m > 1e-12 * chord_) {
-    n = (inside ? -1.0 : 1.0) / m * e;
-  } else {
-    const double ms = norm(seg_n);
-    n = ms > 0 ? (1.0 / ms) * seg_n : Vec2{0, 1};
-  }
+  // Outward unit normal from the nearest point of one side (the segment's normal if ξ is on it).
+  auto normal_of = [&](int side) {
+    const Vec2 e = xi - cs[side];
+    const double m = norm(e);
+    if (m > 1e-12 * chord_) return (inside ? -1.0 : 1.0) / m * e;
+    const double ms = norm(segn[side]);
+    return ms > 0 ? (1.0 / ms) * segn[side] : Vec2{0, 1};
+  };
+  const int best = d2s[1] < d2s[0] ? 1 : 0;
+  double d = std::sqrt(d2s[best]);
+  n = normal_of(best);
+  // On the medial axis (equidistant from both sides, e.g. the chord line of a symmetric foil, where a
+  // grid centred on the foil has its v-faces) the normal jumps from one side's to the other's. Take
+  // their mean there, so that mirror points get mirror normals; otherwise the upper side would win
+  // every tie and the BDIM first moment (μ1 n·∇f) would push the flow one way across a thin body.
+  if (std::abs(std::sqrt(d2s[1 - best]) - d) <= 1e-9 * chord_) n = 0.5 * (normal_of(0) + normal_of(1));
   if (inside) d = -d;
   // Caps at cut ends: union with discs.
   auto cap = [&](Vec2 c, double rad) {

@@ -1,9 +1,14 @@
 #include "fish_env.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+
+#include "period.h"
+#include "spin_up_cache.h"
 
 namespace fishrl::fish {
 namespace {
@@ -91,7 +96,8 @@ std::vector<float> FishEnv::reset(uint64_t) {
   rates_ = Rates{};
   last_delta_ = {0, 0, 0};
   steps_ = 0;
-  sum_fx_ = sum_fy_ = sum_p_ = sum_t_ = 0;
+  record_.clear();
+  motion_.clear();
   fish_ = std::make_unique<FishBody>(g_, cfg_.thickness());
   cfd::FlowParams fp;
   fp.nx = cells(cfg_.domain_length(), cfg_.resolution(), "domain_length");
@@ -103,10 +109,20 @@ std::vector<float> FishEnv::reset(uint64_t) {
   fp.velocity_limit = cfg_.velocity_limit();
   fp.integrate_loads = true;
   flow_ = std::make_unique<cfd::Flow>(fp, fish_->body());
+  spin_up_source_ = "none";
   if (cfg_.spin_up_time() > 0) {
-    const auto st = flow_->advance_to(cfg_.spin_up_time());
-    if (st != cfd::FlowStatus::Ok)
-      throw std::runtime_error(std::string("fish spin-up failed: ") + cfd::to_string(st));
+    const auto r = developed_flow(cfg_, [&] {
+      spdlog::info("fish: spinning up the flow around the straight fish to t = {} ({} x {} cells)",
+                   cfg_.spin_up_time(), fp.nx, fp.ny);
+      const auto st = flow_->advance_to(cfg_.spin_up_time());
+      if (st != cfd::FlowStatus::Ok)
+        throw std::runtime_error(std::string("fish spin-up failed: ") + cfd::to_string(st) +
+                                 "; lower env.fish.cfl or raise env.fish.resolution");
+      return flow_->snapshot();
+    });
+    flow_->restore(r.snapshot);
+    using S = SpinUpResult::Source;
+    spin_up_source_ = r.source == S::Memory ? "memory" : r.source == S::Disk ? "disk" : "computed";
   }
   return observe();
 }
@@ -157,10 +173,7 @@ StepResult FishEnv::step(std::span<const float> action) {
     r.info["power_rot_" + std::to_string(k)] = float(prot[k]);
     r.info["power_now_" + std::to_string(k)] = float(pinst[k]);
   }
-  sum_fx_ += impulse_x;
-  sum_fy_ += impulse_y;
-  sum_p_ += work;
-  sum_t_ += dt;
+  record_.push_back({impulse_x, impulse_y, work});
   std::array<double, 3> ddth, th_deg;
   for (int i = 0; i < 3; ++i) {
     ddth[i] = d[i] - last_delta_[i];
@@ -175,13 +188,18 @@ StepResult FishEnv::step(std::span<const float> action) {
   for (int i = 0; i < 2 && why.empty(); ++i)
     if (std::abs(th_deg[i + 1] - th_deg[i]) > cfg_.fold_limit_deg()) why = "links folding";
   if (why.empty() && std::abs(q_.y_links) > cfg_.y_limit()) why = "y beyond limit";
-  const RewardTerms t = step_reward(rp_, impulse_x, work, th_deg, ddth, q_.y_links, !why.empty());
+  // The paper's reward constants (75, 1000) are in its solver's grid units: impulse and work scale with the
+  // square of the cells per length (force ~ rho U^2 length, time ~ length / U), independent of our grid.
+  const double to_reward = cfg_.reward_length_cells() * cfg_.reward_length_cells();
+  const RewardTerms t =
+      step_reward(rp_, impulse_x * to_reward, work * to_reward, th_deg, ddth, q_.y_links, !why.empty());
   r.reward = t.total();
   r.reward_terms = {{"thrust", float(t.thrust)}, {"work", float(t.work)},       {"posture", float(t.posture)},
                     {"accel", float(t.accel)},   {"lateral", float(t.lateral)}, {"early", float(t.early)}};
   r.info["thrust"] = float(impulse_x / dt);
   r.info["lateral"] = float(impulse_y / dt);
   r.info["power"] = float(work / dt);
+  motion_.push_back({q_.theta_rad[0], q_.theta_rad[1], q_.theta_rad[2], q_.y_links});
   r.terminated = !why.empty();
   r.early_stop = why;
   r.truncated = !r.terminated && steps_ >= max_steps_;
@@ -190,9 +208,37 @@ StepResult FishEnv::step(std::span<const float> action) {
 }
 
 std::map<std::string, double> FishEnv::episode_metrics() const {
-  if (sum_t_ <= 0) return {};
-  const double ct = 2 * sum_fx_ / sum_t_, cl = 2 * sum_fy_ / sum_t_, cp = 2 * sum_p_ / sum_t_;
-  return {{"ct", ct}, {"cl", cl}, {"cp", cp}, {"eta", cp > 0 ? ct / cp : 0.0}};
+  if (record_.empty()) return {};
+  const double dt = cfg_.control_dt();
+  // Coefficients of steps [a, b): c = 1, L = L*, so C = F / (1/2 rho U^2 L) = 2 x the mean.
+  auto coeffs = [&](std::size_t a, std::size_t b, const std::string& suffix,
+                    std::map<std::string, double>& m) {
+    double fx = 0, fy = 0, w = 0;
+    for (std::size_t k = a; k < b; ++k)
+      fx += record_[k].impulse_x, fy += record_[k].impulse_y, w += record_[k].work;
+    const double t = double(b - a) * dt;
+    const double ct = 2 * fx / t, cl = 2 * fy / t, cp = 2 * w / t;
+    m["ct" + suffix] = ct, m["cl" + suffix] = cl, m["cp" + suffix] = cp;
+    m["eta" + suffix] = cp > 0 ? ct / cp : 0.0;
+  };
+  std::map<std::string, double> m;
+  const std::size_t n = record_.size();
+  const double f = dominant_frequency(motion_, dt);
+  const Window w = whole_period_window(n, dt, f, int(cfg_.transient_periods()));
+  coeffs(w.first_step, n, "", m);
+  coeffs(0, n, "_episode", m);
+  m["st"] = f;  // St = L* / (T U) with L* = U = 1
+  m["window_periods"] = w.periods;
+  m["window_t0"] = double(w.first_step) * dt;
+  if (w.periods >= 2) {
+    const auto per = std::size_t(std::lround(1.0 / (f * dt)));
+    double a = 0, b = 0;
+    for (std::size_t k = n - per; k < n; ++k) a += record_[k].impulse_x;
+    for (std::size_t k = n - 2 * per; k < n - per; ++k) b += record_[k].impulse_x;
+    m["ct_last_period"] = 2 * a / (double(per) * dt);
+    m["ct_previous_period"] = 2 * b / (double(per) * dt);
+  }
+  return m;
 }
 
 }  // namespace fishrl::fish

@@ -23,8 +23,13 @@ class FishEnv final : public Env {
   double control_dt() const override { return cfg_.control_dt(); }
   std::vector<float> reset(uint64_t seed) override;
   StepResult step(std::span<const float> action) override;
-  // C_T, C_L, C_P, eta over the episode's steps so far (c = 1, L = L*: coefficient = 2 x mean).
+  // C_T, C_L, C_P, eta (c = 1, L = L*: coefficient = 2 x mean) over the evaluation window: the last whole
+  // periods of the motion's dominant period after `transient_periods`; st = L*/(T U) of that period;
+  // window_periods (0: no whole period, the window is the whole episode), ct_episode etc. over every step,
+  // ct_last_period / ct_previous_period show whether the flow has become periodic.
   std::map<std::string, double> episode_metrics() const override;
+  // Where the episode's developed flow came from on the last reset: "memory", "disk", "computed", "none".
+  const char* spin_up_source() const { return spin_up_source_; }
 
   const cfd::Flow& flow() const { return *flow_; }
   const State& state() const { return q_; }
@@ -55,7 +60,13 @@ class FishEnv final : public Env {
   };
   std::vector<Sensor> sensors_;
   PowerSplit split_;
-  double sum_fx_ = 0, sum_fy_ = 0, sum_p_ = 0, sum_t_ = 0;
+  // Per step: thrust impulse, lateral impulse, work, and q after the step.
+  struct StepRecord {
+    double impulse_x, impulse_y, work;
+  };
+  std::vector<StepRecord> record_;
+  std::vector<std::array<double, 4>> motion_;
+  const char* spin_up_source_ = "none";
 };
 
 }  // namespace fishrl::fish

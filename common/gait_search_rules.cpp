@@ -1,0 +1,90 @@
+#include "gait_search_rules.h"
+
+#include <sstream>
+
+namespace fishrl {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+FieldPath join(FieldPath p, const std::string& name, int index = -1) {
+  p.emplace_back(name, index);
+  return p;
+}
+
+// One parameter's range: min <= max; on a grid, points == 1 exactly when the parameter is fixed.
+struct RangeCheck {
+  bool grid;
+  std::vector<RuleProblem>& out;
+  double count = 1;  // gaits on the grid so far
+  int free = 0;      // parameters with max > min
+  void operator()(const FieldPath& at, double lo, double hi, uint32_t points) {
+    if (lo > hi) {
+      out.push_back({join(at, "max"), "max " + num(hi) + " is below min " + num(lo)});
+      return;
+    }
+    if (lo < hi) ++free;
+    if (!grid) return;  // points only matter on a grid; a sample draws from [min, max]
+    if (lo == hi && points > 1)
+      out.push_back({join(at, "points"), "min == max fixes this parameter, so points must be 1 (or set max above min)"});
+    if (lo < hi && points < 2)
+      out.push_back({join(at, "points"),
+                     "GRID needs points >= 2 to span min..max (or set min == max to fix the parameter)"});
+    count *= points;
+  }
+};
+
+}  // namespace
+
+std::vector<RuleProblem> gait_search_rules(const RunConfig& cfg) {
+  std::vector<RuleProblem> out;
+  const auto& job = cfg.job();
+  const bool gaits = job.mode() == JobConfig::GAITS;
+  const FieldPath base = {{"job", -1}, {"gait_search", -1}};
+  if (gaits && !cfg.env().has_fish())
+    out.push_back({{{"env", -1}}, "job.mode GAITS runs the fish: give env { fish { ... } }"});
+  if (!job.has_gait_search()) {
+    if (gaits)
+      out.push_back({base,
+                     "job.mode GAITS needs job.gait_search { amplitude {...} (4 times) omega {...} } "
+                     "(see docs/gait-search.md)"});
+    return out;
+  }
+  const auto& s = job.gait_search();
+  // Outside GAITS (BC reads only keep_best and rank_by) an empty search is fine; a partial one is not.
+  if (s.amplitude_size() != 4 && (gaits || s.amplitude_size() != 0))
+    out.push_back({join(base, "amplitude"), "give exactly 4 amplitude ranges (head, trunk, tail, y), got " +
+                                                std::to_string(s.amplitude_size())});
+  if (s.phase_size() != 0 && s.phase_size() != 4)
+    out.push_back({join(base, "phase"), "give 4 phase ranges (head, trunk, tail, y) or none (every phase 0), got " +
+                                            std::to_string(s.phase_size())});
+  if (gaits && s.omega().max() <= 0)
+    out.push_back({join(base, "omega"),
+                   "omega is 0 for every gait: set omega { min: ... max: ... } in radians per L*/U "
+                   "(12.566 is St = 2)"});
+  const bool grid = s.method() == GaitSearch::GRID;
+  RangeCheck check{grid, out};
+  for (int i = 0; i < s.amplitude_size(); ++i) {
+    const auto& r = s.amplitude(i);
+    check(join(base, "amplitude", i), r.min(), r.max(), r.points());
+  }
+  check(join(base, "omega"), s.omega().min(), s.omega().max(), s.omega().points());
+  for (int i = 0; i < s.phase_size(); ++i) {
+    const auto& r = s.phase(i);
+    check(join(base, "phase", i), r.min(), r.max(), r.points());
+  }
+  if (grid && check.count > double(kMaxGaits))
+    out.push_back({join(base, "method"), "the grid has " + num(check.count) + " gaits, more than " +
+                                             std::to_string(kMaxGaits) +
+                                             ": use fewer points, or method SOBOL with samples"});
+  if (!grid && gaits && check.free == 0)
+    out.push_back({join(base, "method"),
+                   "every parameter is fixed (min == max): a SOBOL/HALTON sample needs a range with max > min"});
+  return out;
+}
+
+}  // namespace fishrl

@@ -1,0 +1,62 @@
+// RUN_DIR/gaits.csv: one row per finished gait, appended and flushed as each arrives, read back to resume a
+// search and to pick the gaits BC trains on. Numbers are written in their shortest exact form, so a row read
+// back has the parameters it was written with.
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "gait_sampler.h"
+#include "pareto.h"
+
+namespace fishrl {
+
+inline constexpr const char* kGaitsCsvHeader =
+    "index,A1,A2,A3,A4,omega,p1,p2,p3,p4,ct,cl,cp,eta,st,return,steps,early_stop,episode_id";
+
+struct GaitResult {
+  Gait gait;
+  double ct = 0, cl = 0, cp = 0, eta = 0, st = 0, ret = 0;
+  uint32_t steps = 0;
+  std::string early_stop;  // empty when the episode ran to its time limit
+  uint64_t episode_id = 0;  // in the run directory's capture.fishrec
+  int line = 0;             // 1-based line in the file it was read from (0 if not read)
+  GaitPerformance performance() const;
+};
+
+// A damaged gaits.csv: the message names the file and line and says what to do.
+struct GaitsCsvError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// One CSV line (no newline) for a result; commas and line breaks in early_stop become ';' and ' '.
+std::string gaits_csv_row(const GaitResult& r);
+
+struct GaitsCsv {
+  std::vector<GaitResult> rows;
+  uint64_t complete_bytes = 0;  // length of the file up to the end of its last complete line
+  bool torn_tail = false;       // the file ended inside a line (a crash while writing it): that row is dropped
+};
+
+// Reads a gaits.csv. A missing or empty file gives no rows. Throws GaitsCsvError for a wrong header or a
+// complete line that does not parse; a last line without its newline is a torn tail, reported, not fatal.
+GaitsCsv read_gaits_csv(const std::string& path);
+
+// The results whose index and parameters match `gaits`, by index. Throws GaitsCsvError naming the first row
+// that does not (another gait_search config made this file), or a gait done twice with other parameters.
+// Rows repeating an index with the same parameters keep the first.
+std::vector<const GaitResult*> match_results(const GaitsCsv& csv, const std::vector<Gait>& gaits,
+                                             const std::string& path);
+
+// Writes `rows` with the gaits.csv header to `path` whole: to PATH.tmp, then renamed over PATH, so a reader
+// (or a crash) never sees half a file. Used for pareto.csv. Throws std::runtime_error if it cannot.
+void write_gaits_file(const std::string& path, const std::vector<const GaitResult*>& rows);
+
+// The config's ranking as pareto.h's.
+GaitRank gait_rank(GaitSearch::Rank r);
+
+// The episode ids of the `n` best gaits of a gaits.csv for a ranking (pareto.h: best_gaits), best first.
+std::vector<uint64_t> best_gait_episode_ids(const std::string& path, GaitRank by, size_t n);
+
+}  // namespace fishrl

@@ -1,0 +1,225 @@
+#include "gaits_job.h"
+
+#include <google/protobuf/util/message_differencer.h>
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <optional>
+
+#include "config_load.h"
+#include "gait_sampler.h"
+#include "gaits_csv.h"
+#include "pareto.h"
+
+namespace fishrl {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Gaits waiting in the lease table at a time: enough to keep any number of idle workers busy between two
+// polls, few enough that a million-gait search does not sit in memory as episode specs.
+constexpr size_t kQueueAhead = 256;
+
+// Results already in gaits.csv were run with the env of RUN_DIR/config.pbtxt (the daemon writes it at every
+// start); mixing them with gaits run in another env (resolution, Re, alpha/beta...) would make one front of
+// incomparable numbers. Returns what differs, empty if nothing (or no earlier config to compare with).
+std::string env_difference(const RunConfig& cfg, const std::string& run_dir) {
+  const std::string path = run_dir + "/config.pbtxt";
+  if (!fs::exists(path)) return "";
+  RunConfig before;
+  try {
+    before = load_config_file(path);
+  } catch (const std::exception& e) {
+    spdlog::warn("cannot compare the env with the earlier run's {} ({}); assuming it is the same", path,
+                 e.what());
+    return "";
+  }
+  // Compare the resolved texts' envs, so a default written out and a default left out are the same.
+  RunConfig a, b;
+  *a.mutable_env() = cfg.env();
+  *b.mutable_env() = before.env();
+  a = parse_config_text(config_to_text(a), "now");
+  b = parse_config_text(config_to_text(b), "before");
+  std::string diff;
+  google::protobuf::util::MessageDifferencer d;
+  d.ReportDifferencesToString(&diff);
+  return d.Compare(b.env(), a.env()) ? "" : diff;
+}
+
+class GaitsJob final : public Job {
+ public:
+  GaitsJob(const RunConfig& cfg, const std::string& run_dir)
+      : cfg_(cfg),
+        search_(cfg.job().gait_search()),
+        gaits_(gait_list(search_)),
+        csv_path_(run_dir + "/gaits.csv"),
+        pareto_path_(run_dir + "/pareto.csv"),
+        results_(gaits_.size()) {
+    fs::create_directories(run_dir);
+    resume(run_dir);
+    csv_.open(csv_path_, std::ios::app);
+    if (!csv_) throw std::runtime_error("cannot open " + csv_path_ + " for appending");
+    if (fs::file_size(csv_path_) == 0) csv_ << kGaitsCsvHeader << '\n' << std::flush;
+    spdlog::info("gait search: {} gaits ({}), {} done in {}, {} to run", gaits_.size(),
+                 GaitSearch::Method_Name(search_.method()), resumed_, csv_path_, todo_.size());
+  }
+
+  std::string name() const override { return "gaits"; }
+
+  void poll(LeaseTable& table, double now_s) override {
+    if (start_s_ < 0) start_s_ = last_pareto_s_ = now_s;
+    while (next_ < todo_.size() && table.queued() < kQueueAhead) {
+      const Gait& g = gaits_[todo_[next_++]];
+      wire::EpisodeSpec spec;
+      spec.set_seed(cfg_.seed() * 1000003ull + 700001ull + g.index);
+      *spec.mutable_env() = cfg_.env();
+      *spec.mutable_policy()->mutable_gait() = g.to_proto();
+      spec.set_chunk_frames(cfg_.network().chunk_frames());
+      spec.set_tag("gait");
+      gait_of_episode_[table.add_episode(std::move(spec))] = g.index;
+    }
+    if (dirty_ && now_s - last_pareto_s_ >= search_.pareto_every_s()) {
+      write_pareto();
+      last_pareto_s_ = now_s;
+    }
+  }
+
+  void on_episode(CompletedEpisode&& ep) override {
+    const auto it = gait_of_episode_.find(ep.spec.episode_id());
+    if (it == gait_of_episode_.end()) {
+      spdlog::warn("gait search: episode {} is not one of this search's; ignored", ep.spec.episode_id());
+      return;
+    }
+    const uint64_t index = it->second;
+    gait_of_episode_.erase(it);
+    const auto& s = ep.summary;
+    auto metric = [&](const char* k) {
+      auto m = s.metrics().find(k);
+      return m == s.metrics().end() ? std::numeric_limits<double>::quiet_NaN() : m->second;
+    };
+    GaitResult r;
+    r.gait = gaits_[index];
+    r.ct = metric("ct");
+    r.cl = metric("cl");
+    r.cp = metric("cp");
+    r.eta = metric("eta");
+    // One omega for every DOF: the period is 2 pi / omega and St = L*/(T U) = omega / 2 pi in our units;
+    // the env's own measurement (of the motion's dominant period) wins when it reports one.
+    r.st = s.metrics().count("st") ? metric("st") : r.gait.omega / (2 * std::numbers::pi);
+    r.ret = s.episode_return();
+    r.steps = s.steps();
+    r.early_stop = s.early_stop();
+    r.episode_id = s.episode_id();
+    csv_ << gaits_csv_row(r) << '\n' << std::flush;
+    if (!csv_) throw std::runtime_error("cannot write " + csv_path_ + ": check the disk of the run dir");
+    record(std::move(r));
+    ++done_now_;
+  }
+
+  bool done() const override { return resumed_ + done_now_ >= gaits_.size(); }
+
+  std::string status(double now_s) const override {
+    const uint64_t done = resumed_ + done_now_, total = gaits_.size();
+    const double el = start_s_ < 0 ? 0 : now_s - start_s_;
+    const double eta_s = done_now_ ? el / double(done_now_) * double(total - done) : 0;
+    return fmt::format("gaits {}/{} ({} resumed) best C_T {} best eta {} early stops {} ETA {:.0f}s", done, total,
+                       resumed_, best_text(best_ct_, &GaitResult::ct), best_text(best_eta_, &GaitResult::eta),
+                       early_stops_, eta_s);
+  }
+
+  void on_shutdown() override {
+    write_pareto();
+    if (done())
+      spdlog::info("gait search done: {} gaits, best C_T {}, best eta {}, {} early stops, Pareto front {} gaits "
+                   "in {}",
+                   gaits_.size(), best_text(best_ct_, &GaitResult::ct), best_text(best_eta_, &GaitResult::eta),
+                   early_stops_, front_size_, pareto_path_);
+  }
+
+ private:
+  void resume(const std::string& run_dir) {
+    GaitsCsv csv = read_gaits_csv(csv_path_);
+    if (csv.torn_tail) {
+      spdlog::warn("{}: the last line was cut off (a crash while writing it); that gait runs again", csv_path_);
+      fs::resize_file(csv_path_, csv.complete_bytes);  // appending must start on a fresh line
+    }
+    const auto done = match_results(csv, gaits_, csv_path_);
+    size_t n_done = 0;
+    for (const auto* r : done) n_done += r != nullptr;
+    if (n_done > 0) {
+      const std::string diff = env_difference(cfg_, run_dir);
+      if (!diff.empty())
+        throw GaitsCsvError(csv_path_ + " holds " + std::to_string(n_done) +
+                            " gaits run with another env than this config's (earlier " + run_dir +
+                            "/config.pbtxt vs now):\n" + diff +
+                            "their C_T and eta would not compare with new ones. Use a new --run-dir, or the env "
+                            "of that run");
+    }
+    for (size_t i = 0; i < gaits_.size(); ++i) {
+      if (done[i]) {
+        record(*done[i]);
+        ++resumed_;
+      } else {
+        todo_.push_back(i);
+      }
+    }
+    dirty_ = true;  // the front of what was read, even if nothing new arrives
+  }
+
+  void record(GaitResult r) {
+    const uint64_t i = r.gait.index;
+    if (!r.early_stop.empty()) ++early_stops_;
+    results_[i] = std::move(r);
+    const GaitResult& g = *results_[i];
+    const auto p = g.performance();
+    if (p.usable && std::isfinite(p.ct) && (!best_ct_ || p.ct > results_[*best_ct_]->ct)) best_ct_ = i;
+    if (p.usable && p.ct > 0 && std::isfinite(p.eta) && (!best_eta_ || p.eta > results_[*best_eta_]->eta))
+      best_eta_ = i;
+    dirty_ = true;
+  }
+
+  std::string best_text(const std::optional<uint64_t>& i, double GaitResult::*field) const {
+    return i ? fmt::format("{:.4g} (gait {})", (*results_[*i]).*field, *i) : std::string("-");
+  }
+
+  void write_pareto() {
+    std::vector<const GaitResult*> rows;
+    std::vector<GaitPerformance> perf;
+    for (const auto& r : results_)
+      if (r) rows.push_back(&*r), perf.push_back(r->performance());
+    std::vector<const GaitResult*> front;
+    for (size_t k : pareto_front(perf)) front.push_back(rows[k]);
+    write_gaits_file(pareto_path_, front);
+    front_size_ = front.size();
+    dirty_ = false;
+  }
+
+  RunConfig cfg_;
+  GaitSearch search_;
+  std::vector<Gait> gaits_;
+  std::string csv_path_, pareto_path_;
+  std::ofstream csv_;
+  std::vector<std::optional<GaitResult>> results_;  // by gait index
+  std::vector<uint64_t> todo_;                      // gait indices not in gaits.csv, in order
+  size_t next_ = 0;                                 // todo_[next_] is the next gait to lease
+  std::map<uint64_t, uint64_t> gait_of_episode_;    // episode id -> gait index, for leased gaits
+  uint64_t resumed_ = 0, done_now_ = 0, early_stops_ = 0;
+  size_t front_size_ = 0;
+  std::optional<uint64_t> best_ct_, best_eta_;
+  double start_s_ = -1, last_pareto_s_ = 0;
+  bool dirty_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Job> make_gaits_job(const RunConfig& cfg, const std::string& run_dir) {
+  return std::make_unique<GaitsJob>(cfg, run_dir);
+}
+
+}  // namespace fishrl

@@ -1,0 +1,20 @@
+// What every learner executable does around its job: serve it until done or SIGINT/SIGTERM, and turn errors
+// into an exit code. fishrl-learner and fishrl-gaits differ only in how they choose the job.
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "config.pb.h"
+#include "job.h"
+
+namespace fishrl {
+
+// Runs a LearnerDaemon for `job` in `run_dir` with SIGINT/SIGTERM asking it to stop cleanly; returns its exit
+// code. Setup errors propagate (see guarded_main).
+int serve_job(const RunConfig& cfg, const std::string& run_dir, std::unique_ptr<Job> job);
+
+// Runs `body`, logging what it throws: exit code 2 for a bad config (ConfigError), 1 for any other error.
+int guarded_main(const std::function<int()>& body);
+
+}  // namespace fishrl

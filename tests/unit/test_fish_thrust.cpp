@@ -1,0 +1,82 @@
+// The fish's physics that the reward and the gait search rest on: a thrust-producing trig gait swims (C_T >
+// 0) and keeps the sign from 48 to 96 cells per length; the reward's terms are the paper's formulas applied
+// to the step's impulse and work in the reward's units.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "acting_policy.h"
+#include "fish/fish_env.h"
+#include "reward.h"
+
+using namespace fishrl;
+
+namespace {
+
+// Trunk and tail flapping in phase at f = 1 (St = L*/(T U) = 1): the tail's angle amplitude 0.03 / (omega dt)
+// = 0.48 rad (27 degrees), the trunk's 0.32 rad, both centred on 0 (a phase p != 0, pi in the action would
+// offset the integrated angle by A sin(p) / (omega dt) and make the fish swim askew).
+TrigGait thrust_gait() {
+  TrigGait g;
+  for (double a : {0.0, 0.02, 0.03, 0.0}) g.add_amplitude(a);
+  for (int i = 0; i < 4; ++i) g.add_phase(0.0);
+  g.set_omega(2 * std::numbers::pi);
+  return g;
+}
+
+std::map<std::string, double> swim(int resolution, int periods) {
+  FishConfig c;
+  c.set_resolution(resolution);
+  c.set_spin_up_time(1.0);
+  const auto steps = uint32_t(100 * (periods + 1));  // f = 1, dt = 0.01: 100 steps a period, 1 transient
+  fish::FishEnv env(c, steps);
+  auto obs = env.reset(1);
+  auto gait = make_trig_gait(thrust_gait(), 4, env.action_low(), env.action_high());
+  for (uint32_t n = 0; n < steps; ++n) {
+    const StepResult r = env.step(gait->act(obs, n, n * 0.01).action);
+    EXPECT_FALSE(r.terminated) << r.early_stop;
+    obs = r.obs;
+  }
+  return env.episode_metrics();
+}
+
+}  // namespace
+
+TEST(FishPhysics, ThrustGaitSwimsAndKeepsTheSignFrom48To96Cells) {
+  for (int res : {48, 96}) {
+    auto m = swim(res, 2);
+    std::printf("thrust gait, %d cells/L*: C_T %.4f C_P %.4f eta %.4f C_L %.4f St %.3f (%g periods)\n", res,
+                m["ct"], m["cp"], m["eta"], m["cl"], m["st"], m["window_periods"]);
+    EXPECT_GT(m["ct"], 0) << res << " cells per length";
+    EXPECT_GT(m["cp"], 0);                // a swimming fish works on the fluid
+    EXPECT_LT(m["eta"], 1);               // Froude efficiency is below 1
+    EXPECT_NEAR(m["st"], 1.0, 0.01);      // the gait's own frequency, found from the motion
+    EXPECT_EQ(m["window_periods"], 2.0);  // 3 periods recorded, the first left out
+  }
+}
+
+// r_thrust = alpha s_I symlog(I n^2 / s_I), r_work = -beta s_W symlog(W n^2 / s_W) with n =
+// reward_length_cells, I and W the step's impulse and work (the frame's thrust and power times dt).
+TEST(FishPhysics, RewardTermsAreThePaperFormulasInRewardUnits) {
+  FishConfig c;
+  c.set_resolution(16);
+  c.set_spin_up_time(0.3);
+  c.set_alpha(0.7);
+  c.set_beta(1.3);
+  fish::FishEnv env(c, 60);
+  auto obs = env.reset(1);
+  auto gait = make_trig_gait(thrust_gait(), 4, env.action_low(), env.action_high());
+  const double n2 = 96.0 * 96.0, dt = 0.01;
+  for (uint32_t n = 0; n < 60; ++n) {
+    const StepResult r = env.step(gait->act(obs, n, n * dt).action);
+    obs = r.obs;
+    const double I = r.info.at("thrust") * dt * n2, W = r.info.at("power") * dt * n2;
+    // The frame stores float: the terms agree to float precision of the inputs.
+    EXPECT_NEAR(r.reward_terms.at("thrust"), 0.7 * 75 * symlog(I / 75), 1e-5 * (1 + std::abs(I)));
+    EXPECT_NEAR(r.reward_terms.at("work"), -1.3 * 1000 * symlog(W / 1000), 1e-5 * (1 + std::abs(W)));
+    double sum = 0;
+    for (auto& [k, v] : r.reward_terms) sum += v;
+    EXPECT_NEAR(sum, r.reward, 1e-4 * (1 + std::abs(r.reward)));
+  }
+}

@@ -1,0 +1,171 @@
+// gaits.csv: exact round trip, a torn last line from a crash, a damaged line, a file of another search,
+// and the episode ids of the best gaits for BC.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "config_load.h"
+#include "gaits_csv.h"
+
+using namespace fishrl;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string tmp_path(const std::string& name) {
+  return (fs::temp_directory_path() / (name + "-" + std::to_string(getpid()) + ".csv")).string();
+}
+
+std::vector<Gait> grid(double tail_max) {
+  const auto cfg = parse_config_text(
+      "env { fish {} } job { mode: GAITS gait_search { amplitude { min: 0 max: 0 } amplitude { min: 0.01 max: 0.01 } "
+      "amplitude { min: 0.01 max: " +
+          std::to_string(tail_max) +
+          " points: 3 } amplitude { min: 0 max: 0 } omega { min: 6.2832 max: 12.5664 points: 2 } } }",
+      "t.pbtxt");
+  return gait_list(cfg.job().gait_search());
+}
+
+GaitResult result(const Gait& g, double ct, double eta, double ret, uint64_t episode, std::string stop = "") {
+  GaitResult r;
+  r.gait = g;
+  r.ct = ct;
+  r.cl = -0.1;
+  r.cp = ct / (eta == 0 ? 1 : eta);
+  r.eta = eta;
+  r.st = g.omega / 6.283185307179586;
+  r.ret = ret;
+  r.steps = stop.empty() ? 200 : 57;
+  r.early_stop = std::move(stop);
+  r.episode_id = episode;
+  return r;
+}
+
+void write(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::trunc | std::ios::binary);
+  out << text;
+}
+
+std::string file_text(const std::vector<GaitResult>& rows) {
+  std::string t = std::string(kGaitsCsvHeader) + "\n";
+  for (const auto& r : rows) t += gaits_csv_row(r) + "\n";
+  return t;
+}
+
+}  // namespace
+
+TEST(GaitsCsv, RoundTripIsExact) {
+  const auto g = grid(0.03);
+  ASSERT_EQ(g.size(), 6u);
+  const auto p = tmp_path("gaits-rt");
+  std::vector<GaitResult> rows = {result(g[3], 0.1234567890123456789, 0.1 / 3, -12.5, 44),
+                                  result(g[0], -0.02, -0.01, -3, 7, "link 3 angle, beyond limit\n")};
+  write(p, file_text(rows));
+  const auto csv = read_gaits_csv(p);
+  ASSERT_EQ(csv.rows.size(), 2u);
+  EXPECT_FALSE(csv.torn_tail);
+  EXPECT_EQ(csv.complete_bytes, fs::file_size(p));
+  const auto& r = csv.rows[0];
+  EXPECT_EQ(r.gait.index, 3u);
+  EXPECT_EQ(r.gait.amplitude, g[3].amplitude);  // bit-exact
+  EXPECT_EQ(r.gait.omega, g[3].omega);
+  EXPECT_EQ(r.ct, 0.1234567890123456789);
+  EXPECT_EQ(r.eta, 0.1 / 3);
+  EXPECT_EQ(r.episode_id, 44u);
+  EXPECT_EQ(r.line, 2);
+  EXPECT_EQ(csv.rows[1].early_stop, "link 3 angle; beyond limit ");  // no comma, no line break
+  EXPECT_FALSE(csv.rows[1].performance().usable);
+  const auto done = match_results(csv, g, p);
+  EXPECT_EQ(done[3], &csv.rows[0]);
+  EXPECT_EQ(done[0], &csv.rows[1]);
+  EXPECT_EQ(done[1], nullptr);
+  fs::remove(p);
+}
+
+TEST(GaitsCsv, TornLastLineIsDroppedAndReported) {
+  const auto g = grid(0.03);
+  const auto p = tmp_path("gaits-torn");
+  const std::string whole = file_text({result(g[0], 0.1, 0.2, -1, 1), result(g[1], 0.2, 0.1, -2, 2)});
+  const std::string full_row = gaits_csv_row(result(g[2], 0.3, 0.05, -3, 3));
+  // Cut the third row at every length, as a crash might: the first two rows always survive.
+  for (size_t cut = 0; cut < full_row.size() + 1; ++cut) {
+    write(p, whole + full_row.substr(0, cut));
+    const auto csv = read_gaits_csv(p);
+    ASSERT_EQ(csv.rows.size(), 2u) << cut;
+    EXPECT_EQ(csv.torn_tail, cut > 0) << cut;
+    EXPECT_EQ(csv.complete_bytes, whole.size()) << cut;
+  }
+  // A header cut short is a torn tail of an empty file.
+  write(p, std::string(kGaitsCsvHeader).substr(0, 20));
+  const auto csv = read_gaits_csv(p);
+  EXPECT_TRUE(csv.rows.empty());
+  EXPECT_TRUE(csv.torn_tail);
+  EXPECT_EQ(csv.complete_bytes, 0u);
+  EXPECT_TRUE(read_gaits_csv(tmp_path("gaits-missing")).rows.empty());
+  fs::remove(p);
+}
+
+TEST(GaitsCsv, DamagedLineOrHeaderNamesFileAndLine) {
+  const auto g = grid(0.03);
+  const auto p = tmp_path("gaits-bad");
+  write(p, file_text({result(g[0], 0.1, 0.2, -1, 1)}) + "1,0,0.01\n" + gaits_csv_row(result(g[1], 0, 0, 0, 2)) +
+               "\n");
+  try {
+    read_gaits_csv(p);
+    FAIL() << "damaged line accepted";
+  } catch (const GaitsCsvError& e) {
+    EXPECT_NE(std::string(e.what()).find(p + ":3:"), std::string::npos) << e.what();
+  }
+  write(p, "a,b,c\n");
+  EXPECT_THROW(read_gaits_csv(p), GaitsCsvError);
+  fs::remove(p);
+}
+
+TEST(GaitsCsv, AnotherSearchIsDetected) {
+  const auto old_grid = grid(0.03), new_grid = grid(0.02);
+  const auto p = tmp_path("gaits-other");
+  // Gait 0 is the same in both grids (tail amplitude 0.01), gait 2 is not (0.02 vs 0.015).
+  write(p, file_text({result(old_grid[0], 0.1, 0.2, -1, 1), result(old_grid[2], 0.2, 0.1, -2, 2)}));
+  const auto csv = read_gaits_csv(p);
+  EXPECT_NO_THROW(match_results(csv, old_grid, p));
+  try {
+    match_results(csv, new_grid, p);
+    FAIL() << "mismatched config accepted";
+  } catch (const GaitsCsvError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(p + ":3: gait 2"), std::string::npos) << m;
+    EXPECT_NE(m.find("another job.gait_search"), std::string::npos) << m;
+  }
+  // An index beyond the new search.
+  std::vector<Gait> shorter(old_grid.begin(), old_grid.begin() + 2);
+  EXPECT_THROW(match_results(csv, shorter, p), GaitsCsvError);
+  fs::remove(p);
+}
+
+TEST(GaitsCsv, BestGaitEpisodeIds) {
+  const auto g = grid(0.03);
+  const auto p = tmp_path("gaits-best");
+  write(p, file_text({result(g[0], 0.10, 0.30, -5, 11), result(g[1], 0.20, 0.20, -1, 12),
+                      result(g[2], -0.1, 0.90, 3, 13), result(g[3], 0.30, 0.10, -2, 14),
+                      result(g[4], 0.90, 0.90, 99, 15, "links folding")}));
+  EXPECT_EQ(best_gait_episode_ids(p, GaitRank::kReturn, 2), (std::vector<uint64_t>{13, 12}));
+  EXPECT_EQ(best_gait_episode_ids(p, GaitRank::kCt, 1), (std::vector<uint64_t>{14}));
+  EXPECT_EQ(best_gait_episode_ids(p, GaitRank::kEta, 5), (std::vector<uint64_t>{11, 12, 14}));
+  EXPECT_THROW(best_gait_episode_ids(tmp_path("gaits-none"), GaitRank::kCt, 1), GaitsCsvError);
+  fs::remove(p);
+}
+
+TEST(GaitsCsv, WriteWholeFileReplacesAtomically) {
+  const auto g = grid(0.03);
+  const auto p = tmp_path("gaits-front");
+  const auto a = result(g[0], 0.1, 0.2, -1, 1), b = result(g[5], 0.2, 0.1, -2, 2);
+  write_gaits_file(p, {&a, &b});
+  write_gaits_file(p, {&b});
+  const auto csv = read_gaits_csv(p);
+  ASSERT_EQ(csv.rows.size(), 1u);
+  EXPECT_EQ(csv.rows[0].gait.index, 5u);
+  EXPECT_FALSE(fs::exists(p + ".tmp"));
+  fs::remove(p);
+}

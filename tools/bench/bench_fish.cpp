@@ -1,0 +1,136 @@
+// fishrl-bench fish [resolutions=16,48,96] [steps=100] [convergence=32,48,64,96] [periods=3]:
+// (1) wall time per control step and per 200-step episode of the fish at each resolution, split into CFD
+// (the solver's own step timers), sensors and forces (the rest of FishEnv::step) and policy inference (the
+// paper's transformer, K = 20, through the worker's PolicyRuntime); (2) C_T and eta of one thrust gait over
+// whole periods at each resolution: the fish's grid convergence.
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "acting_policy.h"
+#include "bench.h"
+#include "fish/fish_env.h"
+#include "fish/spin_up_cache.h"
+#include "policy_runtime.h"
+
+namespace {
+using namespace fishrl;
+
+double cpu_s() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+std::vector<int> ints(const std::string& s) {
+  std::vector<int> v;
+  std::stringstream ss(s);
+  for (std::string t; std::getline(ss, t, ',');) v.push_back(std::stoi(t));
+  return v;
+}
+
+std::string arg(const std::vector<std::string>& args, const std::string& key, const std::string& def) {
+  for (auto& a : args)
+    if (a.rfind(key + "=", 0) == 0) return a.substr(key.size() + 1);
+  return def;
+}
+
+// The thrust gait of the tests: tail and trunk at 1.5 Hz (St 1.5 on L*), no phase offsets.
+TrigGait thrust_gait() {
+  TrigGait g;
+  for (double a : {0.0, 0.01, 0.03, 0.0}) g.add_amplitude(a);
+  for (int i = 0; i < 4; ++i) g.add_phase(0);
+  g.set_omega(2 * std::numbers::pi * 1.5);
+  return g;
+}
+
+FishConfig fish_at(int res) {
+  FishConfig c;
+  c.set_resolution(res);
+  c.set_spin_up_time(1.0);
+  return c;
+}
+
+}  // namespace
+
+FISHRL_BENCH(fish,
+             "fish control step split (CFD / sensors+forces / policy) per resolution; C_T, eta convergence") {
+  const auto res = ints(arg(args, "resolutions", "16,48,96"));
+  const int steps = std::stoi(arg(args, "steps", "100"));
+  const auto conv = ints(arg(args, "convergence", "32,48,64,96"));
+  const int periods = std::stoi(arg(args, "periods", "3"));
+  fish::set_spin_up_cache_dir("");  // time the spin-up honestly, every time
+
+  PolicyConfig pc;
+  pc.set_arch(PolicyConfig::TRANSFORMER);
+  pc.set_history(20);
+  const std::vector<float> low(4, -0.03f), high(4, 0.03f);
+  auto rt = policy::PolicyRuntime::from_blob(pc, 20, 4, low, high,
+                                             policy::initial_weights_blob(pc, 20, 4, low, high, 1));
+  std::printf(
+      "fishrl-bench fish: one thread, %d control steps (dt 0.01) of a 1.5 Hz thrust gait after a spin-up "
+      "to t = 1; CPU seconds of this thread\n",
+      steps);
+  std::printf("%-6s %-10s %8s %10s %10s %10s %10s %10s %12s\n", "cells", "grid", "spinup s", "step ms",
+              "CFD ms", "sens+frc ms", "policy ms", "substeps", "200-step ep s");
+  for (int r : res) {
+    fish::FishEnv env(fish_at(r), uint32_t(steps));
+    double t0 = cpu_s();
+    auto obs = env.reset(1);
+    const double spin = cpu_s() - t0;
+    auto gait = make_trig_gait(thrust_gait(), 4, low, high);
+    const auto& tm0 = env.flow().timers();
+    const double cfd0 = tm0.measure_ns + tm0.momentum_ns + tm0.projection_ns + tm0.rest_ns;
+    const long sub0 = tm0.steps;
+    double step_s = 0, pol_s = 0;
+    rt->reset_episode(1);
+    for (int n = 0; n < steps; ++n) {
+      t0 = cpu_s();
+      auto p = rt->act(obs, false);  // timed only: the gait drives the fish so every grid swims the same
+      pol_s += cpu_s() - t0;
+      auto a = gait->act(obs, uint32_t(n), n * 0.01);
+      t0 = cpu_s();
+      auto s = env.step(a.action);
+      step_s += cpu_s() - t0;
+      obs = s.obs;
+      if (s.terminated) break;
+    }
+    const auto& tm = env.flow().timers();
+    const double cfd_s = 1e-9 * (tm.measure_ns + tm.momentum_ns + tm.projection_ns + tm.rest_ns - cfd0);
+    const double per = 1e3 / steps;
+    const int nx = env.flow().params().nx, ny = env.flow().params().ny;
+    char grid[32];
+    std::snprintf(grid, sizeof grid, "%dx%d", nx, ny);
+    std::printf("%-6d %-10s %8.2f %10.3f %10.3f %10.3f %10.3f %10.2f %12.2f\n", r, grid, spin, step_s * per,
+                cfd_s * per, (step_s - cfd_s) * per, pol_s * per, double(tm.steps - sub0) / steps,
+                200 * (step_s + pol_s) / steps);
+  }
+  std::printf(
+      "\nC_T and eta of the same gait over the last whole periods (%d periods after 1 transient) per "
+      "resolution\n",
+      periods);
+  std::printf("%-6s %10s %10s %10s %10s %8s %10s\n", "cells", "C_T", "C_P", "eta", "C_L", "St", "wall s");
+  for (int r : conv) {
+    const auto steps_n = uint32_t(std::lround((periods + 1) / 1.5 / 0.01));
+    fish::FishEnv env(fish_at(r), steps_n);
+    const auto w0 = std::chrono::steady_clock::now();
+    auto obs = env.reset(1);
+    auto gait = make_trig_gait(thrust_gait(), 4, low, high);
+    for (uint32_t n = 0; n < steps_n; ++n) {
+      auto s = env.step(gait->act(obs, n, n * 0.01).action);
+      obs = s.obs;
+      if (s.terminated || s.truncated) break;
+    }
+    auto m = env.episode_metrics();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    std::printf("%-6d %10.4f %10.4f %10.4f %10.4f %8.3f %10.1f\n", r, m["ct"], m["cp"], m["eta"], m["cl"],
+                m["st"], wall);
+  }
+  return 0;
+}

@@ -1,0 +1,1 @@
+list(APPEND FISHRL_BENCH_LIBS fishrl_fish fishrl_env fishrl_policy)

@@ -1,0 +1,80 @@
+#include "episode_source.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "config_load.h"
+#include "network_policy.h"
+#include "number_list.h"
+#include "policy_file.h"
+
+namespace fishrl::tools {
+
+void add_episode_options(CLI::App& app, EpisodeOptions& o) {
+  app.add_option("--config", o.config, "RunConfig with env { fish { ... } }")->required();
+  app.add_option("--resolution", o.resolution, "cells per fish length (overrides env.fish.resolution)")
+      ->check(CLI::Range(8u, 512u));
+  auto* gait = app.add_option(
+      "--gait", o.gait, "trig gait A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 (radians per step, L per step, rad/time)");
+  auto* ckpt =
+      app.add_option("--checkpoint", o.checkpoint,
+                     "trained policy instead of --gait: a checkpoint (.fishckpt), a run directory (its "
+                     "latest checkpoint) or a weights blob; acts with the policy mean");
+  gait->excludes(ckpt);
+}
+
+TrigGait parse_gait(const std::string& text) {
+  const auto g = parse_number_list(text, "--gait");
+  if (g.size() != 9)
+    throw std::invalid_argument("--gait needs 9 numbers: A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 (got " +
+                                std::to_string(g.size()) + ")");
+  if (g[4] < 0) throw std::invalid_argument("--gait: OMEGA (the 5th number) must be >= 0");
+  TrigGait gait;
+  for (int i = 0; i < 4; ++i) gait.add_amplitude(g[i]), gait.add_phase(g[5 + i]);
+  gait.set_omega(g[4]);
+  return gait;
+}
+
+EpisodeSource make_episode_source(const EpisodeOptions& o) {
+  if (o.gait.empty() == o.checkpoint.empty())
+    throw std::invalid_argument("give one of --gait A1,...,P4 or --checkpoint FILE");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(o.config, ec))
+    throw std::invalid_argument("--config " + o.config + ": no such file");
+  EpisodeSource s;
+  s.cfg = load_config_file(o.config);
+  if (!s.cfg.env().has_fish()) throw std::invalid_argument("--config " + o.config + ": env.fish is not set");
+  if (o.resolution) s.cfg.mutable_env()->mutable_fish()->set_resolution(o.resolution);
+  try {
+    s.env = make_env(s.cfg.env());
+  } catch (const std::invalid_argument& e) {
+    if (!o.resolution) throw;
+    throw std::invalid_argument("--resolution " + std::to_string(o.resolution) + ": " + e.what());
+  }
+  if (!o.gait.empty()) {
+    s.gait = parse_gait(o.gait);
+    s.policy = make_trig_gait(*s.gait, s.env->act_dim(), s.env->action_low(), s.env->action_high());
+    s.policy_name = "gait";
+  } else {
+    wire::Weights w;
+    try {
+      w = load_policy_weights(o.checkpoint, s.cfg);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("--checkpoint ") + e.what());
+    }
+    wire::NetworkPolicy spec;
+    spec.set_weights_version(w.version());
+    spec.set_deterministic(true);
+    init_worker_threads();
+    try {
+      // The worker's own adapter, so the tool acts exactly as a worker in an evaluation episode would.
+      s.policy = network_policy_factory()(w, spec, *s.env);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("--checkpoint " + o.checkpoint + ": " + e.what());
+    }
+    s.policy_name = o.checkpoint;
+  }
+  return s;
+}
+
+}  // namespace fishrl::tools

@@ -1,0 +1,65 @@
+#include "fish_shape.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fishrl::flow {
+
+FishShape::FishShape(const FishConfig& cfg) : thickness_(cfg.thickness()) {
+  g_.link = 1.0 / 3.0;
+  g_.joint0_home = {cfg.joint0_x(), cfg.domain_width() / 2};
+}
+
+double FishShape::half_thickness(double s) const {
+  s = std::clamp(s, 0.0, 1.0);
+  return 5 * thickness_ *
+         (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
+}
+
+double FishShape::half_thickness_slope(double s) const {
+  s = std::clamp(s, 1e-9, 1.0);
+  return 5 * thickness_ *
+         (0.5 * 0.2969 / std::sqrt(s) - 0.1260 - 2 * 0.3516 * s + 3 * 0.2843 * s * s -
+          4 * 0.1036 * s * s * s);
+}
+
+bool FishShape::inside(const fish::State& q, fish::P2 x) const {
+  const double L = g_.link;
+  for (int k = 0; k < 3; ++k) {
+    const fish::P2 b = fish::point(g_, q, k, 0.0);
+    const double c = std::cos(q.theta_rad[k]), sn = std::sin(q.theta_rad[k]);
+    const double dx = x.x - b.x, dy = x.y - b.y;
+    const double a = dx * c + dy * sn, n = -dx * sn + dy * c;  // along and across the link
+    if (a >= 0 && a <= L && std::abs(n) <= half_thickness(k * L + a)) return true;
+    // Caps at the cuts (joints), radius = the half-thickness there, so a bent joint stays closed.
+    if (k > 0 && a * a + n * n <= std::pow(half_thickness(k * L), 2)) return true;
+    if (k < 2 && (a - L) * (a - L) + n * n <= std::pow(half_thickness((k + 1) * L), 2)) return true;
+  }
+  return false;
+}
+
+std::vector<FishShape::Station> FishShape::stations(const fish::State& q, int per_side) const {
+  std::vector<Station> out;
+  const double L = g_.link;
+  for (int side : {1, -1})
+    for (int k = 0; k < 3; ++k) {
+      const double c = std::cos(q.theta_rad[k]), sn = std::sin(q.theta_rad[k]);
+      for (int i = 0; i < per_side; ++i) {
+        const double a = (i + 0.5) / per_side * L, s = k * L + a;
+        const fish::P2 p = fish::point(g_, q, k, a);
+        const double yt = half_thickness(s), slope = half_thickness_slope(s);
+        // Surface r = p + side yt(s) n; its outward normal tilts back from n by the thickness slope.
+        double nx = side * -sn - slope * c, ny = side * c - slope * sn;
+        const double m = std::hypot(nx, ny);
+        nx /= m, ny /= m;
+        out.push_back({k, s, side, {p.x - side * yt * sn, p.y + side * yt * c}, {nx, ny}});
+      }
+    }
+  return out;
+}
+
+std::vector<fish::P2> FishShape::midline(const fish::State& q) const {
+  return {fish::head_tip(g_, q), fish::joint0(g_, q), fish::joint1(g_, q), fish::tail_tip(g_, q)};
+}
+
+}  // namespace fishrl::flow
