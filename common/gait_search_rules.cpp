@@ -55,14 +55,20 @@ std::vector<RuleProblem> gait_search_rules(const RunConfig& cfg) {
     return out;
   }
   const auto& s = job.gait_search();
-  // Outside GAITS (BC reads only keep_best and rank_by) an empty search is fine; a partial one is not.
-  if (s.amplitude_size() != 4 && (gaits || s.amplitude_size() != 0))
+  // A PIPELINE runs the search first when it names one (amplitudes given) and no finished one (bc_gait_run);
+  // a resolved config (config.pbtxt) has every sub-message set, so presence alone says nothing.
+  const bool searches = gaits || (job.mode() == JobConfig::PIPELINE && s.amplitude_size() > 0 &&
+                                  job.bc_gait_run().empty());
+  if (searches && !gaits && !cfg.env().has_fish())
+    out.push_back({{{"env", -1}}, "a PIPELINE with a gait_search runs the fish: give env { fish { ... } }"});
+  // Elsewhere (BC reads only keep_best and rank_by) an empty search is fine; a partial one is not.
+  if (s.amplitude_size() != 4 && (searches || s.amplitude_size() != 0))
     out.push_back({join(base, "amplitude"), "give exactly 4 amplitude ranges (head, trunk, tail, y), got " +
                                                 std::to_string(s.amplitude_size())});
   if (s.phase_size() != 0 && s.phase_size() != 4)
     out.push_back({join(base, "phase"), "give 4 phase ranges (head, trunk, tail, y) or none (every phase 0), got " +
                                             std::to_string(s.phase_size())});
-  if (gaits && s.omega().max() <= 0)
+  if (searches && s.omega().max() <= 0)
     out.push_back({join(base, "omega"),
                    "omega is 0 for every gait: set omega { min: ... max: ... } in radians per L*/U "
                    "(12.566 is St = 2)"});
@@ -81,7 +87,7 @@ std::vector<RuleProblem> gait_search_rules(const RunConfig& cfg) {
     out.push_back({join(base, "method"), "the grid has " + num(check.count) + " gaits, more than " +
                                              std::to_string(kMaxGaits) +
                                              ": use fewer points, or method SOBOL with samples"});
-  if (!grid && gaits && check.free == 0)
+  if (!grid && searches && check.free == 0)
     out.push_back({join(base, "method"),
                    "every parameter is fixed (min == max): a SOBOL/HALTON sample needs a range with max > min"});
   return out;

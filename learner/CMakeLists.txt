@@ -20,6 +20,8 @@ add_library(fishrl_learner_lib STATIC
   ppo_job.cpp
   bc_job.cpp
   gaits_job.cpp
+  pipeline_job.cpp
+  run_summary.cpp
   learner_run.cpp
   trajectory_convert.cpp)
 target_include_directories(fishrl_learner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,4 +1,5 @@
 #include "job.h"
+#include "pipeline_job.h"
 
 #include "bc_job.h"
 #include "gaits_job.h"
@@ -73,7 +74,7 @@ std::unique_ptr<Job> make_job(const RunConfig& cfg, const std::string& run_dir) 
     case JobConfig::BC:
       return make_bc_job(cfg, run_dir);
     case JobConfig::PIPELINE:
-      return make_pipeline_job(cfg, run_dir);
+      return make_study_pipeline_job(cfg, run_dir);
     case JobConfig::GAITS:
       return make_gaits_job(cfg, run_dir);
     default:

@@ -63,7 +63,13 @@ struct LearnerDaemon::Impl {
       for (auto& f : c.frames()) ret += f.reward();
     episodes_csv << s.episode_id() << ',' << s.attempt() << ',' << ep.worker << ',' << ep.spec.tag() << ','
                  << s.steps() << ',' << ret << ',' << s.episode_return() << ',' << int(s.terminated()) << ','
-                 << int(s.truncated()) << ',' << s.early_stop() << ',' << s.wall_s() << '\n';
+                 << int(s.truncated()) << ',' << s.early_stop() << ',' << s.wall_s();
+    // The episode's physics (empty for environments without it): the training curves' C_T and eta.
+    for (const char* k : {"ct", "cl", "cp", "eta", "st"}) {
+      episodes_csv << ',';
+      if (auto it = s.metrics().find(k); it != s.metrics().end()) episodes_csv << it->second;
+    }
+    episodes_csv << '\n';
     episodes_csv.flush();
   }
 };
@@ -98,7 +104,7 @@ int LearnerDaemon::run() {
   m.episodes_csv << std::setprecision(10);
   if (new_csv)
     m.episodes_csv << "episode_id,attempt,worker,tag,steps,return,reported_return,terminated,truncated,early_"
-                      "stop,wall_s\n";
+                      "stop,wall_s,ct,cl,cp,eta,st\n";
   if (m.cfg.learner().capture()) {
     m.capture = std::make_unique<CaptureWriter>(m.run_dir + "/capture.fishrec");
     if (m.capture->records() == 0) {

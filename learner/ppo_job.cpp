@@ -265,8 +265,8 @@ class PpoJob final : public Job {
 
 class EvalJob final : public Job {
  public:
-  EvalJob(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes)
-      : cfg_(cfg), total_(episodes) {
+  EvalJob(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes, EvalDone on_done)
+      : cfg_(cfg), total_(episodes), on_done_(std::move(on_done)) {
     policy::set_torch_threads(1, 1);
     ppo::PpoLearner L(learner_options(cfg));
     L.load_checkpoint(checkpoint);
@@ -298,6 +298,10 @@ class EvalJob final : public Job {
     return fmt::format("eval {}/{} episodes", results_.size(), total_);
   }
   void on_shutdown() override {
+    if (on_done_) {
+      on_done_(results_);
+      return;
+    }
     double sum = 0;
     std::string eps;
     for (auto& s : results_) {
@@ -319,6 +323,7 @@ class EvalJob final : public Job {
  private:
   RunConfig cfg_;
   uint32_t total_, queued_ = 0;
+  EvalDone on_done_;
   wire::Weights weights_;
   std::string checkpoint_;
   std::vector<wire::EpisodeSummary> results_;
@@ -330,8 +335,9 @@ std::unique_ptr<Job> make_ppo_job(const RunConfig& cfg, const PpoJobOptions& opt
   return std::make_unique<PpoJob>(cfg, opt);
 }
 
-std::unique_ptr<Job> make_eval_job(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes) {
-  return std::make_unique<EvalJob>(cfg, checkpoint, episodes);
+std::unique_ptr<Job> make_eval_job(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes,
+                                   EvalDone on_done) {
+  return std::make_unique<EvalJob>(cfg, checkpoint, episodes, std::move(on_done));
 }
 
 }  // namespace fishrl

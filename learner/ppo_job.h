@@ -2,7 +2,9 @@
 // train (on a thread of its own, so the learner keeps serving), publish the next weights, repeat.
 // Also the evaluation job: deterministic episodes of a checkpoint, reported as JSON.
 #pragma once
+#include <functional>
 #include <memory>
+#include <vector>
 #include <string>
 
 #include "job.h"
@@ -23,6 +25,9 @@ std::unique_ptr<Job> make_ppo_job(const RunConfig& cfg, const PpoJobOptions& opt
 
 // Runs `episodes` deterministic (mean-action) episodes of the checkpoint and prints one JSON object with
 // their returns and physics to stdout when done.
-std::unique_ptr<Job> make_eval_job(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes);
+// With `on_done`, the summaries go to it (on shutdown) instead of stdout.
+using EvalDone = std::function<void(const std::vector<wire::EpisodeSummary>&)>;
+std::unique_ptr<Job> make_eval_job(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes,
+                                   EvalDone on_done = {});
 
 }  // namespace fishrl

@@ -1,5 +1,6 @@
 #include "actor_critic.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -80,6 +81,7 @@ ActorCriticImpl::ActorCriticImpl(const PolicyConfig& cfg, int obs_dim, int act_d
       context_(context_length(cfg)),
       tanh_(cfg.squash() == PolicyConfig::TANH),
       obs_clip_(cfg.obs_clip()),
+      obs_std_min_(cfg.obs_std_min()),
       architecture_(architecture_string(cfg, obs_dim, act_dim, low, high)) {
   if (obs_dim < 1 || act_dim < 1) throw std::invalid_argument("policy: obs_dim and act_dim must be >= 1");
   if (int(low.size()) != act_dim || int(high.size()) != act_dim)
@@ -149,7 +151,10 @@ void ActorCriticImpl::set_obs_stats(const std::vector<double>& mean, const std::
     throw std::invalid_argument("set_obs_stats: dimension mismatch");
   torch::NoGradGuard g;
   obs_mean.copy_(torch::tensor(mean, torch::kDouble).to(torch::kFloat));
-  obs_var.copy_(torch::tensor(var, torch::kDouble).to(torch::kFloat));
+  // The floor lives in the shipped buffers, so learner and workers normalise alike.
+  std::vector<double> v(var);
+  for (double& x : v) x = std::max(x, obs_std_min_ * obs_std_min_);
+  obs_var.copy_(torch::tensor(v, torch::kDouble).to(torch::kFloat));
   obs_count.fill_(count);
 }
 

@@ -92,6 +92,7 @@ class ActorCriticImpl : public torch::nn::Module {
   int obs_dim_, act_dim_, context_;
   bool tanh_;
   double obs_clip_;
+  double obs_std_min_;
   torch::Tensor mid_, half_, log_half_sum_;
   std::string architecture_;
 };

@@ -193,7 +193,7 @@ UpdateStats PpoLearner::update(std::vector<Trajectory>&& batch) {
   UpdateStats st = ppo_update(s.net, *s.opt, pb, s.ppo, lr, s.gen);
 
   // 6. Observation normaliser takes in the new observations; the next weights carry it to the workers.
-  if (s.ppo.norm_obs()) {
+  if (s.ppo.norm_obs() && !s.ppo.freeze_obs_norm()) {
     for (const auto& t : batch) s.obs_rms.update(std::span<const float>(t.obs));
     s.net->set_obs_stats(s.obs_rms.mean, s.obs_rms.var, s.obs_rms.count);
   }

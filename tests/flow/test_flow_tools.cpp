@@ -233,8 +233,9 @@ TEST(FlowTool, ACheckpointOrAWeightsFileDrivesTheEpisode) {
   std::string first_json;
   for (const std::string& p : {ckpt, (dir / "run").string(), blob}) {
     const fs::path out = dir / ("out" + std::to_string(&p - &ckpt));
-    const auto e = exec(
-        kBin + "/fishrl-flow --config " + kConfig + " --checkpoint " + p + " --out-dir " + out.string(), out);
+    const auto e = exec(kBin + "/fishrl-flow --no-line-plots --config " + kConfig + " --checkpoint " + p +
+                            " --out-dir " + out.string(),
+                        out);
     ASSERT_EQ(e.status, 0) << p << "\n" << e.err;
     EXPECT_NE(e.out.find("\"passes\":2"), std::string::npos)
         << e.out;  // the period is known only after a pass

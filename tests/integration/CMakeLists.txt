@@ -20,3 +20,7 @@ set_tests_properties(integration.fish_episode PROPERTIES LABELS integration TIME
 add_test(NAME integration.fish_early_stop
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fish_early_stop.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.fish_early_stop PROPERTIES LABELS integration TIMEOUT 200 RUN_SERIAL ON)
+# The gait search through 2 workers: learner SIGKILLed midway and restarted; every gait once, then BC on the best.
+add_test(NAME integration.gaits_resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gaits_resume.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.gaits_resume PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL ON)

@@ -22,10 +22,10 @@ wait_for() {
     ((i < t * 10)) || return 1
   done
 }
-start_learner() {  # start_learner CONFIG RUN_DIR LOG
+start_learner() {  # start_learner CONFIG RUN_DIR LOG; LEARNER_BIN=fishrl-gaits runs the gait search instead
   local try
   for try in 1 2 3 4 5; do
-    "$BIN/fishrl-learner" --config "$1" --run-dir "$2" --bind "$EP" >"$3" 2>&1 &
+    "$BIN/${LEARNER_BIN:-fishrl-learner}" --config "$1" --run-dir "$2" --bind "$EP" >"$3" 2>&1 &
     LEARNER=$!
     PIDS+=("$LEARNER")
     wait_for "grep -q listening '$3' || ! kill -0 $LEARNER 2>/dev/null" 60 || fail "learner did not start"

@@ -7,11 +7,12 @@
 // Tolerances. In exact arithmetic both statements hold exactly; what breaks them is float32 round-off
 // (≈ 6e-8 relative per operation; FMA contraction rounds a·b + c·d differently from c·d + a·b) and its
 // growth by the wake's instability. Measured with the straight fish at 16 and 32 cells per L*: the largest
-// mirror defect of the velocity is ≈ 1e-6 U at t = 2 and grows by e^(0.7..0.85 t), reaching 1e-3 U only at
-// t ≈ 13 (the onset of shedding from round-off). The runs here end at t ≤ 2.4, where the defect of the
-// coefficients is ≲ 1e-5. We allow 1e-3: a hundredfold margin for other compilers and flags, still 35 times
-// below the bias the solver had (C_L = 0.035 for the straight fish at 16 cells, from the upper side
-// winning every distance tie on the chord line), so an asymmetric stencil of first order in h fails here.
+// mirror defect of the velocity is ≈ 1.4e-6 U at t = 2 and grows by ≈ e^(0.75 t), reaching 1e-3 U only at
+// t ≈ 10-14 (the onset of shedding from round-off). The runs here end at t ≤ 2.4, where the defects of the
+// coefficients are ≲ 1e-5 of their size. We allow 1e-3 of the run's largest coefficient: a hundredfold
+// margin for other compilers and flags, yet 25 (gait) to 700 (straight fish) times below the defects the
+// solver had while the foil's chord line took the upper side's normal (straight fish C_L = 0.035 at 16
+// cells), so an asymmetric stencil of first order in h fails here.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,8 +48,8 @@ struct Coefficients {
 };
 
 // a_i = sign A_i cos(omega t_n + p_i), t_n = n control_dt: the paper's trig gait, mirrored for sign = -1.
-Coefficients swim(int resolution, int steps, std::array<double, 4> amp, double omega, std::array<double, 4> phase,
-        double sign) {
+Coefficients swim(int resolution, int steps, std::array<double, 4> amp, double omega,
+                  std::array<double, 4> phase, double sign) {
   // Each run computes its own spin-up: a developed flow cached on disk by another build must not stand in
   // for this solver's ("" disables the disk cache).
   setenv("FISHRL_CACHE_DIR", "", 1);
@@ -75,7 +76,7 @@ Coefficients swim(int resolution, int steps, std::array<double, 4> amp, double o
 
 // Trunk and tail flapping at f = 1.5, the tail (0.03 rad per step: 0.32 rad amplitude) a quarter period
 // ahead; two periods after the straight spin-up, on the 24-cell grid (h = 1/24 is not a binary fraction,
-// so the centre line is only a tie to round-off, as on most grids).
+// so mirror faces are mirror images only to round-off, as on most grids).
 TEST(FishSymmetry, MirroredGaitGivesTheSameThrustAndPowerAndTheOppositeLift) {
   const std::array<double, 4> amp{0, 0.01, 0.03, 0}, phase{0, 0, 1.5708, 0};
   const double omega = 2 * std::numbers::pi * 1.5;
@@ -84,14 +85,15 @@ TEST(FishSymmetry, MirroredGaitGivesTheSameThrustAndPowerAndTheOppositeLift) {
   std::printf("gait:   C_T %.6f C_P %.6f C_L %+.6f\nmirror: C_T %.6f C_P %.6f C_L %+.6f\n", a.ct, a.cp, a.cl,
               b.ct, b.cp, b.cl);
   ASSERT_EQ(a.lateral.size(), b.lateral.size());
-  // The force scale: C_P of this gait (the largest coefficient) and the largest lateral force.
+  // The scales: the run's largest coefficient (here C_L) and the largest lateral force of a step.
   const double scale = std::max({std::abs(a.cp), std::abs(a.ct), std::abs(a.cl)});
   double fy_max = 0, fy_defect = 0;
   for (std::size_t n = 0; n < a.lateral.size(); ++n) {
     fy_max = std::max(fy_max, std::abs(a.lateral[n]));
     fy_defect = std::max(fy_defect, std::abs(a.lateral[n] + b.lateral[n]));
   }
-  std::printf("scale %.4f; per step: max |F_y| %.4f, max |F_y + F_y,mirror| %.3g\n", scale, fy_max, fy_defect);
+  std::printf("scale %.4f; per step: max |F_y| %.4f, max |F_y + F_y,mirror| %.3g\n", scale, fy_max,
+              fy_defect);
   EXPECT_GT(fy_max, 0.05);  // the gait does push sideways: the lateral check is not vacuous
   EXPECT_NEAR(b.ct, a.ct, kTol * scale);
   EXPECT_NEAR(b.cp, a.cp, kTol * scale);

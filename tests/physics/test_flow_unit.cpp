@@ -277,3 +277,80 @@ TEST(Flow, PartLoadsOfAStraightThreeLinkFoilAddUpToTheWholeFoil) {
   EXPECT_NEAR(sum.moment, w.moment, 0.05 * std::abs(w.moment));
   EXPECT_GT(w.force().y, 0);  // rotated by −2°: trailing edge down, nose-up incidence, lift +y
 }
+
+namespace {
+// Largest mirror defect about the centre line y = W/2 of the velocity (u even, v odd) and the pressure.
+double mirror_defect(const Flow& f) {
+  const Layout& L = f.layout();
+  double m = 0;
+  for (int j = 0; j < L.ny; ++j)
+    for (int i = 0; i < L.nx; ++i) {
+      const int k = L.cell(i, j), km = L.cell(i, L.ny - 1 - j);
+      m = std::max(
+          {m, double(std::abs(f.u()[k] - f.u()[km])), double(std::abs(f.v()[k] + f.v()[km + L.sx]))});
+    }
+  return m;
+}
+}  // namespace
+
+// A symmetric body on the centre line of a symmetric channel keeps a mirror-symmetric flow, to float
+// round-off: a NACA0012 at zero incidence, 16 cells per chord (≤ 1 cell half-thick, so its chord line lies
+// inside the BDIM band), Re 6000, t = 1. One float ulp of U is 1.2e-7 and the round-off (FMA contraction
+// rounds mirror terms differently) grows to ≈ 1e-6 by t = 2 in the fish's channel; 1e-5 is the bound.
+// Before the fix the defect was 0.05 U (the chord line took the upper side's normal), and 1.6e-4 U with
+// that fixed but a plain red-black chequerboard (an asymmetric error of the size of the projection's
+// residual).
+TEST(Flow, SymmetricFoilOnTheCentreLineKeepsAMirrorSymmetricFlow) {
+  FlowParams p;
+  p.nx = 96, p.ny = 48;
+  p.cells_per_length = 16;
+  p.nu = 1.0 / 6000;
+  auto body = std::make_shared<RigidBody>();
+  auto m = std::make_shared<HarmonicMotion>();
+  m->pivot0 = {1.0, 1.5};
+  body->add(std::make_shared<NacaFoil>(1.0, 0.12, 0.0), m);
+  Flow f(p, body);
+  ASSERT_EQ(f.advance_to(1.0), FlowStatus::Ok);
+  std::printf("mirror defect at t = 1: %.3g U\n", mirror_defect(f));
+  EXPECT_LT(mirror_defect(f), 1e-5);
+  EXPECT_LT(std::abs(f.loads(0, {1.0, 1.5}).force().y), 1e-4);  // no lift (C_L < 2e-4)
+}
+
+// One multigrid solve commutes with the mirror: a symmetric source and symmetric coefficients (a body on
+// the centre line) give a symmetric pressure after one V-cycle, to float round-off (measured 8e-11 of
+// max |x|; the bound, 1e-6, is 16 float ulps), although the residual is still 0.11 of the source. A plain
+// red-black chequerboard on an even number of rows maps red onto black under the mirror: its defect here
+// was 1.9e-5.
+TEST(Multigrid, OneCycleCommutesWithTheMirror) {
+  const int nx = 128, ny = 64;
+  Layout L(nx, ny, 2);
+  Field Lx(L.size(), 0.f), Ly(L.size(), 0.f), x(L.size(), 0.f), b(L.size(), 0.f);
+  auto mu = [&](double X, double Y) {  // μ0 = kern0 of a disc's distance, centred on the centre line
+    const double d = std::hypot(X - 40, Y - 32) - 6;
+    return float(d <= -1  ? 0.0
+                 : d >= 1 ? 1.0
+                          : 0.5 * (1 + d + std::sin(std::numbers::pi * d) / std::numbers::pi));
+  };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 1; i < nx; ++i) Lx[L.cell(i, j)] = mu(i, j + 0.5);
+  for (int j = 1; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) Ly[L.cell(i, j)] = mu(i + 0.5, j);
+  unsigned s = 12345;
+  for (int j = 0; j < ny / 2; ++j)
+    for (int i = 0; i < nx; ++i) {
+      s = s * 1103515245u + 12345u;
+      b[L.cell(i, j)] = b[L.cell(i, ny - 1 - j)] = float(int(s >> 16) % 2001 - 1000) / 1000.f;
+    }
+  MultiLevelPoisson mg(L, false, false, Lx.data(), Ly.data(), x.data(), b.data());
+  const auto r = mg.solve(0, 1, 1.0, 1);
+  double xmax = 0, defect = 0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      xmax = std::max(xmax, double(std::abs(x[L.cell(i, j)])));
+      defect = std::max(defect, double(std::abs(x[L.cell(i, j)] - x[L.cell(i, ny - 1 - j)])));
+    }
+  std::printf("one V-cycle: residual %.3g of the source, mirror defect %.3g of max |x|\n", r.r_rms / r.r0_rms,
+              defect / xmax);
+  EXPECT_GT(r.r_rms / r.r0_rms, 1e-3);  // far from converged
+  EXPECT_LT(defect, 1e-6 * xmax);       // yet symmetric to round-off
+}

@@ -16,7 +16,7 @@ static FishConfig test_config() {
 }
 
 // The solver is mirror-symmetric about the centre line (tests/physics/test_fish_symmetry.cpp), so the
-// straight fish's C_L is round-off, ~1e-7 at t = 2. (It was 0.035 at 16 cells and 0.0145 at 32 while the
+// straight fish's C_L is round-off, ~1e-7 at t = 2. (It was 0.035 at 16 cells and 0.014 at 32 while the
 // foil's distance function gave its chord line the upper side's normal; see docs/cfd.md.) 1e-3 leaves a
 // hundredfold margin for round-off grown by the wake's instability and catches any first-order asymmetry.
 TEST(FishEnv, StraightFishHeldStillHasDragAndNoMeanLift) {

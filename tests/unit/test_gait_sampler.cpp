@@ -1,6 +1,7 @@
 // The gait list: grid counts and order, ranges, determinism; Sobol and Halton values and stratification.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -23,12 +24,13 @@ const std::string kAmps =
     "amplitude { min: 0.01 max: 0.03 points: 3 } amplitude { min: 0.02 max: 0.02 } "
     "amplitude { min: 0 max: 0.03 points: 4 } amplitude { min: 0 max: 0 } ";
 
-// Cells of a stratification: exactly one point in each [k/n, (k+1)/n).
+// Cells of a stratification: exactly one point in each [k/n, (k+1)/n). Unscrambled Halton points sit on the
+// cells' left edges, where a sum of b^-j may round just below (1/3 -> 0.333...3): hence the 1e-9.
 bool one_per_cell(const std::vector<double>& x, size_t n) {
   std::vector<int> count(n, 0);
   for (double v : x) {
     if (!(v >= 0 && v < 1)) return false;
-    ++count[size_t(v * double(n))];
+    ++count[std::min(n - 1, size_t(v * double(n) + 1e-9))];
   }
   for (int c : count)
     if (c != 1) return false;

@@ -70,6 +70,11 @@ TEST(GaitSearchConfig, CountsAndPresence) {
                      kOmega + kTail)
                 .find("GAITS runs the fish"),
             std::string::npos);
+  // A PIPELINE that runs the search first is held to the same rules; one that reuses a finished search is not.
+  const std::string pipeline = "env { fish {} }\njob {\n  mode: PIPELINE\n  gait_search {\n";
+  EXPECT_NE(error_of(pipeline + kFour + kTail).find("omega is 0 for every gait"), std::string::npos);
+  EXPECT_EQ(error_of(pipeline + kFour + kOmega + kTail), "");
+  EXPECT_EQ(error_of("job { mode: PIPELINE bc_gait_run: \"runs/g\" gait_search { keep_best: 2 } }"), "");
   // Outside GAITS, a gait_search with only BC's fields is fine.
   EXPECT_EQ(error_of("job { mode: BC gait_search { keep_best: 3 rank_by: ETA } }"), "");
 }

@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 200))
       ->capture_default_str();
   app.add_option("--python", python, "python with matplotlib for the line plots (default: found on its own)");
+  bool no_plots = false;
+  app.add_flag("--no-line-plots", no_plots, "write the CSVs only, skip the matplotlib line plots");
   CLI11_PARSE(app, argc, argv);
   init_logging("flow", "warn");
   try {
@@ -178,18 +180,20 @@ int main(int argc, char** argv) {
     wrote(flow::write_motion_csv(trace, window, shape, path("motion.csv")), path("motion.csv"));
 
     bool plotted = false;
-    const auto script = flow::find_plot_script();
-    const auto py = flow::find_matplotlib_python(python);
-    if (!script)
-      spdlog::warn(
-          "plot_flow.py not found next to the executable or in the source tree: CSVs written, PNG line "
-          "plots skipped");
-    else if (!py)
-      spdlog::warn(
-          "no python3 with matplotlib (try --python or FISHRL_PYTHON): CSVs written, PNG line plots "
-          "skipped");
-    else if (!(plotted = flow::run_plot_script(*py, *script, out_dir)))
-      spdlog::warn("{} {} failed: CSVs written, PNG line plots skipped", *py, *script);
+    if (!no_plots) {
+      const auto script = flow::find_plot_script();
+      const auto py = flow::find_matplotlib_python(python);
+      if (!script)
+        spdlog::warn(
+            "plot_flow.py not found next to the executable or in the source tree: CSVs written, PNG "
+            "line plots skipped");
+      else if (!py)
+        spdlog::warn(
+            "no python3 with matplotlib (try --python or FISHRL_PYTHON): CSVs written, PNG line plots "
+            "skipped");
+      else if (!(plotted = flow::run_plot_script(*py, *script, out_dir)))
+        spdlog::warn("{} {} failed: CSVs written, PNG line plots skipped", *py, *script);
+    }
     if (plotted)
       for (const char* n : {"wake_profiles.png", "energy_per_link.png", "midline.png"})
         files.push_back(path(n));

@@ -97,12 +97,17 @@ void MultiLevelPoissonT<T>::update() {
 // j ↔ ny − 1 − j, so red-first sweeps would smooth the two halves of a mirror-symmetric problem
 // differently and leave an asymmetric error of the size of the residual in every projection (≈ 1e-4 U
 // at the flow's tolerance: a seed for lateral forces and shedding). With the reflected colouring the two
-// centre rows ny/2 − 1 and ny/2 carry the same pattern; both are computed from the old values before
-// either is stored (a Jacobi pair across the centre line), so a sweep commutes with the mirror. Sums
+// centre rows a = ny/2 − 1 and b = ny/2 carry the same pattern, so each colour has vertical pairs
+// (a, b) of neighbours, which are relaxed together, symmetrically in a and b:
+//   finest level: the pair's 2 x 2 system D_a x_a + c x_b = r_a, c x_a + D_b x_b = r_b (c the face
+//     between, r the rest of each equation with the current neighbours) solved exactly,
+//     x_a = iD_a (r_a − c iD_b r_b) / (1 − c² iD_a iD_b), and a ↔ b;
+//   coarse levels: both from the old values (a Jacobi pair).
+// Measured on 576 x 288 (double, no body), factors of the first V-cycles: plain chequerboard 0.114,
+// 0.042, 0.093, 0.093 (≈ 0.11 later); this 0.114, 0.043, 0.095, 0.098 (≈ 0.16 later); a Jacobi pair on
+// every level 0.116, 0.049, 0.113, 0.154; the exact pair on every level 0.114, 0.047, 0.133, 0.200. Sums
 // are grouped in mirror pairs, (x-faces) + (y-faces), so a mirrored field gives the mirrored result to
-// the last bit. Measured on 576 x 288 (double, no body): V-cycle factors 0.116, 0.049, then ≈ 0.17 (plain
-// chequerboard 0.114, 0.042, ≈ 0.11); relaxing each centre pair exactly (2 x 2 block) is worse (≈ 0.25).
-// The other rows of one colour are independent, so their order does not matter.
+// the last bit. The other rows of one colour are independent, so their order does not matter.
 template <class T>
 void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
   const Layout& L = lv.lay;
@@ -117,12 +122,34 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
   // First row of the reflected upper half (an odd ny needs none: its chequerboard is mirror-symmetric).
   const bool split = ny % 2 == 0;
   const int jc = split ? ny / 2 : ny;
-  auto compute = [&](int j, T* __restrict out) {
+  const bool exact_pair = &lv == &levels_.front();
+  auto compute = [&](int j) {
     const int k0 = L.cell(0, j);
     for (int i = 0; i < nx; ++i) {
       const int k = k0 + i;
       const T off = (Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1]) + (Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx]);
-      out[i] = iD[k] * (b[k] - off);
+      tmp0[i] = iD[k] * (b[k] - off);
+    }
+  };
+  auto compute_pair = [&] {
+    const int ka0 = L.cell(0, jc - 1), kb0 = ka0 + sx;
+    for (int i = 0; i < nx; ++i) {
+      const int ka = ka0 + i, kb = kb0 + i;
+      const T c = Ly[kb];
+      const T ra = b[ka] - ((Lx[ka] * x[ka - 1] + Lx[ka + 1] * x[ka + 1]) + Ly[ka] * x[ka - sx]);
+      const T rb = b[kb] - ((Lx[kb] * x[kb - 1] + Lx[kb + 1] * x[kb + 1]) + Ly[kb + sx] * x[kb + sx]);
+      const T ia = iD[ka], ib = iD[kb];
+      if (exact_pair) {
+        // q = c² / (D_a D_b) ≤ 1, → 1 only for a pair cut off from every other cell: then Jacobi.
+        const T q = (c * c) * (ia * ib);
+        const bool ok = q < T(0.999);
+        const T inv = ok ? T(1) / (T(1) - q) : T(1);
+        tmp0[i] = ok ? ia * (ra - (c * ib) * rb) * inv : ia * (ra - c * x[kb]);
+        tmp1[i] = ok ? ib * (rb - (c * ia) * ra) * inv : ib * (rb - c * x[ka]);
+      } else {
+        tmp0[i] = ia * (ra - c * x[kb]);
+        tmp1[i] = ib * (rb - c * x[ka]);
+      }
     }
   };
   auto store = [&](int j, int colour, const T* __restrict in) {
@@ -137,15 +164,15 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
   };
   for (int s = 0; s < sweeps; ++s)
     for (int colour = 0; colour < 2; ++colour) {
-      fill_ghosts(lv, x);  // periodic ghost rows hold the old values across the wrap (a Jacobi pair too)
+      fill_ghosts(lv, x);  // periodic ghost rows hold the old values across the wrap (a Jacobi pair)
       for (int j = 0; j < ny; ++j) {
-        compute(j, tmp0);
-        if (split && j + 1 == jc) {  // the centre pair
-          compute(j + 1, tmp1);
-          store(j + 1, colour, tmp1);
+        if (split && j + 1 == jc) {
+          compute_pair();
           store(j, colour, tmp0);
+          store(j + 1, colour, tmp1);
           ++j;
         } else {
+          compute(j);
           store(j, colour, tmp0);
         }
       }
@@ -171,8 +198,8 @@ void MultiLevelPoissonT<T>::residual(Level& lv, double* rms, double* rmax) {
     const int k0 = L.cell(0, j);
     for (int k = k0; k < k0 + nx; ++k) {
       const T sum = (Lx[k] + Lx[k + 1]) + (Ly[k] + Ly[k + sx]);
-      const T Ax =
-          (Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1]) + (Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx]) - sum * x[k];
+      const T Ax = (Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1]) + (Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx]) -
+                   sum * x[k];
       const T res = b[k] - Ax;
       r[k] = res * T(iD[k] != T(0));
     }
@@ -246,8 +273,8 @@ void MultiLevelPoissonT<T>::coarse_solve(Level& lv) {
         const T* Lx = lv.Lx;
         const T* Ly = lv.Ly;
         const T sum = (Lx[k] + Lx[k + 1]) + (Ly[k] + Ly[k + sx]);
-        const T Ap =
-            (Lx[k] * p[k - 1] + Lx[k + 1] * p[k + 1]) + (Ly[k] * p[k - sx] + Ly[k + sx] * p[k + sx]) - sum * p[k];
+        const T Ap = (Lx[k] * p[k - 1] + Lx[k + 1] * p[k + 1]) +
+                     (Ly[k] * p[k - sx] + Ly[k + sx] * p[k + sx]) - sum * p[k];
         q[k] = lv.iD[k] != T(0) ? Ap : T(0);
         pq += double(p[k]) * q[k];
       }

@@ -1,0 +1,197 @@
+#include "pipeline_job.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <functional>
+
+#include "bc_job.h"
+#include "checkpoint.h"
+#include "gaits_csv.h"
+#include "gaits_job.h"
+#include "ppo_job.h"
+#include "run_summary.h"
+
+namespace fishrl {
+namespace {
+
+EvalResult from_summary(const std::string& label, const std::string& what,
+                        const std::vector<wire::EpisodeSummary>& eps) {
+  EvalResult r;
+  r.label = label, r.what = what;
+  if (eps.empty()) return r;
+  // Mean over the evaluation episodes (one is enough: fish and deterministic policy are deterministic).
+  for (auto& s : eps) {
+    r.ret += s.episode_return() / double(eps.size());
+    for (auto& [k, v] : s.metrics()) r.metrics[k] += v / double(eps.size());
+  }
+  r.steps = eps.front().steps();
+  r.early_stop = eps.front().early_stop();
+  return r;
+}
+
+// One trig gait, leased once (the summary's baseline when there was no search).
+class GaitEvalJob final : public Job {
+ public:
+  GaitEvalJob(const RunConfig& cfg, std::function<void(const std::vector<wire::EpisodeSummary>&)> done)
+      : cfg_(cfg), done_cb_(std::move(done)) {}
+  std::string name() const override { return "eval-gait"; }
+  void poll(LeaseTable& table, double) override {
+    if (queued_) return;
+    wire::EpisodeSpec spec;
+    spec.set_seed(cfg_.seed() * 7777ull);
+    *spec.mutable_env() = cfg_.env();
+    *spec.mutable_policy()->mutable_gait() = cfg_.job().gait();
+    spec.set_chunk_frames(cfg_.network().chunk_frames());
+    spec.set_tag("eval-gait");
+    table.add_episode(std::move(spec));
+    queued_ = true;
+  }
+  void on_episode(CompletedEpisode&& ep) override { results_.push_back(ep.summary); }
+  bool done() const override { return !results_.empty(); }
+  std::string status(double) const override { return "evaluating the reference gait"; }
+  void on_shutdown() override {
+    if (done_cb_) done_cb_(results_), done_cb_ = nullptr;
+  }
+
+ private:
+  RunConfig cfg_;
+  std::function<void(const std::vector<wire::EpisodeSummary>&)> done_cb_;
+  bool queued_ = false;
+  std::vector<wire::EpisodeSummary> results_;
+};
+
+class StudyPipelineJob final : public Job {
+ public:
+  StudyPipelineJob(const RunConfig& cfg, const std::string& run_dir) : cfg_(cfg), run_dir_(run_dir) {
+    gait_dir_ = cfg.job().bc_gait_run();
+    if (gait_dir_.empty() && cfg.job().has_gait_search()) {
+      gait_dir_ = run_dir;
+      stages_.push_back({"gait search", [this] { return make_gaits_job(cfg_, run_dir_); }});
+    }
+    if (cfg.job().pipeline_bc()) {
+      stages_.push_back({"BC", [this] {
+                           RunConfig c = cfg_;
+                           if (!gait_dir_.empty()) c.mutable_job()->set_bc_gait_run(gait_dir_);
+                           return make_bc_job(c, run_dir_);
+                         }});
+      stages_.push_back({"eval BC start", [this] {
+                           const std::string ck = ppo::latest_checkpoint(run_dir_ + "/bc");
+                           return make_eval_job(cfg_, ck, cfg_.job().eval_episodes(), [this, ck](auto& eps) {
+                             results_.push_back(from_summary("BC start", ck, eps));
+                           });
+                         }});
+    }
+    stages_.push_back({"PPO", [this] {
+                         return make_ppo_job(cfg_, PpoJobOptions{run_dir_, false,
+                                                                 cfg_.job().pipeline_bc() ? run_dir_ + "/bc" : ""});
+                       }});
+    stages_.push_back({"eval PPO final", [this] {
+                         const std::string ck = ppo::latest_checkpoint(run_dir_);
+                         return make_eval_job(cfg_, ck, cfg_.job().eval_episodes(), [this, ck](auto& eps) {
+                           results_.push_back(from_summary("PPO final", ck, eps));
+                         });
+                       }});
+    if (gait_dir_.empty() && cfg.job().has_gait())
+      stages_.push_back({"eval reference gait", [this] {
+                           return std::make_unique<GaitEvalJob>(cfg_, [this](auto& eps) {
+                             results_.insert(results_.begin(),
+                                             from_summary("best trig gait", "job.gait (reference)", eps));
+                           });
+                         }});
+  }
+
+  std::string name() const override { return "pipeline"; }
+
+  void poll(LeaseTable& table, double now_s) override {
+    if (finished_) return;
+    if (!stage_ || stage_->done()) {
+      if (stage_) {
+        stage_->on_shutdown();  // checkpoints, result callbacks
+        times_.push_back({stages_[next_ - 1].name, now_s - stage_start_s_});
+        spdlog::info("pipeline: {} finished in {:.0f} s", stages_[next_ - 1].name, now_s - stage_start_s_);
+      }
+      if (next_ == stages_.size()) {
+        finish();
+        return;
+      }
+      spdlog::info("pipeline: stage {}/{}: {}", next_ + 1, stages_.size(), stages_[next_].name);
+      stage_start_s_ = now_s;
+      stage_ = stages_[next_++].make();
+    }
+    stage_->poll(table, now_s);
+  }
+  void on_episode(CompletedEpisode&& ep) override {
+    if (stage_) stage_->on_episode(std::move(ep));
+  }
+  bool done() const override { return finished_; }
+  const wire::Weights* weights(uint64_t v) const override { return stage_ ? stage_->weights(v) : nullptr; }
+  uint64_t latest_weights_version() const override { return stage_ ? stage_->latest_weights_version() : 0; }
+  std::string status(double now_s) const override {
+    if (finished_) return "pipeline finished";
+    return fmt::format("[{} {}/{}] {}", stages_[next_ - 1].name, next_, stages_.size(),
+                       stage_ ? stage_->status(now_s) : "");
+  }
+  void on_shutdown() override {
+    if (stage_ && !finished_) stage_->on_shutdown();  // SIGTERM mid-stage: save what that stage holds
+  }
+
+ private:
+  struct Stage {
+    std::string name;
+    std::function<std::unique_ptr<Job>()> make;
+  };
+
+  void finish() {
+    finished_ = true;
+    stage_.reset();
+    if (!gait_dir_.empty()) {
+      try {
+        const GaitsCsv g = read_gaits_csv(gait_dir_ + "/gaits.csv");
+        const GaitResult* best = nullptr;
+        for (auto& r : g.rows)
+          if (!best || r.ret > best->ret) best = &r;
+        if (best) {
+          EvalResult e;
+          e.label = "best trig gait", e.what = best->gait.describe();
+          e.ret = best->ret;
+          e.metrics = {{"ct", best->ct}, {"cl", best->cl}, {"cp", best->cp}, {"eta", best->eta}, {"st", best->st}};
+          e.steps = best->steps;
+          e.early_stop = best->early_stop;
+          results_.insert(results_.begin(), e);
+        }
+      } catch (const std::exception& e) {
+        spdlog::error("pipeline: cannot read the gait search's results: {}", e.what());
+      }
+    }
+    try {
+      const std::string md = write_run_summary(run_dir_, cfg_, results_, times_);
+      spdlog::info("pipeline: done; summary in {}", md);
+      for (auto& r : results_)
+        spdlog::info("pipeline: {:<15} return {:10.2f}  C_T {:8.4f}  eta {:8.4f}", r.label, r.ret,
+                     r.metrics.count("ct") ? r.metrics.at("ct") : 0.0,
+                     r.metrics.count("eta") ? r.metrics.at("eta") : 0.0);
+    } catch (const std::exception& e) {
+      spdlog::error("pipeline: {}", e.what());
+    }
+  }
+
+  RunConfig cfg_;
+  std::string run_dir_, gait_dir_;
+  std::vector<Stage> stages_;
+  size_t next_ = 0;
+  std::unique_ptr<Job> stage_;
+  double stage_start_s_ = 0;
+  std::vector<EvalResult> results_;
+  std::vector<StageTime> times_;
+  bool finished_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Job> make_study_pipeline_job(const RunConfig& cfg, const std::string& run_dir) {
+  return std::make_unique<StudyPipelineJob>(cfg, run_dir);
+}
+
+}  // namespace fishrl

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# The gait search (fishrl-gaits, deploy/configs/gaits-test.pbtxt, 12 gaits) through 2 workers. The learner is
+# SIGKILLed midway and gaits.csv left with a torn last line, as a crash while writing a row would leave it; the
+# restarted search on the same run dir completes without redoing a finished gait: every gait exactly once,
+# pareto.csv written, the capture verifies. Then a changed search is refused on that run dir, and BC trains on
+# the captured episodes of its best gaits (job.bc_gait_run).
+source "$(dirname "$0")/lib.sh"
+CFG=$SRC/deploy/configs/gaits-test.pbtxt
+RUN=$WORK/run
+TOTAL=12
+rows() { if [[ -f $RUN/gaits.csv ]]; then echo $(($(wc -l <"$RUN/gaits.csv") - 1)); else echo 0; fi; }
+
+LEARNER_BIN=fishrl-gaits
+start_learner "$CFG" "$RUN" "$WORK/gaits1.log"
+start_worker w1 "$WORK/w1.log"; W1=$LAST_WORKER
+start_worker w2 "$WORK/w2.log"; W2=$LAST_WORKER
+wait_for "[[ \$(rows) -ge 3 ]]" 90 || fail "3 gaits did not finish"
+# Freeze the workers so nothing arrives while the learner dies, then kill it without warning.
+kill -STOP "$W1" "$W2"
+sleep 0.5
+before=$(rows)
+((before < TOTAL)) || fail "the search finished before the kill"
+kill -9 "$LEARNER"
+wait "$LEARNER" 2>/dev/null || true
+echo "killed the learner with $before of $TOTAL gaits in gaits.csv"
+cp "$RUN/gaits.csv" "$WORK/gaits_before.csv"
+printf '5,0,0.02,0.0' >>"$RUN/gaits.csv"  # half a row
+
+start_learner "$CFG" "$RUN" "$WORK/gaits2.log"
+grep -q "last line was cut off" "$WORK/gaits2.log" || fail "the torn line was not reported"
+grep -q "$TOTAL gaits (GRID), $before done in" "$WORK/gaits2.log" || fail "the search did not resume from gaits.csv"
+kill -CONT "$W1" "$W2"  # they find the restarted learner by themselves
+wait_for "! kill -0 $LEARNER 2>/dev/null" 90 || fail "the resumed search did not finish"
+wait "$LEARNER" && rc=0 || rc=$?
+[[ $rc == 0 ]] || fail "learner exit code $rc"
+
+[[ $(rows) == "$TOTAL" ]] || fail "gaits.csv has $(rows) rows, expected $TOTAL"
+distinct=$(tail -n +2 "$RUN/gaits.csv" | cut -d, -f1 | sort -u | wc -l)
+[[ $distinct == "$TOTAL" ]] || fail "gaits.csv has $distinct distinct gaits, expected $TOTAL"
+head -n $((before + 1)) "$RUN/gaits.csv" | cmp -s - "$WORK/gaits_before.csv" || fail "rows written before the kill changed"
+accepted=$(grep -c ',gait,' "$RUN/episodes.csv")
+[[ $accepted == "$TOTAL" ]] || fail "$accepted gait episodes accepted over both runs, expected $TOTAL: a gait ran twice"
+front=$(($(wc -l <"$RUN/pareto.csv") - 1))
+((front >= 1)) || fail "pareto.csv is empty"
+"$BIN/fishrl-replay" "$RUN/capture.fishrec" --verify >"$WORK/verify.txt" || fail "capture does not verify"
+grep "gait search done" "$WORK/gaits2.log" | sed 's/.*info //'
+echo "gaits.csv: $TOTAL gaits once each ($before before the kill); pareto.csv: $front gaits"
+
+# The same run dir with another grid: refused, with the row and what to do.
+sed 's/omega { min: 6.2832 max: 18.8496 points: 3 }/omega { min: 6.2832 max: 12.5664 points: 3 }/' "$CFG" >"$WORK/other.pbtxt"
+cmp -s "$CFG" "$WORK/other.pbtxt" && fail "test setup: the changed config is the same"
+"$BIN/fishrl-gaits" --config "$WORK/other.pbtxt" --run-dir "$RUN" --bind "$EP" >"$WORK/other.log" 2>&1 &&
+  fail "a changed gait_search was accepted on the old run dir"
+grep -q "another job.gait_search" "$WORK/other.log" || fail "the changed search was not reported clearly"
+grep -o "gaits.csv:[0-9]*: gait [0-9]*" "$WORK/other.log" | head -1
+
+# BC on the best 4 gaits by C_T, read from that run's gaits.csv and capture.
+cat >"$WORK/bc.pbtxt" <<EOF
+name: "bc-from-gaits"
+env { fish { resolution: 16 reynolds: 6000 control_dt: 0.01 spin_up_time: 1.0 } max_steps: 200 }
+job { mode: BC bc_gait_run: "$RUN" gait_search { keep_best: 4 rank_by: CT } }
+bc { epochs: 5 }
+learner { threads: 1 }
+EOF
+"$BIN/fishrl-learner" --config "$WORK/bc.pbtxt" --run-dir "$WORK/bc" --bind "$EP" >"$WORK/bc.log" 2>&1 ||
+  fail "BC on the best gaits failed"
+grep -q "BC reference: the best 4 gaits by CT of $RUN: 4 episodes (800 frames)" "$WORK/bc.log" ||
+  fail "BC did not train on the 4 best gaits' 800 frames"
+[[ -s $WORK/bc/bc_progress.csv ]] || fail "no bc_progress.csv"
+echo "BC trained on the best 4 gaits (800 frames)"
+echo "1 passed, 0 failed"

@@ -1,0 +1,152 @@
+// The GAITS job driven through a LeaseTable without sockets: one lease per gait, a lost worker's gait
+// reissued, gaits.csv written per gait, a resumed job skipping what is done, pareto.csv at the end, and a run
+// dir of another search or env refused.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "config_load.h"
+#include "gaits_csv.h"
+#include "gaits_job.h"
+
+using namespace fishrl;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kConfig = R"(
+env { fish { resolution: 16 } max_steps: 10 }
+job {
+  mode: GAITS
+  gait_search {
+    amplitude { min: 0 max: 0 }
+    amplitude { min: 0.01 max: 0.02 points: 2 }
+    amplitude { min: 0.01 max: 0.03 points: 3 }
+    amplitude { min: 0 max: 0 }
+    omega { min: 6 max: 12 points: 2 }
+  }
+}
+)";
+
+std::string fresh_dir(const std::string& name) {
+  const auto d = fs::temp_directory_path() / (name + "-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  return d.string();
+}
+
+// A worker that runs the lease it gets: one chunk of one frame, a summary with ct from the tail amplitude.
+std::optional<CompletedEpisode> run_one(LeaseTable& t, const std::string& worker, bool die = false) {
+  auto l = t.issue(worker, 0, 100);
+  if (!l) return std::nullopt;
+  wire::FrameChunk c;
+  c.set_lease_id(l->lease_id());
+  c.set_episode_id(l->spec().episode_id());
+  c.set_attempt(l->spec().attempt());
+  c.add_frames()->set_step(0);
+  EXPECT_EQ(t.on_chunk(worker, c), ChunkVerdict::kAccepted);
+  if (die) {
+    t.worker_lost(worker);
+    return std::nullopt;
+  }
+  const auto& g = l->spec().policy().gait();
+  wire::EpisodeSummary s;
+  s.set_lease_id(l->lease_id());
+  s.set_episode_id(l->spec().episode_id());
+  s.set_attempt(l->spec().attempt());
+  s.set_chunks(1);
+  s.set_steps(1);
+  s.set_episode_return(-g.amplitude(2));
+  (*s.mutable_metrics())["ct"] = g.amplitude(2) * 10 - g.amplitude(1) * 10;
+  (*s.mutable_metrics())["cp"] = 1;
+  (*s.mutable_metrics())["eta"] = (*s.mutable_metrics())["ct"];
+  std::optional<CompletedEpisode> done;
+  EXPECT_EQ(t.on_summary(worker, s, &done), ChunkVerdict::kAccepted);
+  return done;
+}
+
+size_t csv_rows(const std::string& dir) { return read_gaits_csv(dir + "/gaits.csv").rows.size(); }
+
+}  // namespace
+
+TEST(GaitsJob, RunsEveryGaitOnceAcrossALostWorkerAndARestart) {
+  const auto cfg = parse_config_text(kConfig, "gaits.pbtxt");
+  const auto dir = fresh_dir("gaits-job");
+  std::set<uint64_t> gaits_seen;
+  {
+    auto job = make_gaits_job(cfg, dir);
+    LeaseTable t;
+    job->poll(t, 0);
+    EXPECT_EQ(t.queued(), 12u);
+    // The first worker dies holding its gait: the gait goes back to the front and another worker runs it.
+    EXPECT_FALSE(run_one(t, "a", true));
+    EXPECT_EQ(t.reissued(), 1u);
+    for (int i = 0; i < 5; ++i) {
+      auto ep = run_one(t, "b");
+      ASSERT_TRUE(ep);
+      if (i == 0) {
+        EXPECT_EQ(ep->spec.attempt(), 2u);
+      }
+      job->on_episode(std::move(*ep));
+    }
+    EXPECT_FALSE(job->done());
+    EXPECT_NE(job->status(1).find("gaits 5/12"), std::string::npos) << job->status(1);
+    EXPECT_EQ(csv_rows(dir), 5u);  // flushed per row, before the job ends
+  }  // the learner stops without on_shutdown (a crash)
+  {
+    auto job = make_gaits_job(cfg, dir);
+    LeaseTable t;
+    t.start_ids_after(100);  // the daemon continues the capture's numbering
+    job->poll(t, 0);
+    EXPECT_EQ(t.queued(), 7u);  // only what gaits.csv lacks
+    EXPECT_NE(job->status(0).find("(5 resumed)"), std::string::npos) << job->status(0);
+    while (auto ep = run_one(t, "c")) job->on_episode(std::move(*ep));
+    EXPECT_TRUE(job->done());
+    job->on_shutdown();
+  }
+  const auto csv = read_gaits_csv(dir + "/gaits.csv");
+  ASSERT_EQ(csv.rows.size(), 12u);
+  for (const auto& r : csv.rows) gaits_seen.insert(r.gait.index);
+  EXPECT_EQ(gaits_seen.size(), 12u);
+  // ct = 10 (A3 - A2), eta = ct: the front is the single gait with the largest tail and smallest trunk.
+  const auto front = read_gaits_csv(dir + "/pareto.csv");
+  ASSERT_EQ(front.rows.size(), 2u);  // the two omegas tie
+  for (const auto& r : front.rows) {
+    EXPECT_DOUBLE_EQ(r.gait.amplitude[1], 0.01);
+    EXPECT_DOUBLE_EQ(r.gait.amplitude[2], 0.03);
+    EXPECT_NEAR(r.st, r.gait.omega / (2 * 3.141592653589793), 1e-12);  // no "st" metric: omega / 2 pi
+  }
+  // Resuming a finished search is done at once.
+  auto again = make_gaits_job(cfg, dir);
+  EXPECT_TRUE(again->done());
+  fs::remove_all(dir);
+}
+
+TEST(GaitsJob, AnotherSearchOrEnvIsRefused) {
+  const auto cfg = parse_config_text(kConfig, "gaits.pbtxt");
+  const auto dir = fresh_dir("gaits-job-other");
+  {
+    auto job = make_gaits_job(cfg, dir);
+    LeaseTable t;
+    job->poll(t, 0);
+    // Gaits 0-2: the third has a tail amplitude of 0.02, which the changed grid below does not have.
+    for (int i = 0; i < 3; ++i) job->on_episode(std::move(*run_one(t, "a")));
+  }
+  std::string other = kConfig;
+  other.replace(other.find("max: 0.03"), 9, "max: 0.025");
+  EXPECT_THROW(make_gaits_job(parse_config_text(other, "other.pbtxt"), dir), GaitsCsvError);
+  // The same search in another env: the earlier run's config.pbtxt (the daemon writes it) says so.
+  std::ofstream(dir + "/config.pbtxt") << config_to_text(cfg);
+  EXPECT_NO_THROW(make_gaits_job(cfg, dir));
+  std::string env = kConfig;
+  env.replace(env.find("resolution: 16"), 14, "resolution: 24");
+  try {
+    make_gaits_job(parse_config_text(env, "env.pbtxt"), dir);
+    FAIL() << "another env accepted";
+  } catch (const GaitsCsvError& e) {
+    EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
