@@ -63,8 +63,10 @@ done
     tail -n +2 "$f" | awk -F, -v run="$(dirname "${f#"$OUT"/}")" '{ printf "| %s |", run; for (i = 1; i <= NF; i++) printf " %s |", $i; printf "\n" }'
   done
 } >"$OUT/summary.md"
-if python3 -c "import matplotlib" 2>/dev/null; then
-  python3 "$ROOT/tools/plots/plot_study.py" "$OUT" || echo "[run-study] plotting failed" >&2
+PY=python3
+/usr/bin/python3 -c "import matplotlib" 2>/dev/null && PY=/usr/bin/python3  # Debian's matplotlib, not a pyenv's
+if "$PY" -c "import matplotlib" 2>/dev/null; then
+  "$PY" "$ROOT/tools/plots/plot_study.py" "$OUT" || echo "[run-study] plotting failed" >&2
 else
   echo "[run-study] python3-matplotlib not installed: figures skipped (CSV and summary.md are written)" >&2
 fi

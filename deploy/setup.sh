@@ -44,7 +44,23 @@ cmake --build "$BUILD" -j "$JOBS"
 
 case "$what" in
   build) echo "[setup] built into $BUILD/bin" ;;
-  run) exec "$ROOT/deploy/run-local.sh" --bin "$BUILD/bin" "$@" ;;
+  run)
+    # The quick pipeline (deploy/configs/quick.pbtxt, embedded in the learner) unless --config says otherwise;
+    # then its figures, and where everything is.
+    RUN_DIR=$ROOT/runs/$(date +%Y%m%d-%H%M%S)
+    args=("$@")
+    for ((i = 0; i < ${#args[@]}; i++)); do [[ "${args[i]}" == --run-dir ]] && RUN_DIR=${args[i + 1]}; done
+    [[ " ${args[*]} " == *" --run-dir "* ]] || args+=(--run-dir "$RUN_DIR")
+    rc=0
+    "$ROOT/deploy/run-local.sh" --bin "$BUILD/bin" "${args[@]}" || rc=$?
+    if [[ -f "$RUN_DIR/summary.md" ]]; then
+      "$ROOT/deploy/figures.sh" "$RUN_DIR" --bin "$BUILD/bin" || true
+      echo
+      cat "$RUN_DIR/summary.md"
+      echo
+      echo "[setup] results in $RUN_DIR: summary.md, training_curves.png, pareto.png, flow-ppo-final/, flow-best-gait/"
+    fi
+    exit $rc ;;
   test) cd "$BUILD" && exec ctest --output-on-failure -j "$JOBS" --timeout 1500 "$@" ;;
   *) echo "usage: deploy/setup.sh [build|run|test] [args...]" >&2; exit 2 ;;
 esac

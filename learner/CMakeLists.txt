@@ -29,9 +29,9 @@ target_link_libraries(fishrl_learner_lib PUBLIC fishrl_gait_search fishrl_ppo fi
 target_compile_options(fishrl_learner_lib PRIVATE ${FISHRL_WARNINGS})
 
 # The default config is compiled in, so `fishrl-learner` with no --config runs the main job.
-file(READ ${CMAKE_SOURCE_DIR}/deploy/configs/default.pbtxt FISHRL_DEFAULT_CONFIG)
+file(READ ${CMAKE_SOURCE_DIR}/deploy/configs/quick.pbtxt FISHRL_DEFAULT_CONFIG)
 configure_file(default_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_config.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/deploy/configs/default.pbtxt)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/deploy/configs/quick.pbtxt)
 add_executable(fishrl-learner learner_main.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_config.cpp)
 target_include_directories(fishrl-learner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fishrl-learner PRIVATE fishrl_learner_lib)

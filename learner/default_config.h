@@ -1,4 +1,4 @@
-// The run the learner does when no --config is given: deploy/configs/default.pbtxt, compiled in.
+// The run the learner does when no --config is given: deploy/configs/quick.pbtxt, compiled in.
 #pragma once
 
 namespace fishrl {

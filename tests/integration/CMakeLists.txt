@@ -24,3 +24,7 @@ set_tests_properties(integration.fish_early_stop PROPERTIES LABELS integration T
 add_test(NAME integration.gaits_resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gaits_resume.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.gaits_resume PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL ON)
+# The whole research pipeline (gait search -> BC -> PPO -> evaluations -> summary and figures), tiny budgets.
+add_test(NAME integration.quick_pipeline
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quick_pipeline.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.quick_pipeline PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL ON)

@@ -13,9 +13,8 @@ struct DominantPeriod {
   bool found = false;    // false for a constant (or too short) series
 };
 
-// Hann-windowed DFT of the mean-removed samples x_n = x(n dt), evaluated on a frequency grid 8x finer than
-// 1 / (N dt) from 1 / (N dt) up to Nyquist; the peak of |X(f)| is the dominant frequency. Frequencies below
-// one cycle per record cannot be told apart from a trend, so they are not candidates.
+// The frequency of fish::dominant_frequency (worker/fish/period.h) on this one series, the period, and the
+// amplitude of that component; found = false for a constant, drifting or too short series.
 DominantPeriod dominant_period(const std::vector<double>& samples, double dt);
 
 }  // namespace fishrl::tools

@@ -101,6 +101,23 @@ def training_curves(runs, out, window):
     return path
 
 
+def episodes_to_positive_ct(runs, out, window):
+    """Per run: the first PPO episode at which the moving mean of C_T over `window` episodes is > 0 (the paper:
+    TPPO needs about 200 episodes). Writes episodes_to_positive_ct.csv; returns its path."""
+    lines = ["config,run,episodes_to_positive_ct"]
+    for name, dirs in runs.items():
+        for d in dirs:
+            rows = [r for r in read_csv(os.path.join(d, "episodes.csv")) if r.get("tag") == "ppo"]
+            rows.sort(key=lambda r: int(r["episode_id"]))
+            ct = smooth([num(r, "ct") for r in rows], window)
+            first = next((i + 1 for i, c in enumerate(ct) if i + 1 >= window and c > 0), None)
+            lines.append(f"{name},{os.path.relpath(d, out)},{first if first else 'never'}")
+    path = os.path.join(out, "episodes_to_positive_ct.csv")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return path
+
+
 def pareto_front(points):
     """Non-dominated (ct, eta) among points with ct > 0 (eta of a drag-producing gait is meaningless)."""
     pts = sorted((p for p in points if p[0] > 0 and math.isfinite(p[1])), key=lambda p: (-p[0], -p[1]))
@@ -144,7 +161,14 @@ def pareto_plot(runs, root, out):
                    color=f"C{i}", zorder=3)
     ax.set_xlabel("$C_T$")
     ax.set_ylabel("$\\eta$")
-    ax.set_ylim(bottom=min(0, ax.get_ylim()[0]))
+    # Drag-producing gaits have meaningless (large negative) eta: keep the thrust side in view.
+    etas = [g[1] for g in gaits if g[0] > 0] + [e[2] for e in evals]
+    if etas:
+        top = max(etas)
+        ax.set_ylim(-0.25 * max(top, 0.01), 1.25 * max(top, 0.01))
+        hidden = sum(1 for g in gaits if g[1] < -0.25 * max(top, 0.01))
+        if hidden:
+            ax.text(0.02, 0.02, f"{hidden} drag-producing gaits below the axis", transform=ax.transAxes, fontsize=7)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("thrust against efficiency")
@@ -166,7 +190,8 @@ def main():
     out = a.out or a.study
     os.makedirs(out, exist_ok=True)
     runs = find_runs(a.study)
-    written = [p for p in (training_curves(runs, out, a.window), pareto_plot(runs, a.study, out)) if p]
+    written = [p for p in (training_curves(runs, out, a.window), pareto_plot(runs, a.study, out),
+                           episodes_to_positive_ct(runs, out, a.window)) if p]
     for p in written:
         print(p)
     if not written:
