@@ -21,7 +21,7 @@ struct CapturedEpisode {
 
 struct CaptureStats {
   uint64_t records = 0, chunks = 0, frames = 0, episodes = 0;
-  uint64_t orphan_chunks = 0;  // chunks of attempts that never completed (lost workers, or the torn end)
+  uint64_t orphan_chunks = 0;     // chunks of attempts that never completed (lost workers, or the torn end)
   uint64_t skipped_episodes = 0;  // accepted episodes left out by the `only` filter
   int64_t torn_tail_offset = -1;
   std::vector<CaptureProblem> corruptions;

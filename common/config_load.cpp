@@ -69,7 +69,8 @@ std::string where_path(const std::string& source, const google::protobuf::TextFo
     if (tree) {
       const auto loc = tree->GetLocation(f, f->is_repeated() ? std::max(index, 0) : -1);
       if (loc.line >= 0) line = loc.line + 1, col = loc.column + 1;
-      tree = f->message_type() ? tree->GetTreeForNested(f, f->is_repeated() ? std::max(index, 0) : -1) : nullptr;
+      tree =
+          f->message_type() ? tree->GetTreeForNested(f, f->is_repeated() ? std::max(index, 0) : -1) : nullptr;
     }
     d = f->message_type();
   }

@@ -30,7 +30,8 @@ struct RangeCheck {
     if (lo < hi) ++free;
     if (!grid) return;  // points only matter on a grid; a sample draws from [min, max]
     if (lo == hi && points > 1)
-      out.push_back({join(at, "points"), "min == max fixes this parameter, so points must be 1 (or set max above min)"});
+      out.push_back({join(at, "points"),
+                     "min == max fixes this parameter, so points must be 1 (or set max above min)"});
     if (lo < hi && points < 2)
       out.push_back({join(at, "points"),
                      "GRID needs points >= 2 to span min..max (or set min == max to fix the parameter)"});
@@ -57,8 +58,8 @@ std::vector<RuleProblem> gait_search_rules(const RunConfig& cfg) {
   const auto& s = job.gait_search();
   // A PIPELINE runs the search first when it names one (amplitudes given) and no finished one (bc_gait_run);
   // a resolved config (config.pbtxt) has every sub-message set, so presence alone says nothing.
-  const bool searches = gaits || (job.mode() == JobConfig::PIPELINE && s.amplitude_size() > 0 &&
-                                  job.bc_gait_run().empty());
+  const bool searches =
+      gaits || (job.mode() == JobConfig::PIPELINE && s.amplitude_size() > 0 && job.bc_gait_run().empty());
   if (searches && !gaits && !cfg.env().has_fish())
     out.push_back({{{"env", -1}}, "a PIPELINE with a gait_search runs the fish: give env { fish { ... } }"});
   // Elsewhere (BC reads only keep_best and rank_by) an empty search is fine; a partial one is not.
@@ -66,8 +67,9 @@ std::vector<RuleProblem> gait_search_rules(const RunConfig& cfg) {
     out.push_back({join(base, "amplitude"), "give exactly 4 amplitude ranges (head, trunk, tail, y), got " +
                                                 std::to_string(s.amplitude_size())});
   if (s.phase_size() != 0 && s.phase_size() != 4)
-    out.push_back({join(base, "phase"), "give 4 phase ranges (head, trunk, tail, y) or none (every phase 0), got " +
-                                            std::to_string(s.phase_size())});
+    out.push_back(
+        {join(base, "phase"), "give 4 phase ranges (head, trunk, tail, y) or none (every phase 0), got " +
+                                  std::to_string(s.phase_size())});
   if (searches && s.omega().max() <= 0)
     out.push_back({join(base, "omega"),
                    "omega is 0 for every gait: set omega { min: ... max: ... } in radians per L*/U "
@@ -88,8 +90,9 @@ std::vector<RuleProblem> gait_search_rules(const RunConfig& cfg) {
                                              std::to_string(kMaxGaits) +
                                              ": use fewer points, or method SOBOL with samples"});
   if (!grid && searches && check.free == 0)
-    out.push_back({join(base, "method"),
-                   "every parameter is fixed (min == max): a SOBOL/HALTON sample needs a range with max > min"});
+    out.push_back(
+        {join(base, "method"),
+         "every parameter is fixed (min == max): a SOBOL/HALTON sample needs a range with max > min"});
   return out;
 }
 

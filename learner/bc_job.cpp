@@ -94,9 +94,10 @@ class BcJob final : public Job {
         dir + "/capture.fishrec",
         [&](CapturedEpisode&& e) { reference_.push_back(to_trajectory(e.spec, e.chunks)); }, &want);
     if (st.episodes < want.size())
-      spdlog::warn("BC: {} of the best {} gaits' episodes are missing from {}/capture.fishrec (learner.capture off, "
-                   "or the capture was cut)",
-                   want.size() - st.episodes, want.size(), dir);
+      spdlog::warn(
+          "BC: {} of the best {} gaits' episodes are missing from {}/capture.fishrec (learner.capture off, "
+          "or the capture was cut)",
+          want.size() - st.episodes, want.size(), dir);
     spdlog::info("BC reference: the best {} gaits by {} of {}: {} episodes ({} frames)", ids.size(),
                  GaitSearch::Rank_Name(gs.rank_by()), dir, st.episodes, st.frames);
   }
@@ -107,9 +108,10 @@ class BcJob final : public Job {
       const RunConfig search = load_config_file(dir + "/config.pbtxt");
       const auto &a = search.env().fish(), &b = cfg_.env().fish();
       if (a.alpha() != b.alpha() || a.beta() != b.beta())
-        spdlog::warn("BC: the gaits of {} were ranked by returns with alpha {} beta {}, this run has alpha {} beta "
-                     "{}: the best gaits are that search's preference; rank_by CT or ETA does not depend on it",
-                     dir, a.alpha(), a.beta(), b.alpha(), b.beta());
+        spdlog::warn(
+            "BC: the gaits of {} were ranked by returns with alpha {} beta {}, this run has alpha {} beta "
+            "{}: the best gaits are that search's preference; rank_by CT or ETA does not depend on it",
+            dir, a.alpha(), a.beta(), b.alpha(), b.beta());
     } catch (const std::exception& e) {
       spdlog::warn("BC: cannot read {}/config.pbtxt to compare reward preferences: {}", dir, e.what());
     }
@@ -141,42 +143,10 @@ class BcJob final : public Job {
   bool done_ = false;
 };
 
-// BC first, then PPO from its weights; the daemon sees one job.
-class PipelineJob final : public Job {
- public:
-  PipelineJob(const RunConfig& cfg, const std::string& run_dir)
-      : cfg_(cfg), run_dir_(run_dir), stage_(make_bc_job(cfg, run_dir)) {}
-  std::string name() const override { return "pipeline"; }
-  void poll(LeaseTable& table, double now_s) override {
-    if (!ppo_ && stage_->done()) {
-      spdlog::info("pipeline: BC finished; PPO starts from {}/bc", run_dir_);
-      stage_ = make_ppo_job(cfg_, PpoJobOptions{run_dir_, false, run_dir_ + "/bc"});
-      ppo_ = true;
-    }
-    stage_->poll(table, now_s);
-  }
-  void on_episode(CompletedEpisode&& ep) override { stage_->on_episode(std::move(ep)); }
-  bool done() const override { return ppo_ && stage_->done(); }
-  const wire::Weights* weights(uint64_t v) const override { return stage_->weights(v); }
-  uint64_t latest_weights_version() const override { return stage_->latest_weights_version(); }
-  std::string status(double now_s) const override { return stage_->status(now_s); }
-  void on_shutdown() override { stage_->on_shutdown(); }
-
- private:
-  RunConfig cfg_;
-  std::string run_dir_;
-  std::unique_ptr<Job> stage_;
-  bool ppo_ = false;
-};
-
 }  // namespace
 
 std::unique_ptr<Job> make_bc_job(const RunConfig& cfg, const std::string& run_dir) {
   return std::make_unique<BcJob>(cfg, run_dir);
-}
-
-std::unique_ptr<Job> make_pipeline_job(const RunConfig& cfg, const std::string& run_dir) {
-  return std::make_unique<PipelineJob>(cfg, run_dir);
 }
 
 }  // namespace fishrl

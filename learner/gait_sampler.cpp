@@ -13,7 +13,9 @@
 namespace fishrl {
 namespace {
 
-bool close(double a, double b) { return std::abs(a - b) <= 1e-12 + 1e-9 * std::max(std::abs(a), std::abs(b)); }
+bool close(double a, double b) {
+  return std::abs(a - b) <= 1e-12 + 1e-9 * std::max(std::abs(a), std::abs(b));
+}
 
 template <class R>
 GaitAxis axis(std::string name, const R& r) {

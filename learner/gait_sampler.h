@@ -25,7 +25,7 @@ struct Gait {
 struct GaitAxis {
   std::string name;  // "A1", "omega", "p3", ...
   double min = 0, max = 0;
-  uint32_t points = 1;  // GRID only
+  uint32_t points = 1;    // GRID only
   bool periodic = false;  // a phase axis spanning a whole circle: max is min again, so the grid leaves it out
   bool fixed() const { return min == max; }
   double grid_value(uint32_t k) const;  // k in [0, points)
@@ -35,8 +35,8 @@ std::array<GaitAxis, 9> gait_axes(const GaitSearch& s);
 // How many gaits the search lists: the product of the grid's points, or `samples`.
 uint64_t gait_count(const GaitSearch& s);
 
-// GRID: mixed-radix over the axes, the last (p4) varying fastest. SOBOL/HALTON: point i of the sequence over the
-// free axes only (in axis order, so the first free ones get the best-balanced dimensions), scaled to
+// GRID: mixed-radix over the axes, the last (p4) varying fastest. SOBOL/HALTON: point i of the sequence over
+// the free axes only (in axis order, so the first free ones get the best-balanced dimensions), scaled to
 // [min, max). Assumes a config that passed gait_search_rules (throws std::invalid_argument otherwise).
 std::vector<Gait> gait_list(const GaitSearch& s);
 

@@ -1,10 +1,10 @@
 #include "gaits_csv.h"
 
-#include <charconv>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -47,8 +47,10 @@ GaitPerformance GaitResult::performance() const { return {ct, eta, ret, early_st
 std::string gaits_csv_row(const GaitResult& r) {
   std::string stop = r.early_stop;
   for (char& c : stop)
-    if (c == ',') c = ';';
-    else if (c == '\n' || c == '\r') c = ' ';
+    if (c == ',')
+      c = ';';
+    else if (c == '\n' || c == '\r')
+      c = ' ';
   const Gait& g = r.gait;
   std::ostringstream s;
   s << g.index;
@@ -94,7 +96,8 @@ GaitsCsv read_gaits_csv(const std::string& path) {
     const auto f = split(line);
     if (f.size() != kFields)
       throw GaitsCsvError(where(path, line_no) + "expected " + std::to_string(kFields) + " fields, found " +
-                          std::to_string(f.size()) + ": the file is damaged; delete that line to redo the gait");
+                          std::to_string(f.size()) +
+                          ": the file is damaged; delete that line to redo the gait");
     GaitResult r;
     r.line = line_no;
     bool ok = parse(f[0], &r.gait.index);
@@ -107,8 +110,9 @@ GaitsCsv read_gaits_csv(const std::string& path) {
     r.early_stop = f[17];
     ok = parse(f[18], &r.episode_id) && ok;
     if (!ok)
-      throw GaitsCsvError(where(path, line_no) + "a field is not a number: the file is damaged; delete that line "
-                                                 "to redo the gait");
+      throw GaitsCsvError(where(path, line_no) +
+                          "a field is not a number: the file is damaged; delete that line "
+                          "to redo the gait");
     out.rows.push_back(std::move(r));
     out.complete_bytes = pos;
   }
@@ -121,15 +125,17 @@ std::vector<const GaitResult*> match_results(const GaitsCsv& csv, const std::vec
   for (const auto& r : csv.rows) {
     const uint64_t i = r.gait.index;
     if (i >= gaits.size())
-      throw GaitsCsvError(where(path, r.line) + "gait " + std::to_string(i) + " is beyond this search's " +
-                          std::to_string(gaits.size()) +
-                          " gaits: the file was made with another job.gait_search. Use a new --run-dir, or run "
-                          "with the config that made it");
+      throw GaitsCsvError(
+          where(path, r.line) + "gait " + std::to_string(i) + " is beyond this search's " +
+          std::to_string(gaits.size()) +
+          " gaits: the file was made with another job.gait_search. Use a new --run-dir, or run "
+          "with the config that made it");
     if (!r.gait.same_parameters(gaits[i]))
-      throw GaitsCsvError(where(path, r.line) + "gait " + std::to_string(i) + " was " + r.gait.describe() +
-                          " but job.gait_search now gives " + gaits[i].describe() +
-                          ": the file was made with another job.gait_search. Use a new --run-dir, or run with "
-                          "the config that made it");
+      throw GaitsCsvError(
+          where(path, r.line) + "gait " + std::to_string(i) + " was " + r.gait.describe() +
+          " but job.gait_search now gives " + gaits[i].describe() +
+          ": the file was made with another job.gait_search. Use a new --run-dir, or run with "
+          "the config that made it");
     if (!done[i]) done[i] = &r;
   }
   return done;
@@ -142,7 +148,8 @@ void write_gaits_file(const std::string& path, const std::vector<const GaitResul
     out << kGaitsCsvHeader << '\n';
     for (const auto* r : rows) out << gaits_csv_row(*r) << '\n';
     out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp + ": check space and permissions of the run dir");
+    if (!out)
+      throw std::runtime_error("cannot write " + tmp + ": check space and permissions of the run dir");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + std::strerror(errno));

@@ -19,7 +19,7 @@ struct GaitResult {
   Gait gait;
   double ct = 0, cl = 0, cp = 0, eta = 0, st = 0, ret = 0;
   uint32_t steps = 0;
-  std::string early_stop;  // empty when the episode ran to its time limit
+  std::string early_stop;   // empty when the episode ran to its time limit
   uint64_t episode_id = 0;  // in the run directory's capture.fishrec
   int line = 0;             // 1-based line in the file it was read from (0 if not read)
   GaitPerformance performance() const;
@@ -36,7 +36,7 @@ std::string gaits_csv_row(const GaitResult& r);
 struct GaitsCsv {
   std::vector<GaitResult> rows;
   uint64_t complete_bytes = 0;  // length of the file up to the end of its last complete line
-  bool torn_tail = false;       // the file ended inside a line (a crash while writing it): that row is dropped
+  bool torn_tail = false;  // the file ended inside a line (a crash while writing it): that row is dropped
 };
 
 // Reads a gaits.csv. A missing or empty file gives no rows. Throws GaitsCsvError for a wrong header or a

@@ -127,26 +127,32 @@ class GaitsJob final : public Job {
   std::string status(double now_s) const override {
     const uint64_t done = resumed_ + done_now_, total = gaits_.size();
     const double el = start_s_ < 0 ? 0 : now_s - start_s_;
-    const double eta_s = done_now_ ? el / double(done_now_) * double(total - done) : 0;
-    return fmt::format("gaits {}/{} ({} resumed) best C_T {} best eta {} early stops {} ETA {:.0f}s", done, total,
+    // Remaining time at this session's rate (resumed gaits took no time here); unknown before the first.
+    const std::string eta = done >= total ? std::string("0s")
+                            : done_now_
+                                ? fmt::format("{:.0f}s", el / double(done_now_) * double(total - done))
+                                : std::string("?");
+    return fmt::format("gaits {}/{} ({} resumed) best C_T {} best eta {} early stops {} ETA {}", done, total,
                        resumed_, best_text(best_ct_, &GaitResult::ct), best_text(best_eta_, &GaitResult::eta),
-                       early_stops_, eta_s);
+                       early_stops_, eta);
   }
 
   void on_shutdown() override {
     write_pareto();
     if (done())
-      spdlog::info("gait search done: {} gaits, best C_T {}, best eta {}, {} early stops, Pareto front {} gaits "
-                   "in {}",
-                   gaits_.size(), best_text(best_ct_, &GaitResult::ct), best_text(best_eta_, &GaitResult::eta),
-                   early_stops_, front_size_, pareto_path_);
+      spdlog::info(
+          "gait search done: {} gaits, best C_T {}, best eta {}, {} early stops, Pareto front {} gaits "
+          "in {}",
+          gaits_.size(), best_text(best_ct_, &GaitResult::ct), best_text(best_eta_, &GaitResult::eta),
+          early_stops_, front_size_, pareto_path_);
   }
 
  private:
   void resume(const std::string& run_dir) {
     GaitsCsv csv = read_gaits_csv(csv_path_);
     if (csv.torn_tail) {
-      spdlog::warn("{}: the last line was cut off (a crash while writing it); that gait runs again", csv_path_);
+      spdlog::warn("{}: the last line was cut off (a crash while writing it); that gait runs again",
+                   csv_path_);
       fs::resize_file(csv_path_, csv.complete_bytes);  // appending must start on a fresh line
     }
     const auto done = match_results(csv, gaits_, csv_path_);
@@ -155,11 +161,12 @@ class GaitsJob final : public Job {
     if (n_done > 0) {
       const std::string diff = env_difference(cfg_, run_dir);
       if (!diff.empty())
-        throw GaitsCsvError(csv_path_ + " holds " + std::to_string(n_done) +
-                            " gaits run with another env than this config's (earlier " + run_dir +
-                            "/config.pbtxt vs now):\n" + diff +
-                            "their C_T and eta would not compare with new ones. Use a new --run-dir, or the env "
-                            "of that run");
+        throw GaitsCsvError(
+            csv_path_ + " holds " + std::to_string(n_done) +
+            " gaits run with another env than this config's (earlier " + run_dir +
+            "/config.pbtxt vs now):\n" + diff +
+            "their C_T and eta would not compare with new ones. Use a new --run-dir, or the env "
+            "of that run");
     }
     for (size_t i = 0; i < gaits_.size(); ++i) {
       if (done[i]) {

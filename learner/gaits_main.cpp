@@ -10,7 +10,8 @@
 
 int main(int argc, char** argv) {
   setenv("OPENBLAS_NUM_THREADS", "1", 0);
-  CLI::App app{"fishrl-gaits: brute-force search over trig gaits through the workers -> gaits.csv, pareto.csv"};
+  CLI::App app{
+      "fishrl-gaits: brute-force search over trig gaits through the workers -> gaits.csv, pareto.csv"};
   std::string config_path, run_dir, bind, level = "info";
   app.add_option("--config", config_path, "RunConfig with env { fish {...} } and job { gait_search {...} }")
       ->required();

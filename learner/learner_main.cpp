@@ -13,9 +13,9 @@ int main(int argc, char** argv) {
   setenv("OPENBLAS_NUM_THREADS", "1", 0);
   CLI::App app{"fishrl-learner: the learner daemon (one per run)"};
   std::string config_path, run_dir = "runs/latest", bind, level = "info";
-  app.add_option(
-      "--config", config_path,
-      "RunConfig in protobuf text format (deploy/configs/*.pbtxt); default: the embedded quick.pbtxt (the quick pipeline)");
+  app.add_option("--config", config_path,
+                 "RunConfig in protobuf text format (deploy/configs/*.pbtxt); default: the embedded "
+                 "quick.pbtxt (the quick pipeline)");
   app.add_option("--run-dir", run_dir, "where capture, metrics and checkpoints go");
   app.add_option("--bind", bind, "ZeroMQ endpoint to bind, overrides network.bind");
   std::string resume, eval;
@@ -32,9 +32,9 @@ int main(int argc, char** argv) {
       run_dir = resume;
       if (config_path.empty()) config_path = resume + "/config.pbtxt";
     }
-    fishrl::RunConfig cfg = config_path.empty() ? fishrl::parse_config_text(fishrl::kDefaultConfigText,
-                                                                            "<embedded quick.pbtxt>")
-                                                : fishrl::load_config_file(config_path);
+    fishrl::RunConfig cfg =
+        config_path.empty() ? fishrl::parse_config_text(fishrl::kDefaultConfigText, "<embedded quick.pbtxt>")
+                            : fishrl::load_config_file(config_path);
     if (!bind.empty()) cfg.mutable_network()->set_bind(bind);
     std::unique_ptr<fishrl::Job> job;
     if (!eval.empty())

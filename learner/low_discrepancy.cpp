@@ -10,26 +10,28 @@ namespace {
 
 void check_dims(int dims, const char* what) {
   if (dims < 1 || dims > kMaxLowDiscrepancyDims)
-    throw std::invalid_argument(std::string(what) + " supports 1 to " + std::to_string(kMaxLowDiscrepancyDims) +
-                                " dimensions, asked for " + std::to_string(dims));
+    throw std::invalid_argument(std::string(what) + " supports 1 to " +
+                                std::to_string(kMaxLowDiscrepancyDims) + " dimensions, asked for " +
+                                std::to_string(dims));
 }
 
 // Joe & Kuo, new-joe-kuo-6.21201, dimensions 2..9: degree s of the primitive polynomial, its inner
-// coefficients a (bit s-2 is the x^(s-1) term ... bit 0 the x term), and the initial direction numbers m_1..m_s.
+// coefficients a (bit s-2 is the x^(s-1) term ... bit 0 the x term), and the initial direction numbers
+// m_1..m_s.
 struct Primitive {
   int s;
   uint32_t a;
   uint32_t m[5];
 };
 constexpr Primitive kJoeKuo[kMaxLowDiscrepancyDims - 1] = {
-    {1, 0, {1}},                // x + 1
-    {2, 1, {1, 3}},             // x^2 + x + 1
-    {3, 1, {1, 3, 1}},          // x^3 + x + 1
-    {3, 2, {1, 1, 1}},          // x^3 + x^2 + 1
-    {4, 1, {1, 1, 3, 3}},       // x^4 + x + 1
-    {4, 4, {1, 3, 5, 13}},      // x^4 + x^3 + 1
-    {5, 2, {1, 1, 5, 5, 17}},   // x^5 + x^2 + 1
-    {5, 4, {1, 1, 5, 5, 5}},    // x^5 + x^3 + 1
+    {1, 0, {1}},               // x + 1
+    {2, 1, {1, 3}},            // x^2 + x + 1
+    {3, 1, {1, 3, 1}},         // x^3 + x + 1
+    {3, 2, {1, 1, 1}},         // x^3 + x^2 + 1
+    {4, 1, {1, 1, 3, 3}},      // x^4 + x + 1
+    {4, 4, {1, 3, 5, 13}},     // x^4 + x^3 + 1
+    {5, 2, {1, 1, 5, 5, 17}},  // x^5 + x^2 + 1
+    {5, 4, {1, 1, 5, 5, 5}},   // x^5 + x^3 + 1
 };
 
 constexpr int kPrimes[kMaxLowDiscrepancyDims] = {2, 3, 5, 7, 11, 13, 17, 19, 23};

@@ -1,6 +1,6 @@
-// Low-discrepancy points in [0, 1)^d for the gait search's space-filling samples: Sobol and Halton, each with an
-// optional seeded randomisation that keeps its stratification. Point i depends on i alone (random access), so a
-// gait's index is its key and a larger budget extends a search without changing the points already run.
+// Low-discrepancy points in [0, 1)^d for the gait search's space-filling samples: Sobol and Halton, each with
+// an optional seeded randomisation that keeps its stratification. Point i depends on i alone (random access),
+// so a gait's index is its key and a larger budget extends a search without changing the points already run.
 #pragma once
 #include <cstdint>
 #include <vector>

@@ -41,9 +41,8 @@ std::vector<size_t> pareto_front(const std::vector<GaitPerformance>& g) {
     any_above = true;
     i = j;
   }
-  std::sort(front.begin(), front.end(), [&](size_t a, size_t b) {
-    return g[a].ct != g[b].ct ? g[a].ct < g[b].ct : a < b;
-  });
+  std::sort(front.begin(), front.end(),
+            [&](size_t a, size_t b) { return g[a].ct != g[b].ct ? g[a].ct < g[b].ct : a < b; });
   return front;
 }
 

@@ -13,8 +13,8 @@ namespace fishrl {
 
 struct GaitPerformance {
   double ct = 0, eta = 0;
-  double ret = 0;       // episode return: the reward with the run's alpha, beta
-  bool usable = true;   // ran to the time limit with finite coefficients
+  double ret = 0;      // episode return: the reward with the run's alpha, beta
+  bool usable = true;  // ran to the time limit with finite coefficients
 };
 
 // Indices into `g` of the non-dominated gaits, by C_T ascending (ties: index order). A gait is dominated when

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 
@@ -62,6 +63,34 @@ class GaitEvalJob final : public Job {
   std::vector<wire::EpisodeSummary> results_;
 };
 
+// Deterministic evaluations of several checkpoints, one after another (each its own weights version).
+class EvalSequenceJob final : public Job {
+ public:
+  using Make = std::function<std::unique_ptr<Job>()>;
+  explicit EvalSequenceJob(std::vector<Make> evals) : evals_(std::move(evals)) {}
+  std::string name() const override { return "eval-sequence"; }
+  void poll(LeaseTable& table, double now_s) override {
+    if (cur_ && cur_->done()) cur_->on_shutdown(), cur_.reset();
+    if (!cur_ && next_ < evals_.size()) cur_ = evals_[next_++]();
+    if (cur_) cur_->poll(table, now_s);
+  }
+  void on_episode(CompletedEpisode&& ep) override {
+    if (cur_) cur_->on_episode(std::move(ep));
+  }
+  bool done() const override { return next_ == evals_.size() && (!cur_ || cur_->done()); }
+  const wire::Weights* weights(uint64_t v) const override { return cur_ ? cur_->weights(v) : nullptr; }
+  uint64_t latest_weights_version() const override { return cur_ ? cur_->latest_weights_version() : 0; }
+  std::string status(double) const override { return fmt::format("evaluating {}/{}", next_, evals_.size()); }
+  void on_shutdown() override {
+    if (cur_) cur_->on_shutdown(), cur_.reset();
+  }
+
+ private:
+  std::vector<Make> evals_;
+  size_t next_ = 0;
+  std::unique_ptr<Job> cur_;
+};
+
 class StudyPipelineJob final : public Job {
  public:
   StudyPipelineJob(const RunConfig& cfg, const std::string& run_dir) : cfg_(cfg), run_dir_(run_dir) {
@@ -83,16 +112,12 @@ class StudyPipelineJob final : public Job {
                            });
                          }});
     }
-    stages_.push_back({"PPO", [this] {
-                         return make_ppo_job(cfg_, PpoJobOptions{run_dir_, false,
-                                                                 cfg_.job().pipeline_bc() ? run_dir_ + "/bc" : ""});
-                       }});
-    stages_.push_back({"eval PPO final", [this] {
-                         const std::string ck = ppo::latest_checkpoint(run_dir_);
-                         return make_eval_job(cfg_, ck, cfg_.job().eval_episodes(), [this, ck](auto& eps) {
-                           results_.push_back(from_summary("PPO final", ck, eps));
-                         });
-                       }});
+    stages_.push_back(
+        {"PPO", [this] {
+           return make_ppo_job(
+               cfg_, PpoJobOptions{run_dir_, false, cfg_.job().pipeline_bc() ? run_dir_ + "/bc" : ""});
+         }});
+    stages_.push_back({"eval PPO checkpoints", [this] { return make_checkpoint_evals(); }});
     if (gait_dir_.empty() && cfg.job().has_gait())
       stages_.push_back({"eval reference gait", [this] {
                            return std::make_unique<GaitEvalJob>(cfg_, [this](auto& eps) {
@@ -143,9 +168,47 @@ class StudyPipelineJob final : public Job {
     std::function<std::unique_ptr<Job>()> make;
   };
 
+  // Every kept PPO checkpoint (and best.fishckpt, the best by training return) is evaluated: the fish and a
+  // deterministic policy are deterministic, so each evaluation is that policy's exact return on this
+  // environment, and "PPO final" is the best of them (model selection on the objective itself); "PPO last"
+  // is the last checkpoint.
+  std::unique_ptr<Job> make_checkpoint_evals() {
+    namespace fs = std::filesystem;
+    std::vector<std::string> cks;
+    for (auto& e : fs::directory_iterator(run_dir_)) {
+      const std::string n = e.path().filename().string();
+      if ((n.rfind("ckpt_", 0) == 0 || n == "best.fishckpt") && e.path().extension() == ".fishckpt")
+        cks.push_back(e.path().string());
+    }
+    std::sort(cks.begin(), cks.end());
+    last_ckpt_ = ppo::latest_checkpoint(run_dir_);
+    std::vector<EvalSequenceJob::Make> evals;
+    for (const auto& ck : cks)
+      evals.push_back([this, ck] {
+        return make_eval_job(cfg_, ck, cfg_.job().eval_episodes(),
+                             [this, ck](auto& eps) { ppo_evals_.push_back(from_summary("PPO", ck, eps)); });
+      });
+    return std::make_unique<EvalSequenceJob>(std::move(evals));
+  }
+
   void finish() {
     finished_ = true;
     stage_.reset();
+    const EvalResult* best = nullptr;
+    for (auto& e : ppo_evals_) {
+      if (!best || e.ret > best->ret) best = &e;
+      if (e.what == last_ckpt_) {
+        EvalResult l = e;
+        l.label = "PPO last";
+        results_.push_back(l);
+      }
+    }
+    if (best) {
+      EvalResult f = *best;
+      f.label = "PPO final";
+      f.what = fmt::format("{} (best of {} checkpoints, deterministic)", best->what, ppo_evals_.size());
+      results_.push_back(f);
+    }
     if (!gait_dir_.empty()) {
       try {
         const GaitsCsv g = read_gaits_csv(gait_dir_ + "/gaits.csv");
@@ -156,7 +219,8 @@ class StudyPipelineJob final : public Job {
           EvalResult e;
           e.label = "best trig gait", e.what = best->gait.describe();
           e.ret = best->ret;
-          e.metrics = {{"ct", best->ct}, {"cl", best->cl}, {"cp", best->cp}, {"eta", best->eta}, {"st", best->st}};
+          e.metrics = {
+              {"ct", best->ct}, {"cl", best->cl}, {"cp", best->cp}, {"eta", best->eta}, {"st", best->st}};
           e.steps = best->steps;
           e.early_stop = best->early_stop;
           results_.insert(results_.begin(), e);
@@ -183,7 +247,8 @@ class StudyPipelineJob final : public Job {
   size_t next_ = 0;
   std::unique_ptr<Job> stage_;
   double stage_start_s_ = 0;
-  std::vector<EvalResult> results_;
+  std::vector<EvalResult> results_, ppo_evals_;
+  std::string last_ckpt_;
   std::vector<StageTime> times_;
   bool finished_ = false;
 };

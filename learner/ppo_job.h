@@ -4,8 +4,8 @@
 #pragma once
 #include <functional>
 #include <memory>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "job.h"
 #include "ppo_learner.h"

@@ -41,7 +41,8 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
   const auto& f = cfg.env().fish();
   std::string md = fmt::format("# {}: summary\n\n", cfg.name());
   md += fmt::format(
-      "Reward preference alpha = {}, beta = {} (s_I = {}, s_W = {}); {} cells per L*, Re {}, {} steps of {} per "
+      "Reward preference alpha = {}, beta = {} (s_I = {}, s_W = {}); {} cells per L*, Re {}, {} steps of {} "
+      "per "
       "episode. Every row is one deterministic episode of the same environment (C_T, C_P, eta over the "
       "last whole periods).\n\n",
       f.alpha(), f.beta(), f.s_thrust(), f.s_work(), f.resolution(), f.reynolds(), cfg.env().max_steps(),
@@ -49,16 +50,17 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
   md += "| policy | return | C_T | C_L | C_P | eta | St | steps | early stop | what |\n";
   md += "|---|---:|---:|---:|---:|---:|---:|---:|---|---|\n";
   for (auto& r : results)
-    md += fmt::format("| {} | {:.2f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.3f} | {} | {} | {} |\n", r.label,
-                      r.ret, metric(r, "ct"), metric(r, "cl"), metric(r, "cp"), metric(r, "eta"),
+    md += fmt::format("| {} | {:.2f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.3f} | {} | {} | {} |\n",
+                      r.label, r.ret, metric(r, "ct"), metric(r, "cl"), metric(r, "cp"), metric(r, "eta"),
                       metric(r, "st"), r.steps, r.early_stop.empty() ? "-" : r.early_stop, r.what);
   const EvalResult *gait = find(results, "best trig gait"), *bc = find(results, "BC start"),
                    *ppo = find(results, "PPO final");
   md += "\n";
   if (ppo && gait)
-    md += fmt::format("PPO final against the best trig gait: return {:+.2f} ({}), C_T {:+.4f}, eta {:+.4f}.\n",
-                      ppo->ret - gait->ret, ppo->ret > gait->ret ? "better" : "NOT better",
-                      metric(*ppo, "ct") - metric(*gait, "ct"), metric(*ppo, "eta") - metric(*gait, "eta"));
+    md +=
+        fmt::format("PPO final against the best trig gait: return {:+.2f} ({}), C_T {:+.4f}, eta {:+.4f}.\n",
+                    ppo->ret - gait->ret, ppo->ret > gait->ret ? "better" : "NOT better",
+                    metric(*ppo, "ct") - metric(*gait, "ct"), metric(*ppo, "eta") - metric(*gait, "eta"));
   if (ppo && bc)
     md += fmt::format("PPO final against its BC start: return {:+.2f} ({}).\n", ppo->ret - bc->ret,
                       ppo->ret > bc->ret ? "better" : "NOT better");
@@ -70,32 +72,35 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
   }
   write_file(run_dir + "/summary.md", md);
 
-  std::string js = fmt::format("{{\"name\":\"{}\",\"alpha\":{},\"beta\":{},\"results\":[", json_escape(cfg.name()),
-                               f.alpha(), f.beta());
+  std::string js = fmt::format("{{\"name\":\"{}\",\"alpha\":{},\"beta\":{},\"results\":[",
+                               json_escape(cfg.name()), f.alpha(), f.beta());
   auto one = [&](const EvalResult& r) {
     std::string m;
     for (auto& [k, v] : r.metrics) m += fmt::format(",\"{}\":{}", k, v);
     return fmt::format("{{\"label\":\"{}\",\"what\":\"{}\",\"return\":{},\"steps\":{},\"early_stop\":{}{}}}",
                        json_escape(r.label), json_escape(r.what), r.ret, r.steps,
-                       r.early_stop.empty() ? "null" : "\"" + json_escape(r.early_stop) + "\"", m);
+                       r.early_stop.empty() ? std::string("null") : fmt::format("\"{}\"", json_escape(r.early_stop)), m);
   };
-  for (size_t i = 0; i < results.size(); ++i) js += (i ? "," : "") + one(results[i]);
+  for (size_t i = 0; i < results.size(); ++i) js += fmt::format("{}{}", i ? "," : "", one(results[i]));
   js += "]";
-  if (ppo) js += ",\"final_eval\":" + one(*ppo);
-  if (gait) js += ",\"best_gait\":" + one(*gait);
-  if (bc) js += ",\"bc_start\":" + one(*bc);
+  if (ppo) js += fmt::format(",\"final_eval\":{}", one(*ppo));
+  if (gait) js += fmt::format(",\"best_gait\":{}", one(*gait));
+  if (bc) js += fmt::format(",\"bc_start\":{}", one(*bc));
   js += ",\"stages\":{";
-  for (size_t i = 0; i < times.size(); ++i) js += fmt::format("{}\"{}\":{}", i ? "," : "", times[i].stage, times[i].wall_s);
+  for (size_t i = 0; i < times.size(); ++i)
+    js += fmt::format("{}\"{}\":{}", i ? "," : "", times[i].stage, times[i].wall_s);
   js += "}}\n";
   write_file(run_dir + "/summary.json", js);
 
   auto col = [&](const EvalResult* r, const char* k) { return r ? fmt::format("{}", metric(*r, k)) : ""; };
   auto ret = [&](const EvalResult* r) { return r ? fmt::format("{}", r->ret) : ""; };
   std::string csv =
-      "name,alpha,beta,gait_return,gait_ct,gait_eta,bc_return,bc_ct,bc_eta,ppo_return,ppo_ct,ppo_eta,ppo_minus_gait\n";
+      "name,alpha,beta,gait_return,gait_ct,gait_eta,bc_return,bc_ct,bc_eta,ppo_return,ppo_ct,ppo_eta,ppo_"
+      "minus_gait\n";
   csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", cfg.name(), f.alpha(), f.beta(), ret(gait),
                      col(gait, "ct"), col(gait, "eta"), ret(bc), col(bc, "ct"), col(bc, "eta"), ret(ppo),
-                     col(ppo, "ct"), col(ppo, "eta"), ppo && gait ? fmt::format("{}", ppo->ret - gait->ret) : "");
+                     col(ppo, "ct"), col(ppo, "eta"),
+                     ppo && gait ? fmt::format("{}", ppo->ret - gait->ret) : "");
   write_file(run_dir + "/summary.csv", csv);
   return run_dir + "/summary.md";
 }

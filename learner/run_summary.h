@@ -11,9 +11,9 @@
 namespace fishrl {
 
 struct EvalResult {
-  std::string label;  // "best trig gait", "BC start", "PPO final"
-  std::string what;   // the gait's parameters or the checkpoint file
-  double ret = 0;     // episode return on the config's reward
+  std::string label;                      // "best trig gait", "BC start", "PPO final"
+  std::string what;                       // the gait's parameters or the checkpoint file
+  double ret = 0;                         // episode return on the config's reward
   std::map<std::string, double> metrics;  // ct, cl, cp, eta, st ...
   uint32_t steps = 0;
   std::string early_stop;

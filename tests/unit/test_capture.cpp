@@ -70,7 +70,8 @@ TEST(Capture, EpisodeFilterDeliversOnlyTheNamedEpisodes) {
   write_sample(p);
   std::vector<CapturedEpisode> eps;
   const std::set<uint64_t> only = {2};
-  auto st = read_captured_episodes(p, [&](CapturedEpisode&& e) { eps.push_back(std::move(e)); }, &only);
+  auto st = read_captured_episodes(
+      p, [&](CapturedEpisode&& e) { eps.push_back(std::move(e)); }, &only);
   ASSERT_EQ(eps.size(), 1u);
   EXPECT_EQ(eps[0].summary.episode_id(), 2u);
   EXPECT_DOUBLE_EQ(eps[0].frame_return(), 20.0);  // still only the accepted attempt's chunk
@@ -79,7 +80,10 @@ TEST(Capture, EpisodeFilterDeliversOnlyTheNamedEpisodes) {
   EXPECT_EQ(st.frames, 20u);  // the kept chunks: both attempts of episode 2
   EXPECT_EQ(st.orphan_chunks, 1u);
   const std::set<uint64_t> none;
-  EXPECT_EQ(read_captured_episodes(p, [](CapturedEpisode&&) { FAIL(); }, &none).skipped_episodes, 2u);
+  EXPECT_EQ(read_captured_episodes(
+                p, [](CapturedEpisode&&) { FAIL(); }, &none)
+                .skipped_episodes,
+            2u);
   fs::remove(p);
 }
 

@@ -80,3 +80,31 @@ TEST(FishPhysics, RewardTermsAreThePaperFormulasInRewardUnits) {
     EXPECT_NEAR(sum, r.reward, 1e-4 * (1 + std::abs(r.reward)));
   }
 }
+
+// A flow that leaves the solver's limits ends the episode with its reason, and nothing non-finite reaches
+// the frame: the learner rejects non-finite frames, and a rerun of the same episode would diverge again.
+TEST(FishPhysics, DivergedFlowStopsEarlyWithFiniteFrames) {
+  FishConfig c;
+  c.set_resolution(16);
+  c.set_spin_up_time(0.3);
+  c.set_velocity_limit(1.5);  // above the spin-up flow (~1.2 U), below what the flapping tail makes
+  fish::FishEnv env(c, 200);
+  env.reset(1);
+  const float flap[4] = {0.f, 0.03f, 0.03f, 0.03f};
+  StepResult r;
+  int n = 0;
+  do {
+    r = env.step(flap);
+    ++n;
+    EXPECT_TRUE(std::isfinite(r.reward));
+    for (auto& [k, v] : r.info) EXPECT_TRUE(std::isfinite(v)) << k;
+    for (auto& [k, v] : r.reward_terms) EXPECT_TRUE(std::isfinite(v)) << k;
+    for (float v : r.obs) EXPECT_TRUE(std::isfinite(v));
+  } while (!r.terminated && n < 200);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_EQ(r.early_stop, "flow: velocity-limit");
+  EXPECT_EQ(r.info.at("thrust"), 0.f);  // the stopped step's loads are dropped, not passed on
+  EXPECT_EQ(r.info.at("power_rot_2"), 0.f);
+  EXPECT_EQ(r.reward_terms.at("early"), -100.f);
+  for (auto& [k, v] : env.episode_metrics()) EXPECT_TRUE(std::isfinite(v)) << k;
+}

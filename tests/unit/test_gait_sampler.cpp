@@ -40,8 +40,9 @@ bool one_per_cell(const std::vector<double>& x, size_t n) {
 }  // namespace
 
 TEST(GaitSampler, GridCountIsTheProductOfFreeAxes) {
-  const auto s = search(kAmps + "omega { min: 6 max: 12 points: 2 } phase { min: 0 max: 0 } phase { min: 0 max: 0 } "
-                                "phase { min: 0 max: 1 points: 5 } phase { min: 0 max: 0 }");
+  const auto s = search(kAmps +
+                        "omega { min: 6 max: 12 points: 2 } phase { min: 0 max: 0 } phase { min: 0 max: 0 } "
+                        "phase { min: 0 max: 1 points: 5 } phase { min: 0 max: 0 }");
   EXPECT_EQ(gait_count(s), 3u * 4u * 2u * 5u);
   const auto g = gait_list(s);
   ASSERT_EQ(g.size(), 120u);
@@ -81,8 +82,9 @@ TEST(GaitSampler, NoPhasesMeansPhasesZeroAndAllFixedIsOneGait) {
 }
 
 TEST(GaitSampler, FullCirclePhaseLeavesTheRepeatedEndOut) {
-  const auto s = search(kAmps + "omega { min: 6 max: 6 } phase { min: 0 max: 0 } phase { min: 0 max: 0 } "
-                                "phase { min: 0 max: 6.283185307179586 points: 4 } phase { min: 0 max: 0 }");
+  const auto s = search(kAmps +
+                        "omega { min: 6 max: 6 } phase { min: 0 max: 0 } phase { min: 0 max: 0 } "
+                        "phase { min: 0 max: 6.283185307179586 points: 4 } phase { min: 0 max: 0 }");
   const auto g = gait_list(s);
   ASSERT_EQ(g.size(), 3u * 4u * 4u);
   std::set<double> p;
@@ -93,7 +95,8 @@ TEST(GaitSampler, FullCirclePhaseLeavesTheRepeatedEndOut) {
 
 TEST(GaitSampler, SameConfigSameList) {
   for (const char* method : {"GRID", "SOBOL", "HALTON"}) {
-    const std::string text = kAmps + "omega { min: 6 max: 12 points: 2 } method: " + method + " samples: 37 seed: 5";
+    const std::string text =
+        kAmps + "omega { min: 6 max: 12 points: 2 } method: " + method + " samples: 37 seed: 5";
     const auto a = gait_list(search(text)), b = gait_list(search(text));
     ASSERT_EQ(a.size(), b.size()) << method;
     for (size_t i = 0; i < a.size(); ++i) {
@@ -108,8 +111,9 @@ TEST(GaitSampler, SameConfigSameList) {
 TEST(GaitSampler, SamplesStayInRangesAndFixedAxesStayFixed) {
   for (const char* method : {"SOBOL", "HALTON"})
     for (int seed : {0, 3}) {
-      const auto s = search(kAmps + "omega { min: 5 max: 20 } phase { min: 0 max: 0 } phase { min: -1 max: 1 } "
-                                    "phase { min: 0 max: 6.283185307179586 } phase { min: 0.5 max: 0.5 } method: " +
+      const auto s = search(kAmps +
+                            "omega { min: 5 max: 20 } phase { min: 0 max: 0 } phase { min: -1 max: 1 } "
+                            "phase { min: 0 max: 6.283185307179586 } phase { min: 0.5 max: 0.5 } method: " +
                             method + " samples: 200 seed: " + std::to_string(seed));
       const auto g = gait_list(s);
       ASSERT_EQ(g.size(), 200u);
@@ -138,7 +142,7 @@ TEST(GaitSampler, LargerBudgetExtendsTheSameSample) {
 
 TEST(LowDiscrepancy, SobolFirstPointsAreTheKnownOnes) {
   // Joe & Kuo / scipy (unscrambled), dimensions 1 and 2, Gray-code order.
-  const double want[8][2] = {{0, 0},         {0.5, 0.5},     {0.75, 0.25},  {0.25, 0.75},
+  const double want[8][2] = {{0, 0},         {0.5, 0.5},     {0.75, 0.25},   {0.25, 0.75},
                              {0.375, 0.375}, {0.875, 0.875}, {0.625, 0.125}, {0.125, 0.625}};
   SobolSequence s(2, 0);
   for (int i = 0; i < 8; ++i) {

@@ -59,8 +59,9 @@ TEST(GaitSearchConfig, GridPointsMustMatchFixedOrFree) {
 }
 
 TEST(GaitSearchConfig, CountsAndPresence) {
-  EXPECT_NE(error_of(kHead + "    amplitude { min: 0 max: 0 }\n" + kOmega + kTail).find("exactly 4 amplitude"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(kHead + "    amplitude { min: 0 max: 0 }\n" + kOmega + kTail).find("exactly 4 amplitude"),
+      std::string::npos);
   EXPECT_NE(error_of(kHead + kFour + kOmega + "    phase { min: 0 max: 1 points: 2 }\n" + kTail)
                 .find("4 phase ranges"),
             std::string::npos);
@@ -70,7 +71,8 @@ TEST(GaitSearchConfig, CountsAndPresence) {
                      kOmega + kTail)
                 .find("GAITS runs the fish"),
             std::string::npos);
-  // A PIPELINE that runs the search first is held to the same rules; one that reuses a finished search is not.
+  // A PIPELINE that runs the search first is held to the same rules; one that reuses a finished search is
+  // not.
   const std::string pipeline = "env { fish {} }\njob {\n  mode: PIPELINE\n  gait_search {\n";
   EXPECT_NE(error_of(pipeline + kFour + kTail).find("omega is 0 for every gait"), std::string::npos);
   EXPECT_EQ(error_of(pipeline + kFour + kOmega + kTail), "");

@@ -20,7 +20,8 @@ std::string tmp_path(const std::string& name) {
 
 std::vector<Gait> grid(double tail_max) {
   const auto cfg = parse_config_text(
-      "env { fish {} } job { mode: GAITS gait_search { amplitude { min: 0 max: 0 } amplitude { min: 0.01 max: 0.01 } "
+      "env { fish {} } job { mode: GAITS gait_search { amplitude { min: 0 max: 0 } amplitude { min: 0.01 "
+      "max: 0.01 } "
       "amplitude { min: 0.01 max: " +
           std::to_string(tail_max) +
           " points: 3 } amplitude { min: 0 max: 0 } omega { min: 6.2832 max: 12.5664 points: 2 } } }",
@@ -110,8 +111,8 @@ TEST(GaitsCsv, TornLastLineIsDroppedAndReported) {
 TEST(GaitsCsv, DamagedLineOrHeaderNamesFileAndLine) {
   const auto g = grid(0.03);
   const auto p = tmp_path("gaits-bad");
-  write(p, file_text({result(g[0], 0.1, 0.2, -1, 1)}) + "1,0,0.01\n" + gaits_csv_row(result(g[1], 0, 0, 0, 2)) +
-               "\n");
+  write(p, file_text({result(g[0], 0.1, 0.2, -1, 1)}) + "1,0,0.01\n" +
+               gaits_csv_row(result(g[1], 0, 0, 0, 2)) + "\n");
   try {
     read_gaits_csv(p);
     FAIL() << "damaged line accepted";

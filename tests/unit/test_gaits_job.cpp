@@ -94,7 +94,7 @@ TEST(GaitsJob, RunsEveryGaitOnceAcrossALostWorkerAndARestart) {
     EXPECT_FALSE(job->done());
     EXPECT_NE(job->status(1).find("gaits 5/12"), std::string::npos) << job->status(1);
     EXPECT_EQ(csv_rows(dir), 5u);  // flushed per row, before the job ends
-  }  // the learner stops without on_shutdown (a crash)
+  }                                // the learner stops without on_shutdown (a crash)
   {
     auto job = make_gaits_job(cfg, dir);
     LeaseTable t;

@@ -8,21 +8,23 @@
 using namespace fishrl;
 
 namespace {
-GaitPerformance p(double ct, double eta, double ret = 0, bool usable = true) { return {ct, eta, ret, usable}; }
+GaitPerformance p(double ct, double eta, double ret = 0, bool usable = true) {
+  return {ct, eta, ret, usable};
+}
 }  // namespace
 
 TEST(Pareto, HandMadeFront) {
   const std::vector<GaitPerformance> g = {
-      p(0.10, 0.30),                  // 0: on the front (most efficient)
-      p(0.20, 0.20),                  // 1: on the front
-      p(0.15, 0.15),                  // 2: dominated by 1
-      p(0.30, 0.10),                  // 3: on the front (most thrust)
-      p(0.30, 0.05),                  // 4: dominated by 3 (same C_T, less eta)
-      p(0.20, 0.20),                  // 5: equal to 1: kept too
-      p(0.10, 0.30 - 1e-9),           // 6: just dominated by 0
-      p(-0.05, 0.90),                 // 7: drag: its eta does not count, dominated
-      p(0.40, 0.50, 0, false),        // 8: would dominate all, but stopped early
-      p(0.35, std::nan("")),          // 9: not finite
+      p(0.10, 0.30),            // 0: on the front (most efficient)
+      p(0.20, 0.20),            // 1: on the front
+      p(0.15, 0.15),            // 2: dominated by 1
+      p(0.30, 0.10),            // 3: on the front (most thrust)
+      p(0.30, 0.05),            // 4: dominated by 3 (same C_T, less eta)
+      p(0.20, 0.20),            // 5: equal to 1: kept too
+      p(0.10, 0.30 - 1e-9),     // 6: just dominated by 0
+      p(-0.05, 0.90),           // 7: drag: its eta does not count, dominated
+      p(0.40, 0.50, 0, false),  // 8: would dominate all, but stopped early
+      p(0.35, std::nan("")),    // 9: not finite
   };
   EXPECT_EQ(pareto_front(g), (std::vector<size_t>{0, 1, 5, 3}));  // by C_T ascending
 }
@@ -45,10 +47,11 @@ TEST(Pareto, NoThrustAnywhereLeavesTheLeastDrag) {
 
 TEST(Pareto, BestGaitsByReturnCtEta) {
   const std::vector<GaitPerformance> g = {
-      p(0.10, 0.30, -5), p(0.20, 0.20, -1), p(-0.1, 0.90, 3), p(0.30, 0.10, -1),
-      p(0.50, 0.60, 9, false),  // stopped early: never best
+      p(0.10, 0.30, -5), p(0.20, 0.20, -1),       p(-0.1, 0.90, 3),
+      p(0.30, 0.10, -1), p(0.50, 0.60, 9, false),  // stopped early: never best
   };
-  EXPECT_EQ(best_gaits(g, GaitRank::kReturn, 3), (std::vector<size_t>{2, 1, 3}));  // tie -1: lower index first
+  EXPECT_EQ(best_gaits(g, GaitRank::kReturn, 3),
+            (std::vector<size_t>{2, 1, 3}));  // tie -1: lower index first
   EXPECT_EQ(best_gaits(g, GaitRank::kCt, 2), (std::vector<size_t>{3, 1}));
   // eta only among C_T > 0: the drag gait's 0.9 does not count.
   EXPECT_EQ(best_gaits(g, GaitRank::kEta, 10), (std::vector<size_t>{0, 1, 3}));

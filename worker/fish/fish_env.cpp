@@ -158,6 +158,7 @@ StepResult FishEnv::step(std::span<const float> action) {
   ++steps_;
 
   StepResult r;
+  const bool flow_ok = st == cfd::FlowStatus::Ok;
   double impulse_x = 0, impulse_y = 0, work = 0;
   const auto& li = flow_->load_integrals();
   for (int k = 0; k < 3; ++k) {
@@ -172,6 +173,13 @@ StepResult FishEnv::step(std::span<const float> action) {
     r.info["power_y_" + std::to_string(k)] = float(py[k]);
     r.info["power_rot_" + std::to_string(k)] = float(prot[k]);
     r.info["power_now_" + std::to_string(k)] = float(pinst[k]);
+  }
+  if (!flow_ok) {
+    // A diverged flow's loads are not numbers: the step ends the episode with its penalty only, and no
+    // non-finite value reaches a frame (the learner would reject the episode, and a rerun diverges again).
+    impulse_x = impulse_y = work = 0;
+    for (auto& [k, v] : r.info) v = 0.f;
+    split_ = {};
   }
   record_.push_back({impulse_x, impulse_y, work});
   std::array<double, 3> ddth, th_deg;
