@@ -1,5 +1,7 @@
 #include "policy_cache.h"
 
+#include <algorithm>
+
 #include "crc32c.h"
 
 namespace fishrl {
@@ -14,8 +16,15 @@ bool PolicyCache::put(const wire::Weights& w, std::string* why) {
     if (why) *why = "checksum mismatch on weights version " + std::to_string(w.version());
     return false;
   }
+  // Evict the least recently stored version, not the lowest: an evaluation may lease an older checkpoint's
+  // weights after newer ones arrived, and must find them after fetching them.
+  if (cache_.count(w.version())) order_.erase(std::find(order_.begin(), order_.end(), w.version()));
   cache_[w.version()] = w;
-  while (cache_.size() > keep_) cache_.erase(cache_.begin());
+  order_.push_back(w.version());
+  while (cache_.size() > keep_) {
+    cache_.erase(order_.front());
+    order_.pop_front();
+  }
   return true;
 }
 

@@ -1,6 +1,7 @@
 // The worker's only state across episodes: policy weights by version, each verified by its checksum.
 #pragma once
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <string>
@@ -20,6 +21,7 @@ class PolicyCache {
  private:
   size_t keep_;
   std::map<uint64_t, wire::Weights> cache_;
+  std::deque<uint64_t> order_;  // versions by the time they were stored, oldest first
 };
 
 }  // namespace fishrl

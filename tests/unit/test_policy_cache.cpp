@@ -34,3 +34,16 @@ TEST(PolicyCache, KeepsTheNewestVersions) {
   EXPECT_EQ(c.get(4)->blob(), "blob4");
   EXPECT_EQ(c.newest(), 4u);
 }
+
+// An evaluation of an older checkpoint fetches its (older) version after newer ones: it must stay until used.
+TEST(PolicyCache, AnOlderVersionFetchedLastIsKept) {
+  PolicyCache c(2);
+  ASSERT_TRUE(c.put(weights(30, "new"), nullptr));
+  ASSERT_TRUE(c.put(weights(31, "newer"), nullptr));
+  ASSERT_TRUE(c.put(weights(21, "old checkpoint"), nullptr));
+  ASSERT_NE(c.get(21), nullptr);
+  EXPECT_EQ(c.get(21)->blob(), "old checkpoint");
+  EXPECT_EQ(c.get(30), nullptr);  // the least recently stored went
+  ASSERT_NE(c.get(31), nullptr);
+  EXPECT_EQ(c.newest(), 31u);
+}
