@@ -108,3 +108,20 @@ TEST(FishPhysics, DivergedFlowStopsEarlyWithFiniteFrames) {
   EXPECT_EQ(r.reward_terms.at("early"), -100.f);
   for (auto& [k, v] : env.episode_metrics()) EXPECT_TRUE(std::isfinite(v)) << k;
 }
+
+// A step whose impulse leaves the paper's range (|I_x| > 150 reward units) is a flow going unstable: early
+// stop, and the step earns nothing from it. Forced here by measuring the reward in a 10^4-cell grid's units.
+TEST(FishPhysics, ImpulseBeyondThePapersRangeStopsEarlyWithoutProfit) {
+  FishConfig c;
+  c.set_resolution(16);
+  c.set_spin_up_time(0.3);
+  c.set_reward_length_cells(1e4);  // the straight fish's drag impulse alone is ~ -2.5e4 reward units a step
+  fish::FishEnv env(c, 50);
+  env.reset(1);
+  const float still[4] = {0, 0, 0, 0};
+  const StepResult r = env.step(still);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_EQ(r.early_stop, "flow: impulse beyond the paper's range");
+  EXPECT_EQ(r.reward_terms.at("thrust"), 0.f);
+  EXPECT_EQ(r.reward_terms.at("early"), -100.f);
+}

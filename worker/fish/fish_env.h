@@ -12,6 +12,8 @@ namespace fishrl::fish {
 
 inline constexpr int kSensors = 13;
 inline constexpr float kMaxDelta = 0.03f;  // action bound per control step (radians; L for y)
+// The paper's ranges of a step's impulse and work, in reward units (docs/fish.md): beyond them, early stop.
+inline constexpr double kImpulseLimit = 150, kWorkLimit = 2000;
 
 class FishEnv final : public Env {
  public:
