@@ -109,7 +109,7 @@ TEST(FishPhysics, DivergedFlowStopsEarlyWithFiniteFrames) {
   for (auto& [k, v] : env.episode_metrics()) EXPECT_TRUE(std::isfinite(v)) << k;
 }
 
-// A step whose impulse leaves the paper's range (|I_x| > 150 reward units) is a flow going unstable: early
+// A step whose impulse leaves 10x the paper's range (|I_x| > 1500 reward units) is a flow going unstable: early
 // stop, and the step earns nothing from it. Forced here by measuring the reward in a 10^4-cell grid's units.
 TEST(FishPhysics, ImpulseBeyondThePapersRangeStopsEarlyWithoutProfit) {
   FishConfig c;
@@ -121,7 +121,7 @@ TEST(FishPhysics, ImpulseBeyondThePapersRangeStopsEarlyWithoutProfit) {
   const float still[4] = {0, 0, 0, 0};
   const StepResult r = env.step(still);
   EXPECT_TRUE(r.terminated);
-  EXPECT_EQ(r.early_stop, "flow: impulse beyond the paper's range");
+  EXPECT_EQ(r.early_stop, "flow: impulse beyond 10x the paper's range");
   EXPECT_EQ(r.reward_terms.at("thrust"), 0.f);
   EXPECT_EQ(r.reward_terms.at("early"), -100.f);
 }

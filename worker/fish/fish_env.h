@@ -12,8 +12,10 @@ namespace fishrl::fish {
 
 inline constexpr int kSensors = 13;
 inline constexpr float kMaxDelta = 0.03f;  // action bound per control step (radians; L for y)
-// The paper's ranges of a step's impulse and work, in reward units (docs/fish.md): beyond them, early stop.
-inline constexpr double kImpulseLimit = 150, kWorkLimit = 2000;
+// Ten times the paper's ranges of a step's impulse and work (I_x in [-150, 150], W in [-2000, 2000], reward
+// units; docs/fish.md): beyond them the flow is going unstable, early stop. Not the ranges themselves: a
+// policy's first jerky steps from rest (TPPO at sigma = 1) pass 2000 in W by the impulsive start alone.
+inline constexpr double kImpulseLimit = 1500, kWorkLimit = 20000;
 
 class FishEnv final : public Env {
  public:
