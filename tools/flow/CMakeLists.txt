@@ -12,7 +12,7 @@ add_library(fishrl_flow_analysis STATIC
   midline.cpp
   line_plots.cpp)
 target_include_directories(fishrl_flow_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fishrl_flow_analysis PUBLIC fishrl_episode_source fishrl_fish PRIVATE PNG::PNG)
+target_link_libraries(fishrl_flow_analysis PUBLIC fishrl_episode_source fishrl_fish)
 target_compile_definitions(fishrl_flow_analysis PRIVATE FISHRL_FLOW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_options(fishrl_flow_analysis PRIVATE ${FISHRL_WARNINGS})
 

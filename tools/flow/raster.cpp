@@ -1,6 +1,6 @@
 #include "raster.h"
 
-#include <png.h>
+#include "cfd/output.h"
 
 #include <algorithm>
 #include <cmath>
@@ -53,24 +53,6 @@ void Raster::text(int x, int y, const std::string& s, Rgb c, int scale) {
   cfd::draw_text(px_.data(), w_, h_, x, y, s.c_str(), c, scale);
 }
 
-bool Raster::write_png(const std::string& path) const {
-  FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return false;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    std::fclose(f);
-    return false;
-  }
-  png_init_io(png, f);
-  png_set_IHDR(png, info, png_uint_32(w_), png_uint_32(h_), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  for (int y = 0; y < h_; ++y) png_write_row(png, &px_[3 * std::size_t(y) * w_]);
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  return std::fclose(f) == 0;
-}
+bool Raster::write_png(const std::string& path) const { return cfd::write_rgb_png(path, px_.data(), w_, h_); }
 
 }  // namespace fishrl::flow

@@ -25,5 +25,7 @@ struct PngOptions {
 /// to its mean over the fluid) on a diverging blue–white–red scale, solid cells grey, the body
 /// outline (μ0 = ½) black, y up. Returns false if the file cannot be written.
 bool write_png(const Flow& flow, const std::string& path, const PngOptions& options = {});
+/// write_rgb_png(path, rgb, w, h): an 8-bit RGB image, rows top to bottom (3 w h bytes); false on I/O error.
+bool write_rgb_png(const std::string& path, const unsigned char* rgb, int w, int h);
 
 }  // namespace fishrl::cfd

@@ -75,6 +75,10 @@ bool write_png(const Flow& flow, const std::string& path, const PngOptions& o) {
     std::snprintf(lab, sizeof lab, "%.3g", -range);
     draw_text(img.data(), W, H, x0 + bw + 3, y1 - 5 * fs, lab, {0, 0, 0}, fs);
   }
+  return write_rgb_png(path, img.data(), W, H);
+}
+
+bool write_rgb_png(const std::string& path, const unsigned char* rgb, int w, int h) {
   FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return false;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -85,10 +89,10 @@ bool write_png(const Flow& flow, const std::string& path, const PngOptions& o) {
     return false;
   }
   png_init_io(png, f);
-  png_set_IHDR(png, info, png_uint_32(W), png_uint_32(H), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+  png_set_IHDR(png, info, png_uint_32(w), png_uint_32(h), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  for (int y = 0; y < H; ++y) png_write_row(png, &img[3 * std::size_t(y) * W]);
+  for (int y = 0; y < h; ++y) png_write_row(png, const_cast<png_bytep>(&rgb[3 * std::size_t(y) * w]));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   return std::fclose(f) == 0;
