@@ -77,9 +77,10 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
   auto one = [&](const EvalResult& r) {
     std::string m;
     for (auto& [k, v] : r.metrics) m += fmt::format(",\"{}\":{}", k, v);
-    return fmt::format("{{\"label\":\"{}\",\"what\":\"{}\",\"return\":{},\"steps\":{},\"early_stop\":{}{}}}",
-                       json_escape(r.label), json_escape(r.what), r.ret, r.steps,
-                       r.early_stop.empty() ? std::string("null") : fmt::format("\"{}\"", json_escape(r.early_stop)), m);
+    return fmt::format(
+        "{{\"label\":\"{}\",\"what\":\"{}\",\"return\":{},\"steps\":{},\"early_stop\":{}{}}}",
+        json_escape(r.label), json_escape(r.what), r.ret, r.steps,
+        r.early_stop.empty() ? std::string("null") : fmt::format("\"{}\"", json_escape(r.early_stop)), m);
   };
   for (size_t i = 0; i < results.size(); ++i) js += fmt::format("{}{}", i ? "," : "", one(results[i]));
   js += "]";

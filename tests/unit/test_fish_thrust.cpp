@@ -109,8 +109,9 @@ TEST(FishPhysics, DivergedFlowStopsEarlyWithFiniteFrames) {
   for (auto& [k, v] : env.episode_metrics()) EXPECT_TRUE(std::isfinite(v)) << k;
 }
 
-// A step whose impulse leaves 10x the paper's range (|I_x| > 1500 reward units) is a flow going unstable: early
-// stop, and the step earns nothing from it. Forced here by measuring the reward in a 10^4-cell grid's units.
+// A step whose impulse leaves 10x the paper's range (|I_x| > 1500 reward units) is a flow going unstable:
+// early stop, and the step earns nothing from it. Forced here by measuring the reward in a 10^4-cell grid's
+// units.
 TEST(FishPhysics, ImpulseBeyondThePapersRangeStopsEarlyWithoutProfit) {
   FishConfig c;
   c.set_resolution(16);

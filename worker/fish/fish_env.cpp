@@ -200,10 +200,10 @@ StepResult FishEnv::step(std::span<const float> action) {
   // square of the cells per length (force ~ rho U^2 length, time ~ length / U), independent of our grid.
   const double to_reward = cfg_.reward_length_cells() * cfg_.reward_length_cells();
   double i_reward = impulse_x * to_reward, w_reward = work * to_reward;
-  // "Makes the fluid field chaotic" (paper): a step ten times outside the paper's ranges of I_x and W is a flow
-  // going unstable, not swimming (swimming gaits give |I| < 25, |W| < 150 here).
-  // Measured: without this, PPO learned to drive the 16-cell flow to blow-up for the thrust it yields on
-  // the way (return 2041 against 787 for the best gait, ending in "flow: non-finite").
+  // "Makes the fluid field chaotic" (paper): a step ten times outside the paper's ranges of I_x and W is a
+  // flow going unstable, not swimming (swimming gaits give |I| < 25, |W| < 150 here). Measured: without this,
+  // PPO learned to drive the 16-cell flow to blow-up for the thrust it yields on the way (return 2041 against
+  // 787 for the best gait, ending in "flow: non-finite").
   if (why.empty() && std::abs(i_reward) > kImpulseLimit) why = "flow: impulse beyond 10x the paper's range";
   if (why.empty() && std::abs(w_reward) > kWorkLimit) why = "flow: work beyond 10x the paper's range";
   if (why.rfind("flow: ", 0) == 0) i_reward = w_reward = 0;  // no profit from the step that went wrong
