@@ -67,15 +67,15 @@ class GaitsJob final : public Job {
     if (!csv_) throw std::runtime_error("cannot open " + csv_path_ + " for appending");
     if (fs::file_size(csv_path_) == 0) csv_ << kGaitsCsvHeader << '\n' << std::flush;
     spdlog::info("gait search: {} gaits ({}), {} done in {}, {} to run", gaits_.size(),
-                 GaitSearch::Method_Name(search_.method()), resumed_, csv_path_, todo_.size());
+                 GaitSearch::Method_Name(search_.method()), resumed_, csv_path_, pending_.size());
   }
 
   std::string name() const override { return "gaits"; }
 
   void poll(LeaseTable& table, double now_s) override {
     if (start_s_ < 0) start_s_ = last_pareto_s_ = now_s;
-    while (next_ < todo_.size() && table.queued() < kQueueAhead) {
-      const Gait& g = gaits_[todo_[next_++]];
+    while (next_ < pending_.size() && table.queued() < kQueueAhead) {
+      const Gait& g = gaits_[pending_[next_++]];
       wire::EpisodeSpec spec;
       spec.set_seed(cfg_.seed() * 1000003ull + 700001ull + g.index);
       *spec.mutable_env() = cfg_.env();
@@ -173,7 +173,7 @@ class GaitsJob final : public Job {
         record(*done[i]);
         ++resumed_;
       } else {
-        todo_.push_back(i);
+        pending_.push_back(i);
       }
     }
     dirty_ = true;  // the front of what was read, even if nothing new arrives
@@ -213,8 +213,8 @@ class GaitsJob final : public Job {
   std::string csv_path_, pareto_path_;
   std::ofstream csv_;
   std::vector<std::optional<GaitResult>> results_;  // by gait index
-  std::vector<uint64_t> todo_;                      // gait indices not in gaits.csv, in order
-  size_t next_ = 0;                                 // todo_[next_] is the next gait to lease
+  std::vector<uint64_t> pending_;                   // gait indices not in gaits.csv, in order
+  size_t next_ = 0;                                 // pending_[next_] is the next gait to lease
   std::map<uint64_t, uint64_t> gait_of_episode_;    // episode id -> gait index, for leased gaits
   uint64_t resumed_ = 0, done_now_ = 0, early_stops_ = 0;
   size_t front_size_ = 0;

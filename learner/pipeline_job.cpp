@@ -11,6 +11,7 @@
 #include "checkpoint.h"
 #include "gaits_csv.h"
 #include "gaits_job.h"
+#include "pareto.h"
 #include "ppo_job.h"
 #include "run_summary.h"
 
@@ -212,10 +213,12 @@ class StudyPipelineJob final : public Job {
     if (!gait_dir_.empty()) {
       try {
         const GaitsCsv g = read_gaits_csv(gait_dir_ + "/gaits.csv");
-        const GaitResult* best = nullptr;
-        for (auto& r : g.rows)
-          if (!best || r.ret > best->ret) best = &r;
-        if (best) {
+        // The search's own ranking (pareto.h): by return, among gaits that ran to the time limit.
+        std::vector<GaitPerformance> perf;
+        for (auto& r : g.rows) perf.push_back(r.performance());
+        const auto top = best_gaits(perf, GaitRank::kReturn, 1);
+        if (!top.empty()) {
+          const GaitResult* best = &g.rows[top.front()];
           EvalResult e;
           e.label = "best trig gait", e.what = best->gait.describe();
           e.ret = best->ret;

@@ -16,6 +16,13 @@ struct Entry {
 
 std::map<std::string, Entry>& registry();
 
+// arg(args, key, def): the value of a `key=value` argument, else def.
+inline std::string arg(const std::vector<std::string>& args, const std::string& key, const std::string& def) {
+  for (auto& a : args)
+    if (a.rfind(key + "=", 0) == 0) return a.substr(key.size() + 1);
+  return def;
+}
+
 struct Register {
   Register(const std::string& name, const std::string& help, BenchFn fn) {
     registry()[name] = Entry{help, std::move(fn)};

@@ -20,6 +20,7 @@
 #include "policy_runtime.h"
 
 namespace {
+using fishrl::bench::arg;
 using namespace fishrl;
 
 double cpu_s() {
@@ -33,12 +34,6 @@ std::vector<int> ints(const std::string& s) {
   std::stringstream ss(s);
   for (std::string t; std::getline(ss, t, ',');) v.push_back(std::stoi(t));
   return v;
-}
-
-std::string arg(const std::vector<std::string>& args, const std::string& key, const std::string& def) {
-  for (auto& a : args)
-    if (a.rfind(key + "=", 0) == 0) return a.substr(key.size() + 1);
-  return def;
 }
 
 // The thrust gait of the tests: tail and trunk at 1.5 Hz (St 1.5 on L*), no phase offsets.

@@ -17,6 +17,7 @@
 #include "ppo_learner.h"
 
 namespace {
+using fishrl::bench::arg;
 
 using Clock = std::chrono::steady_clock;
 
@@ -30,12 +31,6 @@ double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return double(u.ru_maxrss) / 1024.0;
-}
-
-std::string arg(const std::vector<std::string>& args, const std::string& key, const std::string& def) {
-  for (auto& a : args)
-    if (a.rfind(key + "=", 0) == 0) return a.substr(key.size() + 1);
-  return def;
 }
 
 fishrl::PolicyConfig policy(bool transformer, bool shared) {
