@@ -195,9 +195,14 @@ class StudyPipelineJob final : public Job {
   void finish() {
     finished_ = true;
     stage_.reset();
+    // As for the gaits (pareto.h): "final" is chosen among policies that swim to the time limit. An episode
+    // cut short by a limit is not a gait; measured: TPPO's best return on 200-step episodes was a sideways
+    // slide into the wall (C_T 0.84 at C_L 3.6) that a longer episode would lose.
     const EvalResult* best = nullptr;
+    size_t full = 0;
+    for (auto& e : ppo_evals_) full += e.early_stop.empty();
     for (auto& e : ppo_evals_) {
-      if (!best || e.ret > best->ret) best = &e;
+      if ((full == 0 || e.early_stop.empty()) && (!best || e.ret > best->ret)) best = &e;
       if (e.what == last_ckpt_) {
         EvalResult l = e;
         l.label = "PPO last";
@@ -207,7 +212,14 @@ class StudyPipelineJob final : public Job {
     if (best) {
       EvalResult f = *best;
       f.label = "PPO final";
-      f.what = fmt::format("{} (best of {} checkpoints, deterministic)", best->what, ppo_evals_.size());
+      f.what =
+          full ? fmt::format("{} (best of {} checkpoints that ran to the time limit, of {}, deterministic)",
+                             best->what, full, ppo_evals_.size())
+               : fmt::format(
+                     "{} (every one of {} checkpoints stopped early: the best of those, deterministic)",
+                     best->what, ppo_evals_.size());
+      if (!full)
+        spdlog::warn("pipeline: every PPO checkpoint's evaluation stopped early; PPO final is not a gait");
       results_.push_back(f);
     }
     if (!gait_dir_.empty()) {

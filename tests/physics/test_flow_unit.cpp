@@ -140,6 +140,23 @@ TEST(Flow, NonFiniteVelocityReturnsAStatus) {
   EXPECT_EQ(flow.advance(0.1), FlowStatus::NonFinite);
 }
 
+// A body close to a wall or the inlet: the measured band reaches the boundary faces, which the BDIM blend's
+// normal-derivative stencil reads. A circle moving onto the bottom wall from 8 cells away to 1 cell, and
+// circles at rest 1..4 cells from the wall and the inlet, keep a finite flow (the band once left inf there).
+TEST(Flow, BodyNearAWallOrTheInletKeepsAFiniteFlow) {
+  const double h = 1.0 / 16, r = 0.25;
+  {
+    Flow flow(small_channel(), moving_circle({2.0, r + 8 * h}, 2 * r, {0.0, -1.0}));
+    EXPECT_EQ(flow.advance_to(7 * h), FlowStatus::Ok);
+  }
+  for (int k = 1; k <= 4; ++k) {
+    Flow wall(small_channel(), moving_circle({2.0, r + k * h}, 2 * r, {0.0, 0.0}));
+    EXPECT_EQ(wall.advance_to(0.25), FlowStatus::Ok) << k << " cells from the bottom wall";
+    Flow inlet(small_channel(), moving_circle({r + k * h, 2.0}, 2 * r, {0.0, 0.0}));
+    EXPECT_EQ(inlet.advance_to(0.25), FlowStatus::Ok) << k << " cells from the inlet";
+  }
+}
+
 TEST(Flow, VelocityBeyondTheLimitReturnsAStatus) {
   FlowParams p = small_channel();
   p.velocity_limit = 5;

@@ -58,6 +58,39 @@ TEST(FishEnv, GaitBeyondTheHardLimitStopsEarlyWithItsReason) {
   EXPECT_EQ(r.reward_terms.at("early"), -100.f);
 }
 
+// The domain's free-slip walls are not open water: a fish heaving into one stops when its surface is within
+// wall_clearance (0.25 L*) of it. Straight fish at the centre of a 3 L* wide domain, half thickness 0.06 L*:
+// the gap is 1.44 L* - n 0.03 L / 3, below 0.25 L* after 119 steps of dy = -0.03 L (float 0.03 is a hair
+// under), so step 120 stops, long before the paper's |y| > 5 L penalty (outside this domain) would act.
+TEST(FishEnv, HeavingIntoTheWallStopsAtTheClearance) {
+  FishConfig c = test_config();
+  c.set_spin_up_time(0.2);
+  fish::FishEnv env(c, 1000);
+  env.reset(1);
+  const float down[4] = {0, 0, 0, -0.03f};
+  StepResult r;
+  int n = 0;
+  do {
+    r = env.step(down);
+    ++n;
+    for (float v : r.obs) ASSERT_TRUE(std::isfinite(v)) << "step " << n;
+  } while (!r.terminated && n < 200);
+  EXPECT_EQ(r.early_stop, "body within wall_clearance of the domain boundary");
+  EXPECT_EQ(n, 120);
+  EXPECT_NEAR(env.state().y_links, -3.6, 1e-5);
+}
+
+TEST(FishEnv, AClearanceTheStraightFishBreaksIsAConfigError) {
+  FishConfig c = test_config();
+  c.set_wall_clearance(1.5);
+  try {
+    fish::FishEnv env(c, 10);
+    FAIL() << "accepted a clearance wider than the domain allows";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("env.fish.wall_clearance"), std::string::npos) << e.what();
+  }
+}
+
 // Energy bookkeeping: each link's x, y and rotation parts add up to the power the solver integrates, to
 // round-off, for a moving fish.
 TEST(FishEnv, PowerPartsSumToTheTotal) {

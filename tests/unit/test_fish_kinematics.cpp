@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "kinematics.h"
+#include "wall_clearance.h"
 
 using namespace fishrl::fish;
 
@@ -90,4 +92,22 @@ TEST(FishBody, SurfaceMatchesTheProfileAndMovesWithTheLinks) {
   EXPECT_NEAR(smp.V.x, v.x, 1e-12);
   EXPECT_NEAR(smp.V.y, v.y, 1e-12);
   EXPECT_LT(smp.d, 0);  // a midline point is inside its link
+}
+
+// The gap to the nearest boundary from the link end points and the half thickness, against hand values.
+TEST(WallClearance, NearestBoundaryFromTheLinkEnds) {
+  Geometry g;
+  g.joint0_home = {3, 1.5};  // mid-domain in the default 6 x 3 L*: the walls are nearest
+  const Domain d{6, 3};
+  State q;
+  EXPECT_NEAR(wall_clearance(g, q, 0.12, d), 1.5 - 0.06, 1e-12);
+  q.y_links = -4;  // joint 0 at 1.5 - 4/3 L* from the bottom wall
+  EXPECT_NEAR(wall_clearance(g, q, 0.12, d), 1.5 - 4.0 / 3 - 0.06, 1e-12);
+  q = State{};
+  q.theta_rad = {0, 0, -std::asin(0.9)};  // tail pointing down: its tip 0.3 L* lower
+  EXPECT_NEAR(wall_clearance(g, q, 0.12, d), 1.5 - 0.3 - 0.06, 1e-12);
+  q.theta_rad = {std::numbers::pi / 2, 0, 0};  // head turned 90 degrees: its tip L = 1/3 L* below joint 0
+  EXPECT_NEAR(wall_clearance(g, q, 0, d), 1.5 - 1.0 / 3, 1e-12);
+  g.joint0_home = {0.4, 1.5};  // head tip 0.0667 L* from the inlet
+  EXPECT_NEAR(wall_clearance(g, State{}, 0, d), 0.4 - 1.0 / 3, 1e-12);
 }

@@ -59,10 +59,20 @@ void Flow::measure(double t) {
   }
   if (ui1 < ui0 || uj1 < uj0) return;
   band_i0_ = ui0, band_i1_ = ui1, band_j0_ = uj0, band_j1_ = uj1;
+  // The scratch is filled on interior faces only: conv_diff overwrites exactly those before the blend reads
+  // f, while the wall and inlet faces keep f = 0, and the blend's dn f stencil reads them at the first
+  // interior faces. (Filling the whole box put inf there once a body came within 3 + eps cells of a wall:
+  // 0 * inf = NaN in one step, found as TPPO's "flow: non-finite" slide into the bottom wall.)
   const float inf = std::numeric_limits<float>::infinity();
-  for (int a = 0; a < 2; ++a)
-    for (int j = uj0; j <= uj1; ++j)
-      std::fill(f_[a].data() + j * sx + ui0, f_[a].data() + j * sx + ui1 + 1, inf);
+  for (int a = 0; a < 2; ++a) {
+    int i0, i1, j0, j1;
+    face_range(a, 0, i0, i1);
+    face_range(a, 1, j0, j1);
+    i0 = std::max(i0, ui0), i1 = std::min(i1, ui1 + 1);
+    j0 = std::max(j0, uj0), j1 = std::min(j1, uj1 + 1);
+    for (int j = j0; j < j1 && i0 < i1; ++j)
+      std::fill(f_[a].data() + j * sx + i0, f_[a].data() + j * sx + i1, inf);
+  }
   // 3. Sample every part on the faces of its box; the nearest part wins.
   for (int part = 0; part < nparts; ++part) {
     const IBox ib = part < 64 ? boxes[part] : IBox{ui0, ui1, uj0, uj1};

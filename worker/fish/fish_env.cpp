@@ -9,6 +9,7 @@
 
 #include "period.h"
 #include "spin_up_cache.h"
+#include "wall_clearance.h"
 
 namespace fishrl::fish {
 namespace {
@@ -31,6 +32,13 @@ FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps) : cfg_(cfg), max_ste
   g_.joint0_home = {cfg.joint0_x(), cfg.domain_width() / 2};
   if (cfg.joint0_x() - g_.link < 0.1 || cfg.joint0_x() + 2 * g_.link > cfg.domain_length() - 0.1)
     throw std::invalid_argument("env.fish.joint0_x: the fish must lie inside the domain");
+  domain_ = {cfg.domain_length(), cfg.domain_width()};
+  if (const double c = wall_clearance(g_, State{}, cfg.thickness(), domain_); c < cfg.wall_clearance())
+    throw std::invalid_argument(
+        "env.fish.wall_clearance " + std::to_string(cfg.wall_clearance()) +
+        " L*: the straight fish is only " + std::to_string(c) +
+        " L* from a domain boundary; enlarge env.fish.domain_width / domain_length, move "
+        "joint0_x, or lower wall_clearance");
   rp_.alpha = cfg.alpha();
   rp_.beta = cfg.beta();
   rp_.s_thrust = cfg.s_thrust();
@@ -196,6 +204,11 @@ StepResult FishEnv::step(std::span<const float> action) {
   for (int i = 0; i < 2 && why.empty(); ++i)
     if (std::abs(th_deg[i + 1] - th_deg[i]) > cfg_.fold_limit_deg()) why = "links folding";
   if (why.empty() && std::abs(q_.y_links) > cfg_.y_limit()) why = "y beyond limit";
+  // Measured: TPPO learned to heave at 0.9 U into the bottom wall for the sideways "sail" thrust, until the
+  // flow in the closing gap diverged (48 cells: gap 0.14 L*, non-finite at step 139); the paper's y penalty
+  // (|y| > 5 L) lies outside this 9 L wide domain, so nothing else stops it.
+  if (why.empty() && wall_clearance(g_, q_, cfg_.thickness(), domain_) < cfg_.wall_clearance())
+    why = "body within wall_clearance of the domain boundary";
   // The paper's reward constants (75, 1000) are in its solver's grid units: impulse and work scale with the
   // square of the cells per length (force ~ rho U^2 length, time ~ length / U), independent of our grid.
   const double to_reward = cfg_.reward_length_cells() * cfg_.reward_length_cells();

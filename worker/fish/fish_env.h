@@ -7,6 +7,7 @@
 #include "env.h"
 #include "fish_body.h"
 #include "reward.h"
+#include "wall_clearance.h"
 
 namespace fishrl::fish {
 
@@ -50,6 +51,7 @@ class FishEnv final : public Env {
   FishConfig cfg_;
   uint32_t max_steps_;
   Geometry g_;
+  Domain domain_;
   std::unique_ptr<FishBody> fish_;
   std::unique_ptr<cfd::Flow> flow_;
   RewardParams rp_;
