@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The figures of one finished pipeline run, into the run directory:
 #   training_curves.png, pareto.png          (tools/plots/plot_study.py; needs python3-matplotlib)
-#   flow-ppo-final/, flow-best-gait/         (fishrl-flow: vorticity with pressure arrows, wake profiles,
-#                                             energy per link, midline envelope and link angles)
+#   flow-ppo-final/, flow-best-gait/         (fishrl-flow on summary.json's "PPO final" and on the best gait:
+#                                             vorticity with pressure arrows, wake profiles, energy per link,
+#                                             midline envelope and link angles)
 #   deploy/figures.sh RUN_DIR [--bin DIR]
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -18,7 +19,20 @@ else
   echo "[figures] python3-matplotlib missing: training curves and Pareto plot skipped" >&2
 fi
 if compgen -G "$RUN/ckpt_*.fishckpt" >/dev/null; then
-  "$BIN/fishrl-flow" --config "$RUN/config.pbtxt" --checkpoint "$RUN" --out-dir "$RUN/flow-ppo-final" >"$RUN/flow-ppo-final.json" \
+  # The final policy is summary.json's "PPO final" (the best of the evaluated checkpoints, not always the latest):
+  # "what":"/abs/path/ckpt_N.fishckpt (best of K checkpoints, deterministic)". Looked up by file name in RUN (a
+  # study directory may have been moved), then as written; without a summary, the run's latest checkpoint.
+  ckpt=$RUN
+  final=$(grep -o '"final_eval":{"label":"[^"]*","what":"[^"]*"' "$RUN/summary.json" 2>/dev/null \
+    | sed 's/.*"what":"//; s/"$//; s/ (\(best of\|every one of\) .*//' || true)
+  if [[ -n "$final" && -f "$RUN/$(basename "$final")" ]]; then
+    ckpt=$RUN/$(basename "$final")
+  elif [[ -n "$final" && -f "$final" ]]; then
+    ckpt=$final
+  elif [[ -n "$final" ]]; then
+    echo "[figures] PPO final checkpoint $final not found: analysing the latest checkpoint instead" >&2
+  fi
+  "$BIN/fishrl-flow" --config "$RUN/config.pbtxt" --checkpoint "$ckpt" --out-dir "$RUN/flow-ppo-final" >"$RUN/flow-ppo-final.json" \
     || echo "[figures] fishrl-flow on the final policy failed" >&2
 fi
 if [[ -f "$RUN/summary.json" ]]; then

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A study: every config x S seeds, one run after another on this machine (each with run-local.sh), then the
-# figures over seeds and one summary table. Run directories: OUT/<config name>/seed<k>/.
+# figures over seeds (training_curves.png, pareto.png, pareto_bc.png) and one summary table. Run directories:
+# OUT/<config name>/seed<k>/.
 #   deploy/run-study.sh --out DIR [--seeds S] [--workers N] [--bin DIR] CONFIG...
 # A finished run (its summary.csv exists) is skipped, so an interrupted study continues where it stopped.
 set -euo pipefail
@@ -16,7 +17,7 @@ while (($#)); do
     --seeds) SEEDS=$2; shift 2 ;;
     --workers) WORKERS=$2; shift 2 ;;
     --bin) BIN=$2; shift 2 ;;
-    -h|--help) sed -n 2,5p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,6p "$0"; exit 0 ;;
     -*) echo "run-study.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) CONFIGS+=("$1"); shift ;;
   esac
@@ -66,7 +67,9 @@ done
 PY=python3
 /usr/bin/python3 -c "import matplotlib" 2>/dev/null && PY=/usr/bin/python3  # Debian's matplotlib, not a pyenv's
 if "$PY" -c "import matplotlib" 2>/dev/null; then
-  "$PY" "$ROOT/tools/plots/plot_study.py" "$OUT" || echo "[run-study] plotting failed" >&2
+  # --pareto-bc: pareto_bc.png, the best-thrust and best-efficiency policies' link angles and midline (fishrl-flow
+  # is run on those two runs' final policies where figures.sh has not); missing data only skips that figure.
+  "$PY" "$ROOT/tools/plots/plot_study.py" "$OUT" --pareto-bc --bin "$BIN" || echo "[run-study] plotting failed" >&2
 else
   echo "[run-study] python3-matplotlib not installed: figures skipped (CSV and summary.md are written)" >&2
 fi
