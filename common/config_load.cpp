@@ -5,11 +5,13 @@
 
 #include <fstream>
 #include <iomanip>
+#include <memory>
 #include <sstream>
 
 #include "config_check.h"
 #include "crc32c.h"
 #include "gait_search_rules.h"
+#include "options.pb.h"
 
 namespace fishrl {
 namespace {
@@ -119,9 +121,9 @@ RunConfig load_config_file(const std::string& path, const std::function<void(Run
   return parse_config_text(ss.str(), path, adjust);
 }
 
-std::string config_to_text(const RunConfig& cfg) {
-  // Print defaults too: a saved config must say what the run used, not what the user typed.
-  RunConfig full = cfg;
+std::string text_with_defaults(const google::protobuf::Message& msg) {
+  std::unique_ptr<google::protobuf::Message> full(msg.New());
+  full->CopyFrom(msg);
   std::function<void(google::protobuf::Message*)> fill = [&](google::protobuf::Message* m) {
     const auto* d = m->GetDescriptor();
     const auto* r = m->GetReflection();
@@ -134,7 +136,7 @@ std::string config_to_text(const RunConfig& cfg) {
         continue;
       }
       if (f->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE) {
-        fill(r->MutableMessage(m, f));
+        if (r->HasField(*m, f) || !f->options().GetExtension(presence)) fill(r->MutableMessage(m, f));
       } else if (!r->HasField(*m, f)) {
         switch (f->cpp_type()) {
           case google::protobuf::FieldDescriptor::CPPTYPE_INT32:
@@ -170,11 +172,14 @@ std::string config_to_text(const RunConfig& cfg) {
       }
     }
   };
-  fill(&full);
+  fill(full.get());
   std::string out;
-  google::protobuf::TextFormat::PrintToString(full, &out);
+  google::protobuf::TextFormat::PrintToString(*full, &out);
   return out;
 }
+
+// Defaults too: a saved config must say what the run used, not what the user typed.
+std::string config_to_text(const RunConfig& cfg) { return text_with_defaults(cfg); }
 
 std::string config_hash(const RunConfig& cfg) {
   std::ostringstream s;

@@ -23,8 +23,13 @@ RunConfig parse_config_text(const std::string& text, const std::string& source,
 // Reads and parses a file; a missing or unreadable file is a ConfigError too.
 RunConfig load_config_file(const std::string& path, const std::function<void(RunConfig&)>& adjust = {});
 
-// The resolved config (defaults filled in) in text format, as saved into a run directory.
+// The resolved config (defaults filled in) in text format, as saved into a run directory. Sub-messages marked
+// (fishrl.presence) that were not given stay absent, so the saved config loads back meaning the same.
 std::string config_to_text(const RunConfig& cfg);
+
+// Any config message with its defaults filled in, in text format: the same text for a config as given and as
+// loaded back from a run directory (hashes of configs use it).
+std::string text_with_defaults(const google::protobuf::Message& msg);
 
 // A stable hash of the config text, for checkpoints: resuming with another config is refused.
 std::string config_hash(const RunConfig& cfg);

@@ -57,7 +57,7 @@ std::vector<RuleProblem> gait_search_rules(const RunConfig& cfg) {
   }
   const auto& s = job.gait_search();
   // A PIPELINE runs the search first when it names one (amplitudes given) and no finished one (bc_gait_run);
-  // a resolved config (config.pbtxt) has every sub-message set, so presence alone says nothing.
+  // an empty gait_search (BC's keep_best / rank_by only) searches nothing.
   const bool searches =
       gaits || (job.mode() == JobConfig::PIPELINE && s.amplitude_size() > 0 && job.bc_gait_run().empty());
   if (searches && !gaits && !cfg.env().has_fish())

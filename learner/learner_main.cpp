@@ -7,6 +7,7 @@
 #include "job.h"
 #include "learner_run.h"
 #include "log.h"
+#include "pipeline_job.h"
 #include "ppo_job.h"
 
 int main(int argc, char** argv) {
@@ -20,7 +21,9 @@ int main(int argc, char** argv) {
   app.add_option("--bind", bind, "ZeroMQ endpoint to bind, overrides network.bind");
   std::string resume, eval;
   uint32_t eval_episodes = 5;
-  app.add_option("--resume", resume, "continue the run in this directory from its latest checkpoint");
+  app.add_option("--resume", resume,
+                 "continue the run in this directory: PPO from its latest checkpoint; a PIPELINE keeps its "
+                 "finished gaits and BC");
   app.add_option("--eval", eval,
                  "evaluate this checkpoint (deterministic episodes through the workers), print JSON");
   app.add_option("--eval-episodes", eval_episodes, "episodes for --eval")->check(CLI::Range(1u, 100000u));
@@ -41,6 +44,8 @@ int main(int argc, char** argv) {
       job = fishrl::make_eval_job(cfg, eval, eval_episodes);
     else if (!resume.empty() && cfg.job().mode() == fishrl::JobConfig::PPO)
       job = fishrl::make_ppo_job(cfg, fishrl::PpoJobOptions{run_dir, true, ""});
+    else if (!resume.empty() && cfg.job().mode() == fishrl::JobConfig::PIPELINE)
+      job = fishrl::make_study_pipeline_job(cfg, run_dir, true);
     else
       job = fishrl::make_job(cfg, run_dir);  // GAITS resumes from run_dir by itself
     return fishrl::serve_job(cfg, run_dir, std::move(job));

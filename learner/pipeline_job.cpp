@@ -94,18 +94,29 @@ class EvalSequenceJob final : public Job {
 
 class StudyPipelineJob final : public Job {
  public:
-  StudyPipelineJob(const RunConfig& cfg, const std::string& run_dir) : cfg_(cfg), run_dir_(run_dir) {
+  // resume: continue a run dir a killed pipeline left: the search skips finished gaits (it always does), a
+  // finished BC (its checkpoint exists; it is written only at the end) is not redone, PPO continues from its
+  // latest checkpoint; the evaluations (one episode each) run again.
+  StudyPipelineJob(const RunConfig& cfg, const std::string& run_dir, bool resume)
+      : cfg_(cfg), run_dir_(run_dir) {
+    const bool bc_done = resume && !ppo::latest_checkpoint(run_dir + "/bc").empty();
+    const bool ppo_started = resume && !ppo::latest_checkpoint(run_dir).empty();
     gait_dir_ = cfg.job().bc_gait_run();
     if (gait_dir_.empty() && cfg.job().has_gait_search()) {
       gait_dir_ = run_dir;
       stages_.push_back({"gait search", [this] { return make_gaits_job(cfg_, run_dir_); }});
     }
-    if (cfg.job().pipeline_bc()) {
+    if (bc_done)
+      spdlog::info("pipeline: resuming {}: BC finished before ({}), not redone", run_dir,
+                   ppo::latest_checkpoint(run_dir + "/bc"));
+    if (cfg.job().pipeline_bc() && !bc_done) {
       stages_.push_back({"BC", [this] {
                            RunConfig c = cfg_;
                            if (!gait_dir_.empty()) c.mutable_job()->set_bc_gait_run(gait_dir_);
                            return make_bc_job(c, run_dir_);
                          }});
+    }
+    if (cfg.job().pipeline_bc()) {
       stages_.push_back({"eval BC start", [this] {
                            const std::string ck = ppo::latest_checkpoint(run_dir_ + "/bc");
                            return make_eval_job(cfg_, ck, cfg_.job().eval_episodes(), [this, ck](auto& eps) {
@@ -114,7 +125,8 @@ class StudyPipelineJob final : public Job {
                          }});
     }
     stages_.push_back(
-        {"PPO", [this] {
+        {"PPO", [this, ppo_started] {
+           if (ppo_started) return make_ppo_job(cfg_, PpoJobOptions{run_dir_, true, ""});
            return make_ppo_job(
                cfg_, PpoJobOptions{run_dir_, false, cfg_.job().pipeline_bc() ? run_dir_ + "/bc" : ""});
          }});
@@ -270,8 +282,8 @@ class StudyPipelineJob final : public Job {
 
 }  // namespace
 
-std::unique_ptr<Job> make_study_pipeline_job(const RunConfig& cfg, const std::string& run_dir) {
-  return std::make_unique<StudyPipelineJob>(cfg, run_dir);
+std::unique_ptr<Job> make_study_pipeline_job(const RunConfig& cfg, const std::string& run_dir, bool resume) {
+  return std::make_unique<StudyPipelineJob>(cfg, run_dir, resume);
 }
 
 }  // namespace fishrl

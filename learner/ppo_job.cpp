@@ -79,6 +79,8 @@ class PpoJob final : public Job {
       auto c = L_->counters();
       spdlog::info("resumed from {}: iteration {}, {} steps, weights version {}", opt.run_dir, c.iteration,
                    c.global_step, c.version);
+      done_ = c.global_step >= cfg.job().total_steps();  // killed after its last update: nothing left
+      if (done_) spdlog::info("PPO had reached job.total_steps {} before: done", cfg.job().total_steps());
     } else if (!opt.init_checkpoint.empty() || !cfg.job().init_checkpoint().empty()) {
       const std::string init =
           opt.init_checkpoint.empty() ? cfg.job().init_checkpoint() : opt.init_checkpoint;

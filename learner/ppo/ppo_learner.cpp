@@ -11,6 +11,7 @@
 
 #include "bc.h"
 #include "checkpoint.h"
+#include "config_load.h"
 #include "crc32c.h"
 #include "gae.h"
 #include "learner_state.h"
@@ -94,8 +95,9 @@ PpoLearner::PpoLearner(const LearnerOptions& o) : impl_(std::make_unique<Impl>()
   if (o.total_steps < 1) throw std::invalid_argument("PpoLearner: total_steps must be >= 1");
   s.policy = o.policy, s.ppo = o.ppo, s.bc = o.bc;
   s.obs_dim = o.obs_dim, s.act_dim = o.act_dim, s.low = o.low, s.high = o.high, s.total_steps = o.total_steps;
+  // Over the texts with defaults filled in: a config as given and as saved in the run dir hash the same.
   const std::string cfg =
-      o.policy.SerializeAsString() + "|" + o.ppo.SerializeAsString() + "|" + o.bc.SerializeAsString();
+      text_with_defaults(o.policy) + "|" + text_with_defaults(o.ppo) + "|" + text_with_defaults(o.bc);
   char hex[16];
   std::snprintf(hex, sizeof hex, "%08x", crc32c(cfg));
   s.config_hash = hex;

@@ -86,14 +86,14 @@ TEST(FlowPhysics, EnergyPartsSumToTheTotalPerStepAndOverThePeriod) {
     std::printf("link %d: W_x %.6g W_y %.6g W_rot %.6g total %.6g (sub-step integral %.6g)\n", k + 1, e.x[k],
                 e.y[k], e.rot[k], e.total[k], e.total_substeps[k]);
     EXPECT_NEAR(e.x[k] + e.y[k] + e.rot[k], e.total[k], 1e-12);
-    // The split exists only at the end of each control step (FishEnv::last_power), so its period integral is
-    // a rectangle rule on end-of-step values; the solver integrates the total over every sub-step. They
-    // differ by the power's variation inside a step (measured 11 % on link 2, 3 % on link 3 at 16 cells per
-    // length).
-    EXPECT_NEAR(e.total[k], e.total_substeps[k], 0.2 * std::abs(e.total_substeps[k]) + 1e-9);
+    // The split is each step's mean over its CFD sub-steps (FishEnv::last_power), so its window integral is
+    // the solver's own work integral. (It was sampled at the end of each step: 11 % off on link 2 at 16
+    // cells.)
+    EXPECT_NEAR(e.total[k], e.total_substeps[k],
+                1e-7 * (std::abs(e.total_substeps[k]) + 1e-9));  // float sums
     all += e.total[k], all_sub += e.total_substeps[k];
   }
-  EXPECT_NEAR(all, all_sub, 0.06 * std::abs(all_sub));
+  EXPECT_NEAR(all, all_sub, 1e-7 * std::abs(all_sub));
   // The head and joint 0 do not move in this gait (A1 = A4 = 0): link 1 exchanges no energy, link 2 only by
   // rotation about its fixed joint.
   EXPECT_EQ(e.total[0], 0.0);

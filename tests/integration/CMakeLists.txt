@@ -28,3 +28,7 @@ set_tests_properties(integration.gaits_resume PROPERTIES LABELS integration TIME
 add_test(NAME integration.quick_pipeline
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quick_pipeline.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.quick_pipeline PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL ON)
+# The pipeline SIGKILLed during PPO and resumed: search and BC kept, PPO continues, summary written.
+add_test(NAME integration.pipeline_resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_resume.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.pipeline_resume PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL ON)

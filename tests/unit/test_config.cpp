@@ -79,6 +79,24 @@ TEST(Config, ResolvedTextRoundTripsWithDefaults) {
   EXPECT_EQ(fishrl::config_hash(c), fishrl::config_hash(d));
 }
 
+// A run dir's config.pbtxt loads back meaning what was given: a gait or gait search that was not given stays
+// absent (the pipeline and ROLLOUT ask has_gait()), one that was given comes back with its defaults.
+TEST(Config, ResolvedTextKeepsAbsentPresenceMessagesAbsent) {
+  auto none = parse_config_text("env { fish {} }\njob { mode: PPO }", "a");
+  auto back = parse_config_text(fishrl::config_to_text(none), "b");
+  EXPECT_FALSE(back.job().has_gait());
+  EXPECT_FALSE(back.job().has_gait_search());
+  EXPECT_TRUE(back.has_ppo());  // ordinary sub-messages are written out with their defaults
+  auto given = parse_config_text(
+      "env { fish {} }\njob { mode: ROLLOUT gait { amplitude: [0, 0.01, 0.02, 0] omega: 6.28 } }", "c");
+  auto back2 = parse_config_text(fishrl::config_to_text(given), "d");
+  EXPECT_TRUE(back2.job().has_gait());
+  EXPECT_DOUBLE_EQ(back2.job().gait().omega(), 6.28);
+  // The text with defaults is the same for a message as given and as loaded back from the saved text.
+  EXPECT_EQ(fishrl::text_with_defaults(none.policy()), fishrl::text_with_defaults(back.policy()));
+  EXPECT_NE(none.policy().SerializeAsString(), back.policy().SerializeAsString());
+}
+
 TEST(Config, ShippedConfigsLoad) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(FISHRL_SOURCE_DIR) / "deploy" / "configs";

@@ -93,6 +93,36 @@ TEST(FishEnv, AClearanceTheStraightFishBreaksIsAConfigError) {
 
 // Energy bookkeeping: each link's x, y and rotation parts add up to the power the solver integrates, to
 // round-off, for a moving fish.
+// A link turning about a fixed pivot puts P = -M_o omega into the fluid: with only the tail pitching (head,
+// trunk and y still) the tail's power is all rotation, and the solver's work integral equals -omega times its
+// moment integral about joint 1, int M_o dt = int M dt - joint1 x int F dt (the pivot does not move). Two
+// independent sums of the same traction (forces.cpp), so they agree to float round-off.
+TEST(FishEnv, TailPitchingAboutAFixedJointPutsInMinusMomentTimesOmega) {
+  FishConfig c = test_config();
+  c.set_spin_up_time(0.3);
+  fish::FishEnv env(c, 1000);
+  env.reset(1);
+  double worst = 0, scale = 0;
+  for (int n = 0; n < 30; ++n) {
+    const float a[4] = {0, 0, 0.03f * std::cos(0.4f * n), 0};
+    auto r = env.step(a);
+    ASSERT_FALSE(r.terminated) << r.early_stop;
+    const auto& li = env.flow().load_integrals();
+    const fish::P2 o =
+        fish::joint1(fish::Geometry{1.0 / 3, {c.joint0_x(), c.domain_width() / 2}}, env.state());
+    const auto F = li[2].force();
+    const double m_o = li[2].moment - (o.x * F.y - o.y * F.x);
+    const double omega = a[2] / c.control_dt();
+    const auto& p = env.last_power();
+    EXPECT_EQ(p.x[2], 0.0);
+    EXPECT_EQ(p.y[2], 0.0);
+    worst = std::max(worst, std::abs(li[2].power - (-omega * m_o)));
+    scale = std::max(scale, std::abs(li[2].power));
+  }
+  EXPECT_GT(scale, 1e-6);
+  EXPECT_LT(worst, 1e-4 * scale) << "worst |W - (-omega int M_o dt)| " << worst << " of " << scale;
+}
+
 TEST(FishEnv, PowerPartsSumToTheTotal) {
   FishConfig c = test_config();
   c.set_spin_up_time(0.3);

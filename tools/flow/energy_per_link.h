@@ -1,8 +1,8 @@
 // The paper's figure "ana" (b1, b2): the energy the flow gives each link over one period, split into the
 // translation parts (x, y) and the rotation part. The environment reports the power each link puts INTO the
-// fluid (FishEnv::last_power: P = -F.v_o - M_o omega per part, at the end of each control step); the figure
-// plots the opposite sign, dW/dt = -P, positive when the flow does work on the link (the paper: "when dW is
-// greater than 0, the flow field inputs energy to the link").
+// fluid (FishEnv::last_power: P = -F.v_o - M_o omega per part, each control step's mean over its sub-steps);
+// the figure plots the opposite sign, dW/dt = -P, positive when the flow does work on the link (the paper:
+// "when dW is greater than 0, the flow field inputs energy to the link").
 #pragma once
 #include <array>
 #include <string>
@@ -13,9 +13,9 @@
 namespace fishrl::flow {
 
 struct LinkEnergy {
-  // -sum over the window's steps of P * control_dt, per link (rectangle rule on the end-of-step values).
+  // -sum over the window's steps of P * control_dt, per link (P the step means: the exact sub-step integral).
   std::array<double, 3> x{}, y{}, rot{}, total{};
-  // The same total from the solver's trapezoid integral over every CFD sub-step (a check of the rule above).
+  // The same total from the solver's trapezoid integral over every CFD sub-step (equal to round-off).
   std::array<double, 3> total_substeps{};
   double duration = 0;  // (last_step - first_step + 1) * control_dt
 };

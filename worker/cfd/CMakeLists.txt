@@ -21,8 +21,10 @@ target_include_directories(fishrl_cfd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(fishrl_cfd PUBLIC Threads::Threads PRIVATE PNG::PNG spdlog::spdlog)
 # -O3 vectorises the stencil loops. -fno-trapping-math lets GCC if-convert the selects (upwind,
 # solid mask) into vector blends and -fno-math-errno inlines sqrt; neither changes a result (no
-# -ffast-math, no reassociation, no FMA contraction under -std=c++20), so fields stay
-# bit-reproducible. FISHRL_CFD_ARCH (default x86-64-v3: AVX2, any x86 since 2013, the CI and user
+# -ffast-math, no reassociation). GCC does contract a*b+c into FMA here (C++ defaults to
+# -ffp-contract=fast; x86-64-v3 has FMA): fields are bit-reproducible for one build and -march, not
+# across them, and a mirrored flow matches its mirror to round-off rather than exactly (measured
+# 2.9e-6 of 5.1 in F_y at 24 cells; -ffp-contract=off would make it exact at some speed). FISHRL_CFD_ARCH (default x86-64-v3: AVX2, any x86 since 2013, the CI and user
 # machines) sets -march; set it to "" for a portable x86-64 build or "native" to tune further.
 set(FISHRL_CFD_ARCH "x86-64-v3" CACHE STRING "-march for fishrl_cfd (empty: compiler default)")
 target_compile_options(fishrl_cfd PRIVATE ${FISHRL_WARNINGS} $<$<CONFIG:Release>:-O3> -fno-trapping-math -fno-math-errno)

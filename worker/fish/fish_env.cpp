@@ -146,21 +146,23 @@ StepResult FishEnv::step(std::span<const float> action) {
   flow_->remeasure();
   flow_->reset_load_integrals();
   const cfd::FlowStatus st = flow_->advance_to(t0 + dt);
-  // Power each link puts into the fluid at the end of the step, split by the rigid motion of its frame:
-  // P = -F.v_o - M_o omega (F, M_o the fluid's load on the link about its moving origin o), so the x, y and
-  // rotation parts add up to the solver's power to round-off.
-  std::array<double, 3> px{}, py{}, prot{}, pinst{};
+  // Power each link puts into the fluid over the step, split by the rigid motion of its frame: P = -F.v_o -
+  // M_o omega (F, M_o the fluid's load on the link about its moving origin o). v_o and omega are held over
+  // the step, so the x and y parts are the solver's impulse times -v_o exactly, and the rotation part is the
+  // rest of the solver's work integral; all three are sub-step integrals (step means), not end-of-step
+  // samples.
+  std::array<double, 3> px{}, py{}, prot{}, pinst{}, ptot{};
+  const auto& li = flow_->load_integrals();
   for (int k = 0; k < 3; ++k) {
-    const P2 o0 = point(g_, q_, k, 0.0), v = point_velocity(g_, q_, rates_, k, 0.0);
-    const cfd::Vec2 o{o0.x + v.x * dt, o0.y + v.y * dt};
-    const cfd::PartLoads l = flow_->loads(k, o);
-    const cfd::Vec2 f = l.force();
-    px[k] = -f.x * v.x;
-    py[k] = -f.y * v.y;
-    prot[k] = -l.moment * rates_.omega_rad[k];
-    pinst[k] = l.power;
+    const P2 v = point_velocity(g_, q_, rates_, k, 0.0);
+    const cfd::Vec2 impulse = li[k].force();
+    px[k] = -impulse.x * v.x / dt;
+    py[k] = -impulse.y * v.y / dt;
+    ptot[k] = li[k].power / dt;
+    prot[k] = ptot[k] - px[k] - py[k];
+    pinst[k] = flow_->loads(k, {0, 0}).power;  // at the step's end (power does not depend on the pivot)
   }
-  split_ = {px, py, prot, pinst};
+  split_ = {px, py, prot, ptot};
   for (int i = 0; i < 3; ++i) q_.theta_rad[i] += d[i];
   q_.y_links += d[3];
   ++steps_;
@@ -168,7 +170,6 @@ StepResult FishEnv::step(std::span<const float> action) {
   StepResult r;
   const bool flow_ok = st == cfd::FlowStatus::Ok;
   double impulse_x = 0, impulse_y = 0, work = 0;
-  const auto& li = flow_->load_integrals();
   for (int k = 0; k < 3; ++k) {
     const cfd::Vec2 f = li[k].force();
     impulse_x += -f.x;  // thrust: the upstream component of the force on the body

@@ -38,7 +38,8 @@ class FishEnv final : public Env {
 
   const cfd::Flow& flow() const { return *flow_; }
   const State& state() const { return q_; }
-  // Last step's per-link power at its end: x, y and rotation parts and the solver's total (double precision).
+  // Last step's per-link power into the fluid, the step's mean over its CFD sub-steps: x, y and rotation
+  // parts (of P = -F.v_o - M_o omega) and the solver's total (double precision).
   struct PowerSplit {
     std::array<double, 3> x{}, y{}, rot{}, total{};
   };

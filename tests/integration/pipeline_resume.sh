@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# A pipeline SIGKILLed during PPO and resumed with `fishrl-learner --resume RUN`: the finished gait search and
+# BC are kept (no gait runs twice, BC is not retrained), PPO continues at the iteration after its last
+# checkpoint, and the evaluations and summary are written. The quick config with tiny budgets (16 cells).
+source "$(dirname "$0")/lib.sh"
+sed -e 's/^  max_steps: 200/  max_steps: 100/' \
+    -e 's/^  total_steps: .*/  total_steps: 6000/' \
+    -e 's/^    amplitude { min: 0 max: 0.02 points: 3 }.*/    amplitude { min: 0.02 max: 0.02 }/' \
+    -e 's/^    amplitude { min: 0.01 max: 0.03 points: 3 }.*/    amplitude { min: 0.02 max: 0.03 points: 2 }/' \
+    -e 's/^    omega { .*/    omega { min: 12.5664 max: 12.5664 }/' \
+    -e 's/^    phase { min: 0 max: 3.1416 points: 2 }.*/    phase { min: 0 max: 0 }/' \
+    -e 's/^    keep_best: 8/    keep_best: 2/' \
+    -e 's/^  num_steps: 2000/  num_steps: 1000/' \
+    -e 's/^learner { checkpoint_every: 5/learner { checkpoint_every: 1/' \
+    "$SRC/deploy/configs/quick.pbtxt" >"$WORK/tiny.pbtxt"
+grep -q "checkpoint_every: 1 " "$WORK/tiny.pbtxt" && grep -q "points: 2 }" "$WORK/tiny.pbtxt" \
+  || fail "quick.pbtxt changed shape: update this test's edits"
+export FISHRL_CACHE_DIR="$WORK/cache"
+R=$WORK/run
+start_learner "$WORK/tiny.pbtxt" "$R" "$WORK/learner.log"
+start_worker w1 "$WORK/w1.log"; W1=$LAST_WORKER
+start_worker w2 "$WORK/w2.log"; W2=$LAST_WORKER
+wait_for "compgen -G '$R/ckpt_000000002.fishckpt' >/dev/null" 240 || fail "no second PPO checkpoint"
+kill -9 "$LEARNER"
+wait "$LEARNER" 2>/dev/null || true
+last=$(ls "$R" | grep -o 'ckpt_[0-9]*' | sort | tail -1 | sed 's/ckpt_0*//')
+rows_before=$(($(wc -l <"$R/progress.csv") - 1))
+echo "learner killed during PPO; last checkpoint iteration $last, $rows_before progress rows"
+[[ -f "$R/bc/ckpt_000000000.fishckpt" ]] || fail "BC had not finished before the kill"
+bc_mtime=$(stat -c %Y "$R/bc/ckpt_000000000.fishckpt")
+"$BIN/fishrl-learner" --resume "$R" --bind "$EP" >"$WORK/learner2.log" 2>&1 &
+LEARNER=$!
+PIDS+=("$LEARNER")
+wait_for "! kill -0 $LEARNER 2>/dev/null" 300 || fail "resumed pipeline did not finish"
+wait "$LEARNER" || fail "resumed learner failed"
+grep -q "BC finished before" "$WORK/learner2.log" || fail "the resumed pipeline did not keep its BC"
+[[ $(stat -c %Y "$R/bc/ckpt_000000000.fishckpt") == "$bc_mtime" ]] || fail "BC checkpoint rewritten"
+grep -q "resumed from" "$WORK/learner2.log" || fail "PPO did not resume from its checkpoint"
+[[ $(tail -n +2 "$R/gaits.csv" | wc -l) -eq 2 ]] || fail "gaits.csv should still hold the 2 gaits once each"
+col=$(head -1 "$R/progress.csv" | tr ',' '\n' | grep -n '^charts/iteration$' | cut -d: -f1)
+next=$(tail -n +2 "$R/progress.csv" | sed -n "$((rows_before + 1))p" | cut -d, -f"$col")
+echo "first PPO iteration after the resume: $next"
+[[ "${next%.*}" == $((last + 1)) ]] || fail "PPO did not continue at iteration $((last + 1))"
+for row in "best trig gait" "BC start" "PPO final"; do
+  grep -q "^| $row | -\?[0-9]" "$R/summary.md" || fail "summary.md lacks the row '$row'"
+done
+wait_for "! kill -0 $W1 2>/dev/null && ! kill -0 $W2 2>/dev/null" 30 || fail "workers did not exit"
+echo "1 passed, 0 failed"
