@@ -60,9 +60,13 @@ class BcJob final : public Job {
       table.add_episode(std::move(spec));
       ++queued_;
     }
-    if (received_ >= to_lease_) {
+    if (received_ + abandoned_ >= to_lease_) {
+      if (reference_.empty() && abandoned_) return;  // failure() says why; nothing to fit on
       if (reference_.empty())
         throw std::runtime_error("BC has no reference episodes: set job.bc_captures or job.episodes");
+      if (abandoned_)
+        spdlog::warn("BC: {} of {} reference episodes were abandoned; fitting on the {} that ran", abandoned_,
+                     to_lease_, received_);
       spdlog::info("BC: fitting on {} reference episodes", reference_.size());
       fit_ = std::async(std::launch::async, [this] { return L_->bc_fit(reference_); });
     }
@@ -73,9 +77,23 @@ class BcJob final : public Job {
     reference_.push_back(to_trajectory(ep.spec, ep.chunks));
   }
 
+  // Not replaced: policy and env are the config's, so a replacement would most likely fail the same way. BC
+  // fits on the reference episodes that ran; with none, it fails.
+  void on_abandoned(const wire::EpisodeSpec&, const std::string& reason) override {
+    ++abandoned_;
+    last_abandoned_ = reason;
+  }
+
   bool done() const override { return done_; }
+  std::string failure() const override {
+    if (received_ || !abandoned_ || abandoned_ < to_lease_) return {};
+    return fmt::format("every one of the {} BC reference episodes was abandoned (last: {})", to_lease_,
+                       last_abandoned_);
+  }
   std::string status(double) const override {
-    return fit_.valid() ? "BC fitting" : fmt::format("BC reference episodes {}/{}", received_, to_lease_);
+    return fit_.valid() ? "BC fitting"
+                        : fmt::format("BC reference episodes {}/{}{}", received_, to_lease_,
+                                      abandoned_note(abandoned_));
   }
 
  private:
@@ -139,7 +157,8 @@ class BcJob final : public Job {
   std::unique_ptr<ppo::PpoLearner> L_;
   std::vector<ppo::Trajectory> reference_;
   std::future<ppo::BcStats> fit_;
-  uint64_t to_lease_ = 0, queued_ = 0, received_ = 0;
+  uint64_t to_lease_ = 0, queued_ = 0, received_ = 0, abandoned_ = 0;
+  std::string last_abandoned_;
   bool done_ = false;
 };
 

@@ -11,6 +11,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <string_view>
 
 #include "config_load.h"
 #include "gait_sampler.h"
@@ -25,6 +26,9 @@ namespace fs = std::filesystem;
 // Gaits waiting in the lease table at a time: enough to keep any number of idle workers busy between two
 // polls, few enough that a million-gait search does not sit in memory as episode specs.
 constexpr size_t kQueueAhead = 256;
+
+// The early_stop of a gait whose episode was abandoned (gaits.csv keeps it like an early stop).
+constexpr std::string_view kAbandoned = "abandoned: ";
 
 // Results already in gaits.csv were run with the env of RUN_DIR/config.pbtxt (the daemon writes it at every
 // start); mixing them with gaits run in another env (resolution, Re, alpha/beta...) would make one front of
@@ -116,10 +120,24 @@ class GaitsJob final : public Job {
     r.steps = s.steps();
     r.early_stop = s.early_stop();
     r.episode_id = s.episode_id();
-    csv_ << gaits_csv_row(r) << '\n' << std::flush;
-    if (!csv_) throw std::runtime_error("cannot write " + csv_path_ + ": check the disk of the run dir");
-    record(std::move(r));
-    ++done_now_;
+    add(std::move(r));
+  }
+
+  // A gait whose episode fails every attempt is a result of the search too (it cannot run in this env), so
+  // it gets its row, with NaN coefficients and the reason as its early stop, instead of being waited for.
+  // The row keeps a resumed search from running it again; deleting the row does.
+  void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override {
+    const auto it = gait_of_episode_.find(spec.episode_id());
+    if (it == gait_of_episode_.end()) return;
+    GaitResult r;
+    r.gait = gaits_[it->second];
+    gait_of_episode_.erase(it);
+    r.ct = r.cl = r.cp = r.eta = r.st = r.ret = std::numeric_limits<double>::quiet_NaN();
+    r.early_stop = std::string(kAbandoned) + reason;
+    r.episode_id = spec.episode_id();
+    spdlog::warn("gait search: gait {} recorded as failed in {} ({}); delete its row there to run it again",
+                 r.gait.index, csv_path_, r.early_stop);
+    add(std::move(r));
   }
 
   bool done() const override { return resumed_ + done_now_ >= gaits_.size(); }
@@ -132,19 +150,19 @@ class GaitsJob final : public Job {
                             : done_now_
                                 ? fmt::format("{:.0f}s", el / double(done_now_) * double(total - done))
                                 : std::string("?");
-    return fmt::format("gaits {}/{} ({} resumed) best C_T {} best eta {} early stops {} ETA {}", done, total,
-                       resumed_, best_text(best_ct_, &GaitResult::ct), best_text(best_eta_, &GaitResult::eta),
-                       early_stops_, eta);
+    return fmt::format("gaits {}/{} ({} resumed) best C_T {} best eta {} early stops {}{} ETA {}", done,
+                       total, resumed_, best_text(best_ct_, &GaitResult::ct),
+                       best_text(best_eta_, &GaitResult::eta), early_stops_, abandoned_note(abandoned_), eta);
   }
 
   void on_shutdown() override {
     write_pareto();
     if (done())
       spdlog::info(
-          "gait search done: {} gaits, best C_T {}, best eta {}, {} early stops, Pareto front {} gaits "
-          "in {}",
+          "gait search done: {} gaits, best C_T {}, best eta {}, {} early stops, {} abandoned, Pareto front "
+          "{} gaits in {}",
           gaits_.size(), best_text(best_ct_, &GaitResult::ct), best_text(best_eta_, &GaitResult::eta),
-          early_stops_, front_size_, pareto_path_);
+          early_stops_, abandoned_, front_size_, pareto_path_);
   }
 
  private:
@@ -179,9 +197,19 @@ class GaitsJob final : public Job {
     dirty_ = true;  // the front of what was read, even if nothing new arrives
   }
 
+  void add(GaitResult r) {
+    csv_ << gaits_csv_row(r) << '\n' << std::flush;
+    if (!csv_) throw std::runtime_error("cannot write " + csv_path_ + ": check the disk of the run dir");
+    record(std::move(r));
+    ++done_now_;
+  }
+
   void record(GaitResult r) {
     const uint64_t i = r.gait.index;
-    if (!r.early_stop.empty()) ++early_stops_;
+    if (r.early_stop.starts_with(kAbandoned))
+      ++abandoned_;
+    else if (!r.early_stop.empty())
+      ++early_stops_;
     results_[i] = std::move(r);
     const GaitResult& g = *results_[i];
     const auto p = g.performance();
@@ -216,7 +244,7 @@ class GaitsJob final : public Job {
   std::vector<uint64_t> pending_;                   // gait indices not in gaits.csv, in order
   size_t next_ = 0;                                 // pending_[next_] is the next gait to lease
   std::map<uint64_t, uint64_t> gait_of_episode_;    // episode id -> gait index, for leased gaits
-  uint64_t resumed_ = 0, done_now_ = 0, early_stops_ = 0;
+  uint64_t resumed_ = 0, done_now_ = 0, early_stops_ = 0, abandoned_ = 0;
   size_t front_size_ = 0;
   std::optional<uint64_t> best_ct_, best_eta_;
   double start_s_ = -1, last_pareto_s_ = 0;

@@ -1,6 +1,7 @@
 // GAITS: the brute-force search over trig gaits (docs/gait-search.md). One episode per gait of
 // job.gait_search, leased through the LeaseTable like every job (a lost worker's gait is reissued); each
-// finished gait is a row of RUN_DIR/gaits.csv (appended, flushed), and RUN_DIR/pareto.csv holds the C_T-eta
+// finished gait is a row of RUN_DIR/gaits.csv (appended, flushed; a gait whose episode was abandoned gets a
+// row with early_stop "abandoned: REASON" and NaN coefficients), and RUN_DIR/pareto.csv holds the C_T-eta
 // front (rewritten every gait_search.pareto_every_s and at the end). The capture holds every gait's frames
 // for BC (job.bc_gait_run). A search resumes by itself: gaits already in gaits.csv are not run again.
 #pragma once

@@ -43,20 +43,35 @@ class RolloutJob final : public Job {
     if (returns_.size() > 20) returns_.pop_front();
   }
 
-  bool done() const override { return done_ >= total_; }
+  // Counted, not replaced: a rollout's episodes are its config's, and one that fails every attempt would
+  // fail again under another seed; the run ends with what it has and says how many are missing.
+  void on_abandoned(const wire::EpisodeSpec&, const std::string& reason) override {
+    ++abandoned_;
+    last_reason_ = reason;
+  }
+
+  bool done() const override { return done_ + abandoned_ >= total_; }
+
+  std::string failure() const override {
+    if (!done() || !abandoned_) return {};
+    return fmt::format("{} of {} episodes abandoned (last: {})", abandoned_, total_, last_reason_);
+  }
 
   std::string status(double now_s) const override {
     const double el = start_s_ < 0 ? 0 : now_s - start_s_;
     const double mean =
         returns_.empty() ? 0 : std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
-    const double eta = done_ ? el / done_ * (total_ - done_) : 0;
-    return fmt::format("episodes {}/{} frames {} ({:.0f}/s) mean return(last {}) {:.2f} ETA {:.0f}s", done_,
-                       total_, frames_, el > 0 ? frames_ / el : 0.0, returns_.size(), mean, eta);
+    const uint64_t ended = done_ + abandoned_;
+    const double eta = ended ? el / ended * (total_ - ended) : 0;
+    return fmt::format("episodes {}/{}{} frames {} ({:.0f}/s) mean return(last {}) {:.2f} ETA {:.0f}s", done_,
+                       total_, abandoned_note(abandoned_), frames_, el > 0 ? frames_ / el : 0.0,
+                       returns_.size(), mean, eta);
   }
 
  private:
   RunConfig cfg_;
-  uint64_t total_, queued_ = 0, done_ = 0, frames_ = 0;
+  uint64_t total_, queued_ = 0, done_ = 0, abandoned_ = 0, frames_ = 0;
+  std::string last_reason_;
   double start_s_ = -1;
   std::deque<double> returns_;
 };

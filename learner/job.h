@@ -19,7 +19,14 @@ class Job {
   virtual void poll(LeaseTable& table, double now_s) = 0;
   // One episode completed and was accepted (its chunks are already in the capture).
   virtual void on_episode(CompletedEpisode&& ep) = 0;
+  // One episode failed learner.max_episode_attempts started attempts and will never complete (the lease
+  // table logged why); `reason` is its last failure. A job that waits for it must stop waiting: run another
+  // episode in its place, or count it as failed.
+  virtual void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) = 0;
   virtual bool done() const = 0;
+  // Why the job cannot succeed (the episodes it needs were abandoned), empty while it can: the daemon then
+  // stops it (on_shutdown still runs) and exits 1 with this as the reason.
+  virtual std::string failure() const { return {}; }
   // Weights by version for workers that ask; null if unknown. Latest 0 = the job uses no network.
   virtual const wire::Weights* weights(uint64_t version) const { return nullptr; }
   virtual uint64_t latest_weights_version() const { return 0; }
@@ -29,7 +36,11 @@ class Job {
   virtual void on_shutdown() {}
 };
 
-// ROLLOUT: `job.episodes` episodes of the fixed policy in the config; exits when all are accepted.
+// " abandoned N" for a status line, empty when none: the line stays short in the normal case.
+inline std::string abandoned_note(uint64_t n) { return n ? " abandoned " + std::to_string(n) : ""; }
+
+// ROLLOUT: `job.episodes` episodes of the fixed policy in the config; exits when all are accepted or
+// abandoned, with exit code 1 if any was abandoned.
 std::unique_ptr<Job> make_rollout_job(const RunConfig& cfg);
 
 // Builds the job that cfg.job.mode names. Throws std::invalid_argument for modes this build lacks.

@@ -137,8 +137,13 @@ int LearnerDaemon::run() {
                m.run_dir);
 
   WorkerRegistry registry(net.max_workers());
-  LeaseTable table;
+  LeaseTable table(m.cfg.learner().max_episode_attempts());
   if (m.capture) table.start_ids_after(m.capture->max_episode_id());
+  // Microseconds of wall time: above every lease id a learner started earlier issued (it issues far fewer
+  // than one a microsecond), with no state to keep.
+  table.start_lease_ids_after(uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(
+                                           std::chrono::system_clock::now().time_since_epoch())
+                                           .count()));
   AcceptSink sink;
   sink.chunk = [&](const wire::FrameChunk& c) {
     if (m.capture) {
@@ -204,9 +209,16 @@ int LearnerDaemon::run() {
     m.send_all(out);
     if (now >= next_status) {
       const auto& st = handler.stats();
-      spdlog::info("{} | workers {} leased {} queued {} reissued {} | bad msgs {}", m.job->status(now),
-                   registry.size(), table.in_flight(), table.queued(), table.reissued(), st.bad_messages);
+      spdlog::info("{} | workers {} leased {} queued {} reissued {}{} | bad msgs {}", m.job->status(now),
+                   registry.size(), table.in_flight(), table.queued(), table.reissued(),
+                   abandoned_note(table.abandoned()), st.bad_messages);
       next_status = now + 5;
+    }
+    if (const std::string f = m.job->failure(); !f.empty()) {
+      spdlog::error("job {} failed: {}", m.job->name(), f);
+      stop_reason = "job failed: " + f;
+      exit_code = 1;
+      break;
     }
     if (m.job->done()) break;
   }
@@ -216,10 +228,10 @@ int LearnerDaemon::run() {
   m.send_all(out);
   const auto& st = handler.stats();
   spdlog::info(
-      "learner done ({}): {} episodes, {} frames accepted, {} chunks dropped, {} bad messages, {} workers "
-      "lost",
-      stop_reason, st.episodes_accepted, st.frames_accepted, st.chunks_dropped, st.bad_messages,
-      st.workers_lost);
+      "learner done ({}): {} episodes, {} frames accepted, {} episodes abandoned, {} chunks dropped, {} bad "
+      "messages, {} workers lost",
+      stop_reason, st.episodes_accepted, st.frames_accepted, st.episodes_abandoned, st.chunks_dropped,
+      st.bad_messages, st.workers_lost);
   spdlog::info("{}", m.job->status(m.now()));
   m.router.close();
   return exit_code;

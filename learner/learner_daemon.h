@@ -14,8 +14,9 @@ class LearnerDaemon {
   // `run_dir` is created if missing; the resolved config is written there as config.pbtxt.
   LearnerDaemon(RunConfig cfg, std::string run_dir, std::unique_ptr<Job> job);
   ~LearnerDaemon();
-  // Serves until the job is done (returns 0) or stop() is called (flushes, returns 0). Throws only for
-  // setup errors (cannot bind, cannot write the run directory), with a message naming what and why.
+  // Serves until the job is done (returns 0), the job fails (Job::failure; returns 1) or stop() is called
+  // (flushes, returns 0). Throws only for setup errors (cannot bind, cannot write the run directory), with a
+  // message naming what and why.
   int run();
   // Async-signal-safe.
   void stop() { stop_.store(true); }

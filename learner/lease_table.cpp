@@ -1,6 +1,64 @@
 #include "lease_table.h"
 
+#include <fmt/format.h>
+
 namespace fishrl {
+namespace {
+
+std::string join(const google::protobuf::RepeatedField<double>& v) {
+  std::string out;
+  for (double x : v) out += fmt::format("{}{:g}", out.empty() ? "" : ",", x);
+  return out;
+}
+
+std::string spec_text(const wire::EpisodeSpec& s) {
+  const auto& env = s.env();
+  const std::string world =
+      env.has_fish() ? fmt::format("fish {} cells/L Re {:g}", env.fish().resolution(), env.fish().reynolds())
+      : env.has_pendulum() ? std::string("pendulum")
+                           : std::string("no env");
+  std::string policy = "no policy";
+  const auto& p = s.policy();
+  if (p.has_gait())
+    policy = fmt::format("trig gait A [{}] omega {:g} phase [{}]", join(p.gait().amplitude()),
+                         p.gait().omega(), join(p.gait().phase()));
+  else if (p.has_network())
+    policy = fmt::format("network weights v{}{}", p.network().weights_version(),
+                         p.network().deterministic() ? " deterministic" : "");
+  else if (p.has_fixed())
+    policy = "fixed policy";
+  return fmt::format("{} episode, seed {}, {}, {} steps, {}", s.tag().empty() ? "untagged" : s.tag(),
+                     s.seed(), world, env.max_steps(), policy);
+}
+
+const char* advice(AttemptFailure f) {
+  switch (f) {
+    case AttemptFailure::kWorkerError:
+      return "the workers cannot run this spec: their logs have the exception; run the episode alone "
+             "(fishrl-episode) to reproduce it, then fix the config or the environment";
+    case AttemptFailure::kWorkerLost:
+      return "its workers died or restarted while running it: if they crashed (their logs; dmesg for the "
+             "OOM killer) this episode kills workers; if they were stopped on purpose, raise "
+             "learner.max_episode_attempts";
+    case AttemptFailure::kLeaseExpired:
+      return "it outlasted its lease every time: raise network.lease_timeout_s if episodes this long are "
+             "expected, else a worker hangs on it (see its log)";
+    case AttemptFailure::kBrokenStream:
+      return "its frames arrived broken every time: look for dropped sends in the worker logs and check "
+             "network.max_message_bytes against network.chunk_frames";
+  }
+  return "";
+}
+
+std::string text(const FailedAttempt& f) {
+  std::string t = to_string(f.kind);
+  if (!f.detail.empty()) t += ": " + f.detail;
+  for (char& c : t)
+    if (c == '\n' || c == '\r') c = ' ';  // one log line
+  return t;
+}
+
+}  // namespace
 
 const char* to_string(ChunkVerdict v) {
   switch (v) {
@@ -18,6 +76,42 @@ const char* to_string(ChunkVerdict v) {
       return "out of order";
   }
   return "?";
+}
+
+const char* to_string(AttemptFailure f) {
+  switch (f) {
+    case AttemptFailure::kLeaseExpired:
+      return "lease expired";
+    case AttemptFailure::kWorkerLost:
+      return "worker lost";
+    case AttemptFailure::kWorkerError:
+      return "worker error";
+    case AttemptFailure::kBrokenStream:
+      return "broken chunk stream";
+  }
+  return "?";
+}
+
+std::string AbandonedEpisode::reason() const { return failures.empty() ? "" : text(failures.back()); }
+
+std::string describe(const AbandonedEpisode& a) {
+  const std::string last = a.reason();
+  std::string before;
+  bool alike = true;
+  for (size_t i = 0; i + 1 < a.failures.size(); ++i) {
+    const std::string t = text(a.failures[i]);
+    before += (i ? "; " : "") + t;
+    alike = alike && t == last;
+  }
+  // The same failure every time is the deterministic case, and the one to say plainly.
+  const std::string history = before.empty() ? ""
+                              : alike        ? " (every attempt the same)"
+                                             : " (before: " + before + ")";
+  const std::string unstarted =
+      a.never_started ? fmt::format("; {} more leases were never started", a.never_started) : "";
+  return fmt::format("episode {} abandoned after {} failed attempts ({}); last: {}{}{}. What to do: {}",
+                     a.spec.episode_id(), a.failures.size(), spec_text(a.spec), last, history, unstarted,
+                     a.failures.empty() ? "" : advice(a.failures.back().kind));
 }
 
 uint64_t LeaseTable::add_episode(wire::EpisodeSpec spec) {
@@ -41,7 +135,7 @@ std::optional<wire::Lease> LeaseTable::issue(const std::string& worker, double n
   const uint64_t lid = next_lease_id_++;
   e.lease_id = lid;
   e.spec.set_attempt(e.attempt);
-  leases_[lid] = LeaseEntry{eid, e.attempt, worker, now_s + lease_timeout_s};
+  leases_[lid] = LeaseEntry{eid, e.attempt, worker, now_s + lease_timeout_s, lease_timeout_s};
   by_worker_[worker] = lid;
   wire::Lease lease;
   lease.set_lease_id(lid);
@@ -69,6 +163,7 @@ ChunkVerdict LeaseTable::on_chunk(const std::string& worker, const wire::FrameCh
     ++dropped_chunks_;
     return ChunkVerdict::kStaleAttempt;
   }
+  l.started = true;  // even a chunk out of order: the worker ran it
   auto& e = episodes_.at(l.episode_id);
   if (c.chunk_index() < e.chunks.size()) {
     ++dropped_chunks_;
@@ -79,7 +174,10 @@ ChunkVerdict LeaseTable::on_chunk(const std::string& worker, const wire::FrameCh
   for (const auto& f : c.frames()) contiguous = contiguous && f.step() == step++;
   if (!contiguous) {
     ++dropped_chunks_;
-    requeue(it->first);
+    const uint32_t first = c.frames_size() ? c.frames(0).step() : 0;
+    fail(it->first, AttemptFailure::kBrokenStream,
+         fmt::format("chunk {} from step {} arrived where chunk {} from step {} was due", c.chunk_index(),
+                     first, e.chunks.size(), e.next_step));
     return ChunkVerdict::kOutOfOrder;
   }
   e.next_step = step;
@@ -100,9 +198,12 @@ ChunkVerdict LeaseTable::on_summary(const std::string& worker, const wire::Episo
   auto& l = it->second;
   if (l.worker != worker) return ChunkVerdict::kWrongWorker;
   if (l.episode_id != s.episode_id() || l.attempt != s.attempt()) return ChunkVerdict::kStaleAttempt;
+  l.started = true;
   auto& e = episodes_.at(l.episode_id);
   if (s.chunks() != e.chunks.size() || s.steps() != e.next_step || e.chunks.empty()) {
-    requeue(it->first);
+    fail(it->first, AttemptFailure::kBrokenStream,
+         fmt::format("the summary says {} chunks, {} steps; {} chunks, {} steps arrived", s.chunks(),
+                     s.steps(), e.chunks.size(), e.next_step));
     return ChunkVerdict::kOutOfOrder;
   }
   CompletedEpisode c;
@@ -120,37 +221,59 @@ ChunkVerdict LeaseTable::on_summary(const std::string& worker, const wire::Episo
   return ChunkVerdict::kAccepted;
 }
 
-void LeaseTable::requeue(uint64_t lease_id) {
+std::optional<uint64_t> LeaseTable::fail(uint64_t lease_id, AttemptFailure kind, std::string detail) {
   auto it = leases_.find(lease_id);
-  if (it == leases_.end()) return;
-  auto& e = episodes_.at(it->second.episode_id);
+  if (it == leases_.end()) return std::nullopt;
+  const uint64_t eid = it->second.episode_id;
+  const bool started = it->second.started;
+  by_worker_.erase(it->second.worker);
+  leases_.erase(it);
+  auto ep = episodes_.find(eid);
+  Episode& e = ep->second;
+  if (started)
+    e.failures.push_back({kind, std::move(detail)});
+  else
+    ++e.never_started;
+  if (e.failures.size() >= max_attempts_) {
+    abandoned_list_.push_back({std::move(e.spec), std::move(e.failures), e.never_started});
+    episodes_.erase(ep);  // its chunks go with it; late ones from its worker are unknown, and cancelled
+    ++abandoned_;
+    return std::nullopt;
+  }
   e.chunks.clear();
   e.next_step = 0;
   e.lease_id = 0;
   // Reissued episodes go first: they are the oldest work and a synchronous round waits on them.
-  queue_.push_front(it->second.episode_id);
-  by_worker_.erase(it->second.worker);
-  leases_.erase(it);
+  queue_.push_front(eid);
   ++reissued_;
+  return eid;
 }
 
 std::vector<uint64_t> LeaseTable::expire(double now_s) {
-  std::vector<uint64_t> ids, out;
+  std::vector<uint64_t> lids, out;
   for (auto& [lid, l] : leases_)
-    if (now_s > l.deadline_s) ids.push_back(lid);
-  for (auto lid : ids) {
-    out.push_back(leases_.at(lid).episode_id);
-    requeue(lid);
+    if (now_s > l.deadline_s) lids.push_back(lid);
+  for (auto lid : lids) {
+    const double timeout_s = leases_.at(lid).timeout_s;
+    if (auto eid =
+            fail(lid, AttemptFailure::kLeaseExpired, fmt::format("no summary within {:g} s", timeout_s)))
+      out.push_back(*eid);
   }
   return out;
 }
 
-std::vector<uint64_t> LeaseTable::worker_lost(const std::string& worker) {
+std::vector<uint64_t> LeaseTable::worker_lost(const std::string& worker, const std::string& why) {
   auto it = by_worker_.find(worker);
   if (it == by_worker_.end()) return {};
-  const uint64_t eid = leases_.at(it->second).episode_id;
-  requeue(it->second);
-  return {eid};
+  if (auto eid = fail(it->second, AttemptFailure::kWorkerLost, why)) return {*eid};
+  return {};
+}
+
+std::vector<uint64_t> LeaseTable::worker_error(const std::string& worker, const std::string& message) {
+  auto it = by_worker_.find(worker);
+  if (it == by_worker_.end()) return {};
+  if (auto eid = fail(it->second, AttemptFailure::kWorkerError, message)) return {*eid};
+  return {};
 }
 
 std::optional<uint64_t> LeaseTable::lease_of(const std::string& worker) const {
@@ -162,6 +285,13 @@ std::optional<uint64_t> LeaseTable::lease_of(const std::string& worker) const {
 bool LeaseTable::holds(const std::string& worker, uint64_t lease_id) const {
   auto it = leases_.find(lease_id);
   return it != leases_.end() && it->second.worker == worker;
+}
+
+bool LeaseTable::confirm(const std::string& worker, uint64_t lease_id) {
+  auto it = leases_.find(lease_id);
+  if (it == leases_.end() || it->second.worker != worker) return false;
+  it->second.started = true;
+  return true;
 }
 
 }  // namespace fishrl

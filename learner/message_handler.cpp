@@ -55,10 +55,18 @@ void MessageHandler::send_error(std::vector<Outgoing>& out, const std::string& t
 }
 
 void MessageHandler::lost(const std::string& worker, const std::string& why) {
-  auto eps = table_.worker_lost(worker);
+  auto eps = table_.worker_lost(worker, why);
   ++stats_.workers_lost;
   spdlog::warn("worker {} lost ({}){}", printable_peer(worker), why,
                eps.empty() ? "" : fmt::format("; episode {} reissued", eps[0]));
+}
+
+void MessageHandler::report_abandoned() {
+  for (auto& a : table_.take_abandoned()) {
+    ++stats_.episodes_abandoned;
+    spdlog::warn("{}", describe(a));
+    job_.on_abandoned(a.spec, a.reason());
+  }
 }
 
 void MessageHandler::handle(const std::string& peer, const void* data, size_t size, double now_s,
@@ -100,7 +108,7 @@ void MessageHandler::handle(const std::string& peer, const void* data, size_t si
     case wire::Envelope::kHeartbeat: {
       w->weights_version = std::max(w->weights_version, env.heartbeat().weights_version());
       const uint64_t lid = env.heartbeat().lease_id();
-      if (lid && !table_.holds(peer, lid)) {
+      if (lid && !table_.confirm(peer, lid)) {
         wire::Envelope c;
         c.mutable_cancel()->set_lease_id(lid);
         send(out, peer, std::move(c), now_s);
@@ -126,7 +134,11 @@ void MessageHandler::handle(const std::string& peer, const void* data, size_t si
       const auto& e = env.error();
       spdlog::warn("worker {} reports {}: {}", printable_peer(peer), wire::Error::Code_Name(e.code()),
                    e.message());
-      if (e.lease_id() && table_.holds(peer, e.lease_id())) lost(peer, "it gave up its lease");
+      // The worker is alive and will say Ready; only its attempt failed (its env threw, say).
+      if (e.lease_id() && table_.holds(peer, e.lease_id())) {
+        auto eps = table_.worker_error(peer, wire::Error::Code_Name(e.code()) + " " + e.message());
+        if (!eps.empty()) spdlog::warn("episode {} reissued after the worker's error", eps[0]);
+      }
       break;
     }
     default:
@@ -139,6 +151,7 @@ void MessageHandler::on_hello(const std::string& peer, const wire::Hello& h, dou
   const bool known = registry_.find(peer) != nullptr;
   auto held = table_.lease_of(peer);
   if (held && (!h.lease_id() || *held != h.lease_id())) lost(peer, "it restarted");
+  if (held && h.lease_id() == *held) table_.confirm(peer, *held);  // reconnected, still running ours
   if (!registry_.hello(peer, h, now_s)) {
     fault("registry full", peer, fmt::format("{} workers registered", registry_.size()));
     wire::Envelope e;
@@ -157,6 +170,7 @@ void MessageHandler::on_hello(const std::string& peer, const wire::Hello& h, dou
 
 void MessageHandler::on_chunk(const std::string& peer, const wire::FrameChunk& c, double now_s,
                               std::vector<Outgoing>& out) {
+  const uint64_t abandoned_before = table_.abandoned();
   const ChunkVerdict v = table_.on_chunk(peer, c);
   if (v == ChunkVerdict::kAccepted) {
     ++stats_.chunks_accepted;
@@ -168,7 +182,7 @@ void MessageHandler::on_chunk(const std::string& peer, const wire::FrameChunk& c
   if (v == ChunkVerdict::kDuplicate) return;
   fault(std::string("chunk ") + to_string(v), peer,
         fmt::format("episode {} attempt {} chunk {}", c.episode_id(), c.attempt(), c.chunk_index()));
-  if (v == ChunkVerdict::kOutOfOrder)
+  if (v == ChunkVerdict::kOutOfOrder && table_.abandoned() == abandoned_before)
     spdlog::warn("episode {} reissued after a broken chunk stream", c.episode_id());
   // Tell the worker to stop wasting CFD time on an episode we will not accept.
   {
@@ -211,6 +225,7 @@ void MessageHandler::tick(double now_s, std::vector<Outgoing>& out) {
   for (auto& id : registry_.purge(now_s, dead_after_s_))
     lost(id, "silent for more than heartbeat_liveness intervals");
   for (auto eid : table_.expire(now_s)) spdlog::warn("lease of episode {} expired; reissued", eid);
+  report_abandoned();  // before poll, so a job that waits on an episode hears it will not come
   job_.poll(table_, now_s);
 
   // New weights go to everyone at once, so a round's leases never wait on a fetch.

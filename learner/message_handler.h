@@ -27,7 +27,8 @@ struct AcceptSink {
 
 struct HandlerStats {
   uint64_t messages = 0, bad_messages = 0, chunks_accepted = 0, frames_accepted = 0, chunks_dropped = 0;
-  uint64_t episodes_accepted = 0, workers_lost = 0, leases_issued = 0, weights_sent = 0;
+  uint64_t episodes_accepted = 0, episodes_abandoned = 0, workers_lost = 0, leases_issued = 0,
+           weights_sent = 0;
 };
 
 class MessageHandler {
@@ -40,8 +41,8 @@ class MessageHandler {
   void handle(const std::string& peer, const void* data, size_t size, double now_s,
               std::vector<Outgoing>& out);
 
-  // Timers: purge silent workers (their leases are reissued), expire leases, hand out work, heartbeat
-  // workers we have not talked to for an interval, broadcast new weights.
+  // Timers: purge silent workers (their leases are reissued), expire leases, tell the job of abandoned
+  // episodes, hand out work, heartbeat workers we have not talked to for an interval, broadcast new weights.
   void tick(double now_s, std::vector<Outgoing>& out);
 
   // Tells every registered worker the run is over.
@@ -62,6 +63,8 @@ class MessageHandler {
   void on_weights_request(const std::string& peer, uint64_t version, double now_s,
                           std::vector<Outgoing>& out);
   void lost(const std::string& worker, const std::string& why);
+  // Logs each episode the table abandoned, with what to do, and hands it to the job.
+  void report_abandoned();
   // Leases the next queued episode to a ready worker; false if the queue is empty.
   bool dispatch(const std::string& id, double now_s, std::vector<Outgoing>& out);
 

@@ -18,11 +18,17 @@
 namespace fishrl {
 namespace {
 
+// `failure` (empty if every episode ran) marks the result failed only when no episode ran: the evaluation
+// episodes are the same deterministic episode, so one that ran is the result.
 EvalResult from_summary(const std::string& label, const std::string& what,
-                        const std::vector<wire::EpisodeSummary>& eps) {
+                        const std::vector<wire::EpisodeSummary>& eps, const std::string& failure) {
   EvalResult r;
   r.label = label, r.what = what;
-  if (eps.empty()) return r;
+  if (!failure.empty()) spdlog::warn("pipeline: {} ({}): {}", label, what, failure);
+  if (eps.empty()) {
+    r.failed = failure.empty() ? "no evaluation episode ran" : failure;
+    return r;
+  }
   // Mean over the evaluation episodes (one is enough: fish and deterministic policy are deterministic).
   for (auto& s : eps) {
     r.ret += s.episode_return() / double(eps.size());
@@ -36,8 +42,7 @@ EvalResult from_summary(const std::string& label, const std::string& what,
 // One trig gait, leased once (the summary's baseline when there was no search).
 class GaitEvalJob final : public Job {
  public:
-  GaitEvalJob(const RunConfig& cfg, std::function<void(const std::vector<wire::EpisodeSummary>&)> done)
-      : cfg_(cfg), done_cb_(std::move(done)) {}
+  GaitEvalJob(const RunConfig& cfg, EvalDone done) : cfg_(cfg), done_cb_(std::move(done)) {}
   std::string name() const override { return "eval-gait"; }
   void poll(LeaseTable& table, double) override {
     if (queued_) return;
@@ -47,21 +52,29 @@ class GaitEvalJob final : public Job {
     *spec.mutable_policy()->mutable_gait() = cfg_.job().gait();
     spec.set_chunk_frames(cfg_.network().chunk_frames());
     spec.set_tag("eval-gait");
-    table.add_episode(std::move(spec));
+    episode_ = table.add_episode(std::move(spec));
     queued_ = true;
   }
   void on_episode(CompletedEpisode&& ep) override { results_.push_back(ep.summary); }
-  bool done() const override { return !results_.empty(); }
-  std::string status(double) const override { return "evaluating the reference gait"; }
+  void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override {
+    if (spec.episode_id() == episode_)
+      failure_ = "evaluation failed: its episode was abandoned (" + reason + ")";
+  }
+  bool done() const override { return !results_.empty() || !failure_.empty(); }
+  std::string status(double) const override {
+    return failure_.empty() ? "evaluating the reference gait" : failure_;
+  }
   void on_shutdown() override {
-    if (done_cb_) done_cb_(results_), done_cb_ = nullptr;
+    if (done_cb_) done_cb_(results_, failure_), done_cb_ = nullptr;
   }
 
  private:
   RunConfig cfg_;
-  std::function<void(const std::vector<wire::EpisodeSummary>&)> done_cb_;
+  EvalDone done_cb_;
   bool queued_ = false;
+  uint64_t episode_ = 0;
   std::vector<wire::EpisodeSummary> results_;
+  std::string failure_;
 };
 
 // Deterministic evaluations of several checkpoints, one after another (each its own weights version).
@@ -78,10 +91,17 @@ class EvalSequenceJob final : public Job {
   void on_episode(CompletedEpisode&& ep) override {
     if (cur_) cur_->on_episode(std::move(ep));
   }
+  // Each evaluation reports its own failure through its callback; the sequence goes on to the next.
+  void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override {
+    ++abandoned_;
+    if (cur_) cur_->on_abandoned(spec, reason);
+  }
   bool done() const override { return next_ == evals_.size() && (!cur_ || cur_->done()); }
   const wire::Weights* weights(uint64_t v) const override { return cur_ ? cur_->weights(v) : nullptr; }
   uint64_t latest_weights_version() const override { return cur_ ? cur_->latest_weights_version() : 0; }
-  std::string status(double) const override { return fmt::format("evaluating {}/{}", next_, evals_.size()); }
+  std::string status(double) const override {
+    return fmt::format("evaluating {}/{}{}", next_, evals_.size(), abandoned_note(abandoned_));
+  }
   void on_shutdown() override {
     if (cur_) cur_->on_shutdown(), cur_.reset();
   }
@@ -89,6 +109,7 @@ class EvalSequenceJob final : public Job {
  private:
   std::vector<Make> evals_;
   size_t next_ = 0;
+  uint64_t abandoned_ = 0;
   std::unique_ptr<Job> cur_;
 };
 
@@ -119,9 +140,10 @@ class StudyPipelineJob final : public Job {
     if (cfg.job().pipeline_bc()) {
       stages_.push_back({"eval BC start", [this] {
                            const std::string ck = ppo::latest_checkpoint(run_dir_ + "/bc");
-                           return make_eval_job(cfg_, ck, cfg_.job().eval_episodes(), [this, ck](auto& eps) {
-                             results_.push_back(from_summary("BC start", ck, eps));
-                           });
+                           return make_eval_job(
+                               cfg_, ck, cfg_.job().eval_episodes(), [this, ck](auto& eps, auto& failure) {
+                                 results_.push_back(from_summary("BC start", ck, eps, failure));
+                               });
                          }});
     }
     stages_.push_back(
@@ -133,9 +155,10 @@ class StudyPipelineJob final : public Job {
     stages_.push_back({"eval PPO checkpoints", [this] { return make_checkpoint_evals(); }});
     if (gait_dir_.empty() && cfg.job().has_gait())
       stages_.push_back({"eval reference gait", [this] {
-                           return std::make_unique<GaitEvalJob>(cfg_, [this](auto& eps) {
-                             results_.insert(results_.begin(),
-                                             from_summary("best trig gait", "job.gait (reference)", eps));
+                           return std::make_unique<GaitEvalJob>(cfg_, [this](auto& eps, auto& failure) {
+                             results_.insert(
+                                 results_.begin(),
+                                 from_summary("best trig gait", "job.gait (reference)", eps, failure));
                            });
                          }});
   }
@@ -163,7 +186,16 @@ class StudyPipelineJob final : public Job {
   void on_episode(CompletedEpisode&& ep) override {
     if (stage_) stage_->on_episode(std::move(ep));
   }
+  // The stage decides (gaits: a failed row; PPO: a replacement; evaluations: a failed result in the summary);
+  // a stage that cannot go on fails the pipeline.
+  void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override {
+    if (stage_) stage_->on_abandoned(spec, reason);
+  }
   bool done() const override { return finished_; }
+  std::string failure() const override {
+    const std::string f = stage_ ? stage_->failure() : "";
+    return f.empty() ? f : stages_[next_ - 1].name + ": " + f;
+  }
   const wire::Weights* weights(uint64_t v) const override { return stage_ ? stage_->weights(v) : nullptr; }
   uint64_t latest_weights_version() const override { return stage_ ? stage_->latest_weights_version() : 0; }
   std::string status(double now_s) const override {
@@ -198,8 +230,9 @@ class StudyPipelineJob final : public Job {
     std::vector<EvalSequenceJob::Make> evals;
     for (const auto& ck : cks)
       evals.push_back([this, ck] {
-        return make_eval_job(cfg_, ck, cfg_.job().eval_episodes(),
-                             [this, ck](auto& eps) { ppo_evals_.push_back(from_summary("PPO", ck, eps)); });
+        return make_eval_job(cfg_, ck, cfg_.job().eval_episodes(), [this, ck](auto& eps, auto& failure) {
+          ppo_evals_.push_back(from_summary("PPO", ck, eps, failure));
+        });
       });
     return std::make_unique<EvalSequenceJob>(std::move(evals));
   }
@@ -212,9 +245,9 @@ class StudyPipelineJob final : public Job {
     // slide into the wall (C_T 0.84 at C_L 3.6) that a longer episode would lose.
     const EvalResult* best = nullptr;
     size_t full = 0;
-    for (auto& e : ppo_evals_) full += e.early_stop.empty();
+    for (auto& e : ppo_evals_) full += e.failed.empty() && e.early_stop.empty();
     for (auto& e : ppo_evals_) {
-      if ((full == 0 || e.early_stop.empty()) && (!best || e.ret > best->ret)) best = &e;
+      if (e.failed.empty() && (full == 0 || e.early_stop.empty()) && (!best || e.ret > best->ret)) best = &e;
       if (e.what == last_ckpt_) {
         EvalResult l = e;
         l.label = "PPO last";
@@ -232,6 +265,11 @@ class StudyPipelineJob final : public Job {
                      best->what, ppo_evals_.size());
       if (!full)
         spdlog::warn("pipeline: every PPO checkpoint's evaluation stopped early; PPO final is not a gait");
+      results_.push_back(f);
+    } else if (!ppo_evals_.empty()) {
+      EvalResult f;
+      f.label = "PPO final", f.what = fmt::format("{} checkpoints", ppo_evals_.size());
+      f.failed = "every checkpoint's evaluation failed (" + ppo_evals_.back().failed + ")";
       results_.push_back(f);
     }
     if (!gait_dir_.empty()) {
@@ -260,9 +298,12 @@ class StudyPipelineJob final : public Job {
       const std::string md = write_run_summary(run_dir_, cfg_, results_, times_);
       spdlog::info("pipeline: done; summary in {}", md);
       for (auto& r : results_)
-        spdlog::info("pipeline: {:<15} return {:10.2f}  C_T {:8.4f}  eta {:8.4f}", r.label, r.ret,
-                     r.metrics.count("ct") ? r.metrics.at("ct") : 0.0,
-                     r.metrics.count("eta") ? r.metrics.at("eta") : 0.0);
+        if (r.failed.empty())
+          spdlog::info("pipeline: {:<15} return {:10.2f}  C_T {:8.4f}  eta {:8.4f}", r.label, r.ret,
+                       r.metrics.count("ct") ? r.metrics.at("ct") : 0.0,
+                       r.metrics.count("eta") ? r.metrics.at("eta") : 0.0);
+        else
+          spdlog::warn("pipeline: {:<15} {}", r.label, r.failed);
     } catch (const std::exception& e) {
       spdlog::error("pipeline: {}", e.what());
     }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <future>
 #include <numeric>
+#include <set>
 #include <thread>
 
 #include <google/protobuf/text_format.h>
@@ -64,6 +65,10 @@ ppo::LearnerOptions learner_options(const RunConfig& cfg) {
 }
 
 namespace {
+
+// Abandoned PPO episodes are replaced by new ones; this many in a row with none accepted between says every
+// episode of the config fails (not one seed's), and replacing them would go on forever.
+constexpr uint64_t kAbandonedInARow = 10;
 
 class PpoJob final : public Job {
  public:
@@ -162,6 +167,7 @@ class PpoJob final : public Job {
   void on_episode(CompletedEpisode&& ep) override {
     if (outstanding_) --outstanding_;
     ++episodes_;
+    abandoned_in_a_row_ = 0;
     const double ret = ep.summary.episode_return();
     returns_.push_back(ret);
     if (returns_.size() > 20) returns_.pop_front();
@@ -182,7 +188,25 @@ class PpoJob final : public Job {
     batch_.push_back(std::move(t));
   }
 
+  // A round needs frames, not that episode: poll queues another in its place (with a fresh seed and the
+  // current weights, which also replaces an episode whose weights version is no longer published).
+  void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override {
+    spdlog::info("PPO: episode {} abandoned; another episode takes its place", spec.episode_id());
+    if (outstanding_) --outstanding_;
+    ++abandoned_;
+    ++abandoned_in_a_row_;
+    last_abandoned_ = reason;
+  }
+
   bool done() const override { return done_ && !training_.valid(); }
+
+  std::string failure() const override {
+    if (abandoned_in_a_row_ < kAbandonedInARow) return {};
+    return fmt::format(
+        "{} episodes abandoned in a row, none accepted (last: {}): the env or policy of this "
+        "config fails every episode",
+        abandoned_in_a_row_, last_abandoned_);
+  }
 
   const wire::Weights* weights(uint64_t version) const override {
     for (auto& w : published_)
@@ -201,9 +225,10 @@ class PpoJob final : public Job {
         returns_.empty() ? 0 : std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
     const double left = double(cfg_.job().total_steps()) - double(c.global_step + frames_);
     return fmt::format(
-        "iter {} steps {}/{} episodes {} {:.0f} frames/s mean return(last {}) {:.1f} ETA {:.0f}s{}",
-        c.iteration, c.global_step, cfg_.job().total_steps(), episodes_, sps, returns_.size(), mean,
-        sps > 0 ? std::max(0.0, left) / sps : 0.0, training_.valid() ? " [training]" : "");
+        "iter {} steps {}/{} episodes {}{} {:.0f} frames/s mean return(last {}) {:.1f} ETA {:.0f}s{}",
+        c.iteration, c.global_step, cfg_.job().total_steps(), episodes_, abandoned_note(abandoned_), sps,
+        returns_.size(), mean, sps > 0 ? std::max(0.0, left) / sps : 0.0,
+        training_.valid() ? " [training]" : "");
   }
 
   void on_shutdown() override {
@@ -260,6 +285,8 @@ class PpoJob final : public Job {
   std::future<ppo::UpdateStats> training_;
   std::vector<ppo::Trajectory> batch_;
   uint64_t frames_ = 0, outstanding_ = 0, next_seed_ = 0, episodes_ = 0, stale_ = 0, start_steps_ = 0;
+  uint64_t abandoned_ = 0, abandoned_in_a_row_ = 0;
+  std::string last_abandoned_;
   double start_s_ = -1;
   std::deque<double> returns_;
   bool done_ = false;
@@ -286,22 +313,30 @@ class EvalJob final : public Job {
       n->set_deterministic(true);
       spec.set_chunk_frames(cfg_.network().chunk_frames());
       spec.set_tag("eval");
-      table.add_episode(std::move(spec));
+      mine_.insert(table.add_episode(std::move(spec)));
       ++queued_;
     }
   }
   void on_episode(CompletedEpisode&& ep) override { results_.push_back(ep.summary); }
-  bool done() const override { return results_.size() >= total_; }
+  // Not replaced: an evaluation is of its episodes; one that cannot run makes the evaluation fail, said so
+  // in the JSON (or to on_done) instead of a mean over what happened to run.
+  void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override {
+    // In a pipeline, an episode of the stage before (PPO's last, asynchronous ones) may end now.
+    if (mine_.count(spec.episode_id())) abandoned_.push_back({spec.episode_id(), reason});
+  }
+  bool done() const override { return results_.size() + abandoned_.size() >= total_; }
+  // Standalone (--eval) only: with on_done the caller hears of it there and decides.
+  std::string failure() const override { return done() && !on_done_ ? failed() : ""; }
   const wire::Weights* weights(uint64_t v) const override {
     return v == weights_.version() ? &weights_ : nullptr;
   }
   uint64_t latest_weights_version() const override { return weights_.version(); }
   std::string status(double) const override {
-    return fmt::format("eval {}/{} episodes", results_.size(), total_);
+    return fmt::format("eval {}/{} episodes{}", results_.size(), total_, abandoned_note(abandoned_.size()));
   }
   void on_shutdown() override {
     if (on_done_) {
-      on_done_(results_);
+      on_done_(results_, failed());
       return;
     }
     double sum = 0;
@@ -314,21 +349,43 @@ class EvalJob final : public Job {
                          eps.empty() ? "" : ",", s.episode_id(), s.episode_return(), s.steps(),
                          s.early_stop().empty() ? "null" : "\"" + s.early_stop() + "\"", m);
     }
+    std::string lost;
+    for (auto& [id, why] : abandoned_)
+      lost += fmt::format("{}{{\"episode_id\":{},\"reason\":\"{}\"}}", lost.empty() ? "" : ",", id,
+                          json_text(why));
+    const std::string f = failed(), failed_json = f.empty() ? "null" : fmt::format("\"{}\"", json_text(f));
     std::printf(
         "{\"checkpoint\":\"%s\",\"weights_version\":%llu,\"episodes\":%zu,\"mean_return\":%.6g,\"results\":[%"
-        "s]}\n",
+        "s],\"abandoned\":[%s],\"failed\":%s}\n",
         checkpoint_.c_str(), (unsigned long long)weights_.version(), results_.size(),
-        results_.empty() ? 0.0 : sum / results_.size(), eps.c_str());
+        results_.empty() ? 0.0 : sum / results_.size(), eps.c_str(), lost.c_str(), failed_json.c_str());
     std::fflush(stdout);
   }
 
  private:
+  // Empty when every episode ran.
+  std::string failed() const {
+    if (abandoned_.empty()) return {};
+    return fmt::format("evaluation failed: {} of {} episodes abandoned (last: {})", abandoned_.size(), total_,
+                       abandoned_.back().second);
+  }
+  static std::string json_text(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+      if (c == '"' || c == '\\') o += '\\';
+      o += (c == '\n' || c == '\r') ? ' ' : c;
+    }
+    return o;
+  }
+
   RunConfig cfg_;
   uint32_t total_, queued_ = 0;
   EvalDone on_done_;
   wire::Weights weights_;
   std::string checkpoint_;
   std::vector<wire::EpisodeSummary> results_;
+  std::vector<std::pair<uint64_t, std::string>> abandoned_;  // episode id, reason
+  std::set<uint64_t> mine_;                                  // the episode ids this evaluation queued
 };
 
 }  // namespace

@@ -24,9 +24,10 @@ ppo::LearnerOptions learner_options(const RunConfig& cfg);
 std::unique_ptr<Job> make_ppo_job(const RunConfig& cfg, const PpoJobOptions& opt);
 
 // Runs `episodes` deterministic (mean-action) episodes of the checkpoint and prints one JSON object with
-// their returns and physics to stdout when done.
-// With `on_done`, the summaries go to it (on shutdown) instead of stdout.
-using EvalDone = std::function<void(const std::vector<wire::EpisodeSummary>&)>;
+// their returns and physics to stdout when done; if any was abandoned, the JSON names them and says the
+// evaluation failed, and so does the learner's exit code.
+// With `on_done`, the summaries and the failure (empty if every episode ran) go to it (on shutdown) instead.
+using EvalDone = std::function<void(const std::vector<wire::EpisodeSummary>&, const std::string& failure)>;
 std::unique_ptr<Job> make_eval_job(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes,
                                    EvalDone on_done = {});
 

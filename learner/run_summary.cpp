@@ -50,11 +50,18 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
   md += "| policy | return | C_T | C_L | C_P | eta | St | steps | early stop | what |\n";
   md += "|---|---:|---:|---:|---:|---:|---:|---:|---|---|\n";
   for (auto& r : results)
-    md += fmt::format("| {} | {:.2f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.3f} | {} | {} | {} |\n",
-                      r.label, r.ret, metric(r, "ct"), metric(r, "cl"), metric(r, "cp"), metric(r, "eta"),
-                      metric(r, "st"), r.steps, r.early_stop.empty() ? "-" : r.early_stop, r.what);
-  const EvalResult *gait = find(results, "best trig gait"), *bc = find(results, "BC start"),
-                   *ppo = find(results, "PPO final");
+    md +=
+        r.failed.empty()
+            ? fmt::format("| {} | {:.2f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.3f} | {} | {} | {} |\n",
+                          r.label, r.ret, metric(r, "ct"), metric(r, "cl"), metric(r, "cp"), metric(r, "eta"),
+                          metric(r, "st"), r.steps, r.early_stop.empty() ? "-" : r.early_stop, r.what)
+            : fmt::format("| {} | - | - | - | - | - | - | - | {} | {} |\n", r.label, r.failed, r.what);
+  // A failed evaluation has no numbers to compare.
+  auto usable = [&](const char* label) {
+    const EvalResult* r = find(results, label);
+    return r && r->failed.empty() ? r : nullptr;
+  };
+  const EvalResult *gait = usable("best trig gait"), *bc = usable("BC start"), *ppo = usable("PPO final");
   md += "\n";
   if (ppo && gait)
     md +=
@@ -77,6 +84,9 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
   auto one = [&](const EvalResult& r) {
     std::string m;
     for (auto& [k, v] : r.metrics) m += fmt::format(",\"{}\":{}", k, v);
+    if (!r.failed.empty())
+      return fmt::format("{{\"label\":\"{}\",\"what\":\"{}\",\"failed\":\"{}\"}}", json_escape(r.label),
+                         json_escape(r.what), json_escape(r.failed));
     return fmt::format(
         "{{\"label\":\"{}\",\"what\":\"{}\",\"return\":{},\"steps\":{},\"early_stop\":{}{}}}",
         json_escape(r.label), json_escape(r.what), r.ret, r.steps,

@@ -17,6 +17,7 @@ struct EvalResult {
   std::map<std::string, double> metrics;  // ct, cl, cp, eta, st ...
   uint32_t steps = 0;
   std::string early_stop;
+  std::string failed;  // why the evaluation has no result (its episodes were abandoned); empty if it has
 };
 
 struct StageTime {

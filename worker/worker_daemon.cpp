@@ -118,6 +118,11 @@ struct WorkerDaemon::Impl {
       running = false;
       finished = true;
     });
+    // The learner counts a failed attempt against its episode only once the worker said it started it
+    // (lease_table.h); a lease refused or never received is reissued freely.
+    wire::Envelope ack;
+    ack.mutable_heartbeat()->set_lease_id(lease_id);
+    send(std::move(ack));
   }
 
   void flush_outbox() {

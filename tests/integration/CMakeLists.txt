@@ -32,3 +32,7 @@ set_tests_properties(integration.quick_pipeline PROPERTIES LABELS integration TI
 add_test(NAME integration.pipeline_resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_resume.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.pipeline_resume PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL ON)
+# An env that throws at reset: every episode abandoned after learner.max_episode_attempts, the job ends.
+add_test(NAME integration.abandon_failing_env
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/abandon_failing_env.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.abandon_failing_env PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL ON)

@@ -1,9 +1,11 @@
 // The GAITS job driven through a LeaseTable without sockets: one lease per gait, a lost worker's gait
-// reissued, gaits.csv written per gait, a resumed job skipping what is done, pareto.csv at the end, and a run
-// dir of another search or env refused.
+// reissued, gaits.csv written per gait, a resumed job skipping what is done, pareto.csv at the end, a run
+// dir of another search or env refused, and a gait that fails every attempt recorded as failed.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -48,7 +50,7 @@ std::optional<CompletedEpisode> run_one(LeaseTable& t, const std::string& worker
   c.add_frames()->set_step(0);
   EXPECT_EQ(t.on_chunk(worker, c), ChunkVerdict::kAccepted);
   if (die) {
-    t.worker_lost(worker);
+    t.worker_lost(worker, "killed");
     return std::nullopt;
   }
   const auto& g = l->spec().policy().gait();
@@ -67,6 +69,14 @@ std::optional<CompletedEpisode> run_one(LeaseTable& t, const std::string& worker
   return done;
 }
 
+// A worker whose env throws on the lease it gets: it reports the error, the attempt fails.
+void fail_one(LeaseTable& t, const std::string& worker) {
+  auto l = t.issue(worker, 0, 100);
+  ASSERT_TRUE(l);
+  ASSERT_TRUE(t.confirm(worker, l->lease_id()));  // the heartbeat a worker sends as it starts
+  t.worker_error(worker, "ENV_FAILURE reset threw");
+}
+
 size_t csv_rows(const std::string& dir) { return read_gaits_csv(dir + "/gaits.csv").rows.size(); }
 
 }  // namespace
@@ -77,7 +87,7 @@ TEST(GaitsJob, RunsEveryGaitOnceAcrossALostWorkerAndARestart) {
   std::set<uint64_t> gaits_seen;
   {
     auto job = make_gaits_job(cfg, dir);
-    LeaseTable t;
+    LeaseTable t(3);
     job->poll(t, 0);
     EXPECT_EQ(t.queued(), 12u);
     // The first worker dies holding its gait: the gait goes back to the front and another worker runs it.
@@ -97,7 +107,7 @@ TEST(GaitsJob, RunsEveryGaitOnceAcrossALostWorkerAndARestart) {
   }                                // the learner stops without on_shutdown (a crash)
   {
     auto job = make_gaits_job(cfg, dir);
-    LeaseTable t;
+    LeaseTable t(3);
     t.start_ids_after(100);  // the daemon continues the capture's numbering
     job->poll(t, 0);
     EXPECT_EQ(t.queued(), 7u);  // only what gaits.csv lacks
@@ -129,7 +139,7 @@ TEST(GaitsJob, AnotherSearchOrEnvIsRefused) {
   const auto dir = fresh_dir("gaits-job-other");
   {
     auto job = make_gaits_job(cfg, dir);
-    LeaseTable t;
+    LeaseTable t(3);
     job->poll(t, 0);
     // Gaits 0-2: the third has a tail amplitude of 0.02, which the changed grid below does not have.
     for (int i = 0; i < 3; ++i) job->on_episode(std::move(*run_one(t, "a")));
@@ -148,5 +158,45 @@ TEST(GaitsJob, AnotherSearchOrEnvIsRefused) {
   } catch (const GaitsCsvError& e) {
     EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
   }
+  fs::remove_all(dir);
+}
+
+TEST(GaitsJob, AGaitThatFailsEveryAttemptIsRecordedAsFailedAndTheSearchEnds) {
+  const auto cfg = parse_config_text(kConfig, "gaits.pbtxt");
+  const auto dir = fresh_dir("gaits-job-abandoned");
+  uint64_t lost_episode = 0;
+  {
+    auto job = make_gaits_job(cfg, dir);
+    LeaseTable t(3);
+    job->poll(t, 0);
+    // A failed attempt goes back to the front, so the first gait fails all three times.
+    for (int k = 0; k < 3; ++k) fail_one(t, "a");
+    auto gone = t.take_abandoned();
+    ASSERT_EQ(gone.size(), 1u);
+    lost_episode = gone[0].spec.episode_id();
+    job->on_abandoned(gone[0].spec, gone[0].reason());
+    while (auto ep = run_one(t, "b")) job->on_episode(std::move(*ep));
+    EXPECT_TRUE(job->done());
+    EXPECT_NE(job->status(1).find("gaits 12/12"), std::string::npos) << job->status(1);
+    EXPECT_NE(job->status(1).find("abandoned 1"), std::string::npos) << job->status(1);
+    job->on_shutdown();
+  }
+  const auto csv = read_gaits_csv(dir + "/gaits.csv");
+  ASSERT_EQ(csv.rows.size(), 12u);
+  const auto row = std::find_if(csv.rows.begin(), csv.rows.end(),
+                                [&](const GaitResult& r) { return r.episode_id == lost_episode; });
+  ASSERT_NE(row, csv.rows.end());
+  EXPECT_EQ(row->gait.index, 0u);
+  EXPECT_EQ(row->early_stop, "abandoned: worker error: ENV_FAILURE reset threw");
+  EXPECT_TRUE(std::isnan(row->ct) && std::isnan(row->eta));
+  EXPECT_EQ(row->steps, 0u);
+  // In no ranking, so BC never asks the capture for frames it does not have.
+  const auto best = best_gait_episode_ids(dir + "/gaits.csv", GaitRank::kReturn, 12);
+  EXPECT_EQ(best.size(), 11u);
+  EXPECT_EQ(std::count(best.begin(), best.end(), lost_episode), 0);
+  // A resumed search does not run it again, and still shows it.
+  auto again = make_gaits_job(cfg, dir);
+  EXPECT_TRUE(again->done());
+  EXPECT_NE(again->status(0).find("abandoned 1"), std::string::npos) << again->status(0);
   fs::remove_all(dir);
 }

@@ -1,5 +1,6 @@
 // Bounded fuzz of the learner's message handler: garbage of every kind from hostile peers, interleaved
 // with one honest worker. The handler must keep serving and the honest worker's data must all arrive.
+// Also the handler's part in abandoning an episode that fails every attempt.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,7 +17,7 @@ namespace {
 struct Harness {
   RunConfig cfg;
   WorkerRegistry registry{64};
-  LeaseTable table;
+  LeaseTable table{RunConfig().learner().max_episode_attempts()};  // the shipped cap
   std::unique_ptr<Job> job;
   std::unique_ptr<MessageHandler> handler;
   uint64_t chunks = 0, episodes = 0;
@@ -183,4 +184,54 @@ TEST(HandlerFuzz, SilentWorkerLosesItsLeaseToAnother) {
   EXPECT_FALSE(h.table.lease_of("a"));
   EXPECT_TRUE(h.table.lease_of("b"));
   EXPECT_EQ(h.handler->stats().workers_lost, 1u);
+}
+
+// A worker whose env throws on every attempt of the one episode: after learner.max_episode_attempts the
+// episode is abandoned, the job hears of it, and the rollout ends (failed) instead of reissuing it forever.
+// A busy worker that refuses the lease (as after a learner restart) costs the episode nothing.
+TEST(HandlerFuzz, AnEpisodeThatAlwaysFailsIsAbandonedAndTheJobEnds) {
+  Harness h(1);
+  wire::Envelope ready;
+  ready.mutable_ready();
+  h.deliver("w", enc(hello("w")), 0);
+  h.deliver("w", enc(ready), 0);
+  h.handler->tick(0, h.out);
+  for (auto& o : h.out)
+    if (o.env.has_lease()) {
+      wire::Envelope busy;
+      busy.mutable_error()->set_code(wire::Error::BAD_LEASE);
+      busy.mutable_error()->set_message("worker is busy with lease 7");
+      busy.mutable_error()->set_lease_id(o.env.lease().lease_id());
+      h.deliver("w", enc(busy), 0);
+    }
+  h.out.clear();
+  ASSERT_EQ(h.table.reissued(), 1u);
+  h.deliver("w", enc(ready), 0);
+  double t = 0;
+  int leases = 0;
+  for (int round = 0; round < 10 && !h.job->done(); ++round, t += 0.1) {
+    h.handler->tick(t, h.out);
+    std::optional<wire::Lease> lease;
+    for (auto& o : h.out)
+      if (o.to == "w" && o.env.has_lease()) lease = o.env.lease();
+    h.out.clear();
+    if (!lease) continue;
+    ++leases;
+    wire::Envelope hb;  // as the worker starts the lease
+    hb.mutable_heartbeat()->set_lease_id(lease->lease_id());
+    h.deliver("w", enc(hb), t);
+    wire::Envelope e;
+    e.mutable_error()->set_code(wire::Error::ENV_FAILURE);
+    e.mutable_error()->set_message("reset threw");
+    e.mutable_error()->set_lease_id(lease->lease_id());
+    h.deliver("w", enc(e), t);
+    h.deliver("w", enc(ready), t);
+  }
+  EXPECT_EQ(leases, 3);
+  EXPECT_TRUE(h.job->done());
+  EXPECT_EQ(h.job->failure(), "1 of 1 episodes abandoned (last: worker error: ENV_FAILURE reset threw)");
+  EXPECT_EQ(h.handler->stats().episodes_abandoned, 1u);
+  EXPECT_EQ(h.handler->stats().workers_lost, 0u);  // the worker is alive; only its episodes failed
+  EXPECT_EQ(h.table.abandoned(), 1u);
+  EXPECT_EQ(h.episodes, 0u);
 }

@@ -29,6 +29,7 @@ class PublishJob final : public Job {
   std::string name() const override { return "publish"; }
   void poll(LeaseTable&, double) override {}
   void on_episode(CompletedEpisode&&) override {}
+  void on_abandoned(const wire::EpisodeSpec&, const std::string&) override {}
   bool done() const override { return finished.load(); }
   const wire::Weights* weights(uint64_t v) const override {
     std::lock_guard lk(mu);
