@@ -238,7 +238,7 @@ TEST(Flow, RejectsGridsWithoutMultigridLevels) {
   EXPECT_THROW(Flow f(p), std::invalid_argument);
 }
 
-TEST(Flow, LoadIntegralsAreTheTrapezoidSumOfTheSubSteps) {
+TEST(Flow, LoadIntegralsAreTheSumOfTheSubStepsEndLoads) {
   // Against an independent sum of loads() sampled after every step of an identical flow.
   FlowParams p = small_channel();
   p.integrate_loads = true;
@@ -247,15 +247,13 @@ TEST(Flow, LoadIntegralsAreTheTrapezoidSumOfTheSubSteps) {
   Flow a(p, moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}, 0.2, 1.0));
   Flow b(q, moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}, 0.2, 1.0));
   double ix = 0, w = 0;
-  PartLoads prev = b.loads(0, {0, 0});
   for (int n = 0; n < 10; ++n) {
     const double dt = 0.01;
     ASSERT_EQ(a.step(dt), FlowStatus::Ok);
     ASSERT_EQ(b.step(dt), FlowStatus::Ok);
     const PartLoads l = b.loads(0, {0, 0});
-    ix += 0.5 * dt * (prev.force().x + l.force().x);
-    w += 0.5 * dt * (prev.power + l.power);
-    prev = l;
+    ix += dt * l.force().x;
+    w += dt * l.power;
   }
   EXPECT_NEAR(a.load_integrals()[0].force().x, ix, 1e-12 + 1e-9 * std::abs(ix));
   EXPECT_NEAR(a.load_integrals()[0].power, w, 1e-12 + 1e-9 * std::abs(w));

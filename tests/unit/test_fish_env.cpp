@@ -80,6 +80,34 @@ TEST(FishEnv, HeavingIntoTheWallStopsAtTheClearance) {
   EXPECT_NEAR(env.state().y_links, -3.6, 1e-5);
 }
 
+// Froude efficiency cannot exceed 1: the thrust work (U = 1) is at most the work the body puts into the
+// fluid. A chatter at the control rate (every link +-0.03 per step, alternating; TPPO learned it on this
+// grid) was credited with C_T 1.35 at C_P 0.02 (eta 65) while the load integral took the previous sub-step's
+// pressure on the re-posed body (flow.cpp, accumulate_loads). It must cost at least the work of its thrust,
+// and with the quick config's beta it must not pay.
+TEST(FishEnv, AChatterAtTheControlRateCostsMoreWorkThanItsThrustYields) {
+  FishConfig c = test_config();
+  c.set_spin_up_time(0.3);
+  c.set_beta(0.05);
+  fish::FishEnv env(c, 100);
+  env.reset(1);
+  StepResult r;
+  double ret = 0, thrust = 0, work = 0;
+  int n = 0;
+  do {
+    const float s = n % 2 ? 1.f : -1.f;
+    const float a[4] = {-0.0297f * s, -0.0278f * s, -0.0071f * s, 0.0298f * s};
+    r = env.step(a);
+    ret += r.reward;
+    if (n >= 25) thrust += r.info["thrust"], work += r.info["power"];  // after the start-up
+    ++n;
+  } while (!r.terminated && !r.truncated);
+  std::printf("chatter: %d steps, return %.1f, mean thrust %.3f, mean power %.3f (eta %.4f) %s\n", n, ret,
+              thrust / (n - 25), work / (n - 25), thrust / work, r.early_stop.c_str());
+  EXPECT_GT(work, thrust);
+  EXPECT_LT(ret, 0);
+}
+
 TEST(FishEnv, AClearanceTheStraightFishBreaksIsAConfigError) {
   FishConfig c = test_config();
   c.set_wall_clearance(1.5);

@@ -15,7 +15,7 @@ namespace fishrl::flow {
 struct LinkEnergy {
   // -sum over the window's steps of P * control_dt, per link (P the step means: the exact sub-step integral).
   std::array<double, 3> x{}, y{}, rot{}, total{};
-  // The same total from the solver's trapezoid integral over every CFD sub-step (equal to round-off).
+  // The same total from the solver's integral over every CFD sub-step (equal to round-off).
   std::array<double, 3> total_substeps{};
   double duration = 0;  // (last_step - first_step + 1) * control_dt
 };

@@ -81,23 +81,25 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
 void Flow::reset_load_integrals() {
   const int n = body_ ? body_->num_parts() : 0;
   integrals_.assign(std::size_t(n), PartLoads{});
-  last_loads_.assign(std::size_t(n), PartLoads{});
   if (prm_.integrate_loads) accumulate_loads(0, true);
 }
 
-// Trapezoid rule: ∫ ≈ Σ ½ (L(t_n) + L(t_{n+1})) dt, with L(t_n) kept from the previous sub-step.
+// Right-endpoint rule: ∫ ≈ Σ L(t_{n+1}) dt. The projection's pressure at t_{n+1} is the pressure over the
+// sub-step [t_n, t_{n+1}] (it makes that step's velocity divergence-free around that step's body), so each
+// sub-step's load is its end value, from the pressure and body pose that belong together. (The trapezoid
+// rule also took L(t_n): the previous step's pressure on the body re-posed for the next control step. Under a
+// motion that reverses every control step, that pressure is the reversal's impulse, and the displaced body
+// rectified it into a mean thrust at no net work: C_T 1.35 at C_P 0.02, Froude efficiency 65, learned by
+// TPPO on the 16-cell grid.)
 void Flow::accumulate_loads(double dt, bool first) {
+  if (first) return;
   for (std::size_t k = 0; k < integrals_.size(); ++k) {
     const PartLoads l = loads(int(k), {0, 0});
-    if (!first) {
-      PartLoads& I = integrals_[k];
-      const PartLoads& a = last_loads_[k];
-      I.pressure_force += 0.5 * dt * (a.pressure_force + l.pressure_force);
-      I.viscous_force += 0.5 * dt * (a.viscous_force + l.viscous_force);
-      I.moment += 0.5 * dt * (a.moment + l.moment);
-      I.power += 0.5 * dt * (a.power + l.power);
-    }
-    last_loads_[k] = l;
+    PartLoads& I = integrals_[k];
+    I.pressure_force += dt * l.pressure_force;
+    I.viscous_force += dt * l.viscous_force;
+    I.moment += dt * l.moment;
+    I.power += dt * l.power;
   }
 }
 

@@ -127,9 +127,10 @@ class Flow {
   /// total_loads(about) = the sum of loads(k, about) over all parts.
   PartLoads total_loads(Vec2 about) const;
 
-  /// load_integrals()[k] = time integrals of part k's loads since the last reset, by the trapezoid
-  /// rule over the sub-steps (needs params.integrate_loads): pressure_force/viscous_force hold
-  /// ∫F dt (impulse), moment ∫M dt about the domain origin, power ∫P dt (work done on the fluid).
+  /// load_integrals()[k] = time integrals of part k's loads since the last reset, each sub-step's
+  /// end-of-step load times its dt (needs params.integrate_loads; flow.cpp says why not the trapezoid):
+  /// pressure_force/viscous_force hold ∫F dt (impulse), moment ∫M dt about the domain origin, power ∫P dt
+  /// (work done on the fluid).
   const std::vector<PartLoads>& load_integrals() const { return integrals_; }
   /// reset_load_integrals(): zero the integrals (e.g. at the start of a control step).
   void reset_load_integrals();
@@ -180,7 +181,7 @@ class Flow {
   std::unique_ptr<MultiLevelPoisson> pois_;
   MultiLevelPoisson::Result last_pois_;
   StepTimers timers_;
-  std::vector<PartLoads> integrals_, last_loads_;  // sized in the constructor / set_body
+  std::vector<PartLoads> integrals_;  // sized in the constructor / set_body
   void accumulate_loads(double dt, bool first);
   std::vector<float> flux_x_, flux_lo_, flux_hi_;  // row buffers of convection–diffusion
   // Index box of faces touched by the last measure (reset to fluid before the next).
