@@ -3,18 +3,9 @@
 # BC are kept (no gait runs twice, BC is not retrained), PPO continues at the iteration after its last
 # checkpoint, and the evaluations and summary are written. The quick config with tiny budgets (16 cells).
 source "$(dirname "$0")/lib.sh"
-sed -e 's/^  max_steps: 200/  max_steps: 100/' \
-    -e 's/^  total_steps: .*/  total_steps: 6000/' \
-    -e 's/^    amplitude { min: 0 max: 0.02 points: 3 }.*/    amplitude { min: 0.02 max: 0.02 }/' \
-    -e 's/^    amplitude { min: 0.01 max: 0.03 points: 3 }.*/    amplitude { min: 0.02 max: 0.03 points: 2 }/' \
-    -e 's/^    omega { .*/    omega { min: 12.5664 max: 12.5664 }/' \
-    -e 's/^    phase { min: 0 max: 3.1416 points: 2 }.*/    phase { min: 0 max: 0 }/' \
-    -e 's/^    keep_best: 8/    keep_best: 2/' \
-    -e 's/^  num_steps: 2000/  num_steps: 1000/' \
-    -e 's/^learner { checkpoint_every: 5/learner { checkpoint_every: 1/' \
-    "$SRC/deploy/configs/quick.pbtxt" >"$WORK/tiny.pbtxt"
+tiny_quick_config "$WORK/tiny.pbtxt" -e 's/^  total_steps: 2000/  total_steps: 6000/' -e 's/^learner { checkpoint_every: 5/learner { checkpoint_every: 1/'
 grep -q "checkpoint_every: 1 " "$WORK/tiny.pbtxt" && grep -q "points: 2 }" "$WORK/tiny.pbtxt" \
-  || fail "quick.pbtxt changed shape: update this test's edits"
+  || fail "quick.pbtxt changed shape: update this test's checkpoint edit"
 export FISHRL_CACHE_DIR="$WORK/cache"
 R=$WORK/run
 start_learner "$WORK/tiny.pbtxt" "$R" "$WORK/learner.log"

@@ -3,16 +3,7 @@
 # search, 100-step episodes and 2 PPO updates. gaits.csv, the BC clone, PPO checkpoints, the three evaluations
 # in summary.md / summary.json, and the figures (flow figures always; the matplotlib ones when installed).
 source "$(dirname "$0")/lib.sh"
-sed -e 's/^  max_steps: 200/  max_steps: 100/' \
-    -e 's/^  total_steps: .*/  total_steps: 2000/' \
-    -e 's/^    amplitude { min: 0 max: 0.02 points: 3 }.*/    amplitude { min: 0.02 max: 0.02 }/' \
-    -e 's/^    amplitude { min: 0.01 max: 0.03 points: 3 }.*/    amplitude { min: 0.02 max: 0.03 points: 2 }/' \
-    -e 's/^    omega { .*/    omega { min: 12.5664 max: 12.5664 }/' \
-    -e 's/^    phase { min: 0 max: 3.1416 points: 2 }.*/    phase { min: 0 max: 0 }/' \
-    -e 's/^    keep_best: 8/    keep_best: 2/' \
-    -e 's/^  num_steps: 2000/  num_steps: 1000/' \
-    "$SRC/deploy/configs/quick.pbtxt" >"$WORK/tiny.pbtxt"
-grep -q "total_steps: 2000" "$WORK/tiny.pbtxt" && grep -q "points: 2 }" "$WORK/tiny.pbtxt" || fail "quick.pbtxt changed shape: update this test's edits"
+tiny_quick_config "$WORK/tiny.pbtxt"
 export FISHRL_CACHE_DIR="$WORK/cache"
 start_learner "$WORK/tiny.pbtxt" "$WORK/run" "$WORK/learner.log"
 start_worker w1 "$WORK/w1.log"
