@@ -109,10 +109,9 @@ TEST(FishPhysics, DivergedFlowStopsEarlyWithFiniteFrames) {
   for (auto& [k, v] : env.episode_metrics()) EXPECT_TRUE(std::isfinite(v)) << k;
 }
 
-// A step whose impulse leaves 10x the paper's range (|I_x| > 1500 reward units) is a flow going unstable:
-// early stop, and the step earns nothing from it. Forced here by measuring the reward in a 10^4-cell grid's
-// units.
-TEST(FishPhysics, ImpulseBeyondThePapersRangeStopsEarlyWithoutProfit) {
+// A step's impulse and work enter the reward clipped to the paper's ranges (|I_x| <= 150, |W| <= 2000 reward
+// units), and the episode goes on. Forced here by measuring the reward in a 10^4-cell grid's units.
+TEST(FishPhysics, ImpulseBeyondThePapersRangeIsClippedToIt) {
   FishConfig c;
   c.set_resolution(16);
   c.set_spin_up_time(0.3);
@@ -121,8 +120,7 @@ TEST(FishPhysics, ImpulseBeyondThePapersRangeStopsEarlyWithoutProfit) {
   env.reset(1);
   const float still[4] = {0, 0, 0, 0};
   const StepResult r = env.step(still);
-  EXPECT_TRUE(r.terminated);
-  EXPECT_EQ(r.early_stop, "flow: impulse beyond 10x the paper's range");
-  EXPECT_EQ(r.reward_terms.at("thrust"), 0.f);
-  EXPECT_EQ(r.reward_terms.at("early"), -100.f);
+  EXPECT_FALSE(r.terminated) << r.early_stop;
+  EXPECT_LT(r.info.at("thrust") * 1e8 * c.control_dt(), -150);  // the raw impulse is far beyond the range
+  EXPECT_NEAR(r.reward_terms.at("thrust"), -75 * std::log(3.0), 1e-4);  // s_I symlog(-150 / s_I), alpha 1
 }

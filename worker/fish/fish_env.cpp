@@ -214,12 +214,12 @@ StepResult FishEnv::step(std::span<const float> action) {
   // square of the cells per length (force ~ rho U^2 length, time ~ length / U), independent of our grid.
   const double to_reward = cfg_.reward_length_cells() * cfg_.reward_length_cells();
   double i_reward = impulse_x * to_reward, w_reward = work * to_reward;
-  // "Makes the fluid field chaotic" (paper): a step ten times outside the paper's ranges of I_x and W is a
-  // flow going unstable, not swimming (swimming gaits give |I| < 25, |W| < 150 here). Measured: without this,
-  // PPO learned to drive the 16-cell flow to blow-up for the thrust it yields on the way (return 2041 against
-  // 787 for the best gait, ending in "flow: non-finite").
-  if (why.empty() && std::abs(i_reward) > kImpulseLimit) why = "flow: impulse beyond 10x the paper's range";
-  if (why.empty() && std::abs(w_reward) > kWorkLimit) why = "flow: work beyond 10x the paper's range";
+  // The paper clips a step's I_x and W to its ranges ("filter out invalid information from the simulator").
+  // Not an early stop: once the load integral took each sub-step's own pressure (flow.cpp), a jerky policy's
+  // added-mass impulses passed even 10x the range on 99 % of TPPO's exploring episodes (26 steps each), though
+  // the flow was sound; a flow that does fail is caught by its status (non-finite, velocity_limit).
+  i_reward = std::clamp(i_reward, -kImpulseRange, kImpulseRange);
+  w_reward = std::clamp(w_reward, -kWorkRange, kWorkRange);
   if (why.rfind("flow: ", 0) == 0) i_reward = w_reward = 0;  // no profit from the step that went wrong
   const RewardTerms t = step_reward(rp_, i_reward, w_reward, th_deg, ddth, q_.y_links, !why.empty());
   r.reward = t.total();

@@ -13,10 +13,9 @@ namespace fishrl::fish {
 
 inline constexpr int kSensors = 13;
 inline constexpr float kMaxDelta = 0.03f;  // action bound per control step (radians; L for y)
-// Ten times the paper's ranges of a step's impulse and work (I_x in [-150, 150], W in [-2000, 2000], reward
-// units; docs/fish.md): beyond them the flow is going unstable, early stop. Not the ranges themselves: a
-// policy's first jerky steps from rest (TPPO at sigma = 1) pass 2000 in W by the impulsive start alone.
-inline constexpr double kImpulseLimit = 1500, kWorkLimit = 20000;
+// The paper's ranges of a step's thrust impulse and input work in reward units (docs/fish.md): the reward
+// clips I_x and W to them. Swimming gaits stay well inside (|I| < 25, |W| < 150 here).
+inline constexpr double kImpulseRange = 150, kWorkRange = 2000;
 
 class FishEnv final : public Env {
  public:
