@@ -81,7 +81,6 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
 void Flow::reset_load_integrals() {
   const int n = body_ ? body_->num_parts() : 0;
   integrals_.assign(std::size_t(n), PartLoads{});
-  if (prm_.integrate_loads) accumulate_loads(0, true);
 }
 
 // Right-endpoint rule: ∫ ≈ Σ L(t_{n+1}) dt. The projection's pressure at t_{n+1} is the pressure over the
@@ -91,8 +90,7 @@ void Flow::reset_load_integrals() {
 // motion that reverses every control step, that pressure is the reversal's impulse, and the displaced body
 // rectified it into a mean thrust at no net work: C_T 1.35 at C_P 0.02, Froude efficiency 65, learned by
 // TPPO on the 16-cell grid.)
-void Flow::accumulate_loads(double dt, bool first) {
-  if (first) return;
+void Flow::accumulate_loads(double dt) {
   for (std::size_t k = 0; k < integrals_.size(); ++k) {
     const PartLoads l = loads(int(k), {0, 0});
     PartLoads& I = integrals_[k];
@@ -166,7 +164,7 @@ FlowStatus Flow::step(double dt) {
   t_ = t1;
   ++timers_.steps;
   const FlowStatus s = check_and_cfl();
-  if (prm_.integrate_loads && s == FlowStatus::Ok) accumulate_loads(dt, false);
+  if (prm_.integrate_loads && s == FlowStatus::Ok) accumulate_loads(dt);
   timers_.rest_ns += ns_since(t0);
   return s;
 }

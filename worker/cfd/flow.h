@@ -182,7 +182,7 @@ class Flow {
   MultiLevelPoisson::Result last_pois_;
   StepTimers timers_;
   std::vector<PartLoads> integrals_;  // sized in the constructor / set_body
-  void accumulate_loads(double dt, bool first);
+  void accumulate_loads(double dt);
   std::vector<float> flux_x_, flux_lo_, flux_hi_;  // row buffers of convection–diffusion
   // Index box of faces touched by the last measure (reset to fluid before the next).
   int band_i0_ = 0, band_i1_ = -1, band_j0_ = 0, band_j1_ = -1;

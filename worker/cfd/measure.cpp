@@ -22,13 +22,21 @@ Vec2 Flow::face_pos(int a, int i, int j) const {
 void Flow::measure(double t) {
   const int sx = lay_.sx;
   const int G = lay_.g;
+  struct Faces {
+    int i0, i1, j0, j1;  // half-open
+  };
+  // The interior faces of component a inside the index box [bi0, bi1] x [bj0, bj1].
+  auto interior_faces = [&](int a, int bi0, int bi1, int bj0, int bj1) {
+    Faces f;
+    face_range(a, 0, f.i0, f.i1);
+    face_range(a, 1, f.j0, f.j1);
+    f.i0 = std::max(f.i0, bi0), f.i1 = std::min(f.i1, bi1 + 1);
+    f.j0 = std::max(f.j0, bj0), f.j1 = std::min(f.j1, bj1 + 1);
+    return f;
+  };
   // 1. Reset the previous band to fluid.
   for (int a = 0; a < 2; ++a) {
-    int i0, i1, j0, j1;
-    face_range(a, 0, i0, i1);
-    face_range(a, 1, j0, j1);
-    i0 = std::max(i0, band_i0_), i1 = std::min(i1, band_i1_ + 1);
-    j0 = std::max(j0, band_j0_), j1 = std::min(j1, band_j1_ + 1);
+    const auto [i0, i1, j0, j1] = interior_faces(a, band_i0_, band_i1_, band_j0_, band_j1_);
     for (int j = j0; j < j1; ++j)
       for (int k = j * sx + i0; k < j * sx + i1; ++k) {
         mu0_[a][k] = 1.f, V_[a][k] = 0.f, mu1_[a][0][k] = 0.f, mu1_[a][1][k] = 0.f;
@@ -65,11 +73,7 @@ void Flow::measure(double t) {
   // 0 * inf = NaN in one step, found as TPPO's "flow: non-finite" slide into the bottom wall.)
   const float inf = std::numeric_limits<float>::infinity();
   for (int a = 0; a < 2; ++a) {
-    int i0, i1, j0, j1;
-    face_range(a, 0, i0, i1);
-    face_range(a, 1, j0, j1);
-    i0 = std::max(i0, ui0), i1 = std::min(i1, ui1 + 1);
-    j0 = std::max(j0, uj0), j1 = std::min(j1, uj1 + 1);
+    const auto [i0, i1, j0, j1] = interior_faces(a, ui0, ui1, uj0, uj1);
     for (int j = j0; j < j1 && i0 < i1; ++j)
       std::fill(f_[a].data() + j * sx + i0, f_[a].data() + j * sx + i1, inf);
   }
@@ -77,11 +81,7 @@ void Flow::measure(double t) {
   for (int part = 0; part < nparts; ++part) {
     const IBox ib = part < 64 ? boxes[part] : IBox{ui0, ui1, uj0, uj1};
     for (int a = 0; a < 2; ++a) {
-      int i0, i1, j0, j1;
-      face_range(a, 0, i0, i1);
-      face_range(a, 1, j0, j1);
-      i0 = std::max(i0, ib.i0), i1 = std::min(i1, ib.i1 + 1);
-      j0 = std::max(j0, ib.j0), j1 = std::min(j1, ib.j1 + 1);
+      const auto [i0, i1, j0, j1] = interior_faces(a, ib.i0, ib.i1, ib.j0, ib.j1);
       float* dbest = f_[a].data();
       for (int j = j0; j < j1; ++j)
         for (int i = i0; i < i1; ++i) {

@@ -151,7 +151,7 @@ StepResult FishEnv::step(std::span<const float> action) {
   // the step, so the x and y parts are the solver's impulse times -v_o exactly, and the rotation part is the
   // rest of the solver's work integral; all three are sub-step integrals (step means), not end-of-step
   // samples.
-  std::array<double, 3> px{}, py{}, prot{}, pinst{}, ptot{};
+  std::array<double, 3> px{}, py{}, prot{}, ptot{};
   const auto& li = flow_->load_integrals();
   for (int k = 0; k < 3; ++k) {
     const P2 v = point_velocity(g_, q_, rates_, k, 0.0);
@@ -160,7 +160,6 @@ StepResult FishEnv::step(std::span<const float> action) {
     py[k] = -impulse.y * v.y / dt;
     ptot[k] = li[k].power / dt;
     prot[k] = ptot[k] - px[k] - py[k];
-    pinst[k] = flow_->loads(k, {0, 0}).power;  // at the step's end (power does not depend on the pivot)
   }
   split_ = {px, py, prot, ptot};
   for (int i = 0; i < 3; ++i) q_.theta_rad[i] += d[i];
@@ -181,7 +180,6 @@ StepResult FishEnv::step(std::span<const float> action) {
     r.info["power_x_" + std::to_string(k)] = float(px[k]);
     r.info["power_y_" + std::to_string(k)] = float(py[k]);
     r.info["power_rot_" + std::to_string(k)] = float(prot[k]);
-    r.info["power_now_" + std::to_string(k)] = float(pinst[k]);
   }
   if (!flow_ok) {
     // A diverged flow's loads are not numbers: the step ends the episode with its penalty only, and no
@@ -205,9 +203,9 @@ StepResult FishEnv::step(std::span<const float> action) {
   for (int i = 0; i < 2 && why.empty(); ++i)
     if (std::abs(th_deg[i + 1] - th_deg[i]) > cfg_.fold_limit_deg()) why = "links folding";
   if (why.empty() && std::abs(q_.y_links) > cfg_.y_limit()) why = "y beyond limit";
-  // Measured: TPPO learned to heave at 0.9 U into the bottom wall for the sideways "sail" thrust, until the
-  // flow in the closing gap diverged (48 cells: gap 0.14 L*, non-finite at step 139); the paper's y penalty
-  // (|y| > 5 L) lies outside this 9 L wide domain, so nothing else stops it.
+  // The free-slip walls are not open water. Measured: TPPO learned to heave at 0.9 U into the bottom wall for
+  // the sideways "sail" thrust; the paper's y penalty (|y| > 5 L) lies outside this 9 L wide domain, so
+  // nothing else stops it.
   if (why.empty() && wall_clearance(g_, q_, cfg_.thickness(), domain_) < cfg_.wall_clearance())
     why = "body within wall_clearance of the domain boundary";
   // The paper's reward constants (75, 1000) are in its solver's grid units: impulse and work scale with the
@@ -216,11 +214,10 @@ StepResult FishEnv::step(std::span<const float> action) {
   double i_reward = impulse_x * to_reward, w_reward = work * to_reward;
   // The paper clips a step's I_x and W to its ranges ("filter out invalid information from the simulator").
   // Not an early stop: once the load integral took each sub-step's own pressure (flow.cpp), a jerky policy's
-  // added-mass impulses passed even 10x the range on 99 % of TPPO's exploring episodes (26 steps each), though
-  // the flow was sound; a flow that does fail is caught by its status (non-finite, velocity_limit).
+  // added-mass impulses passed even 10x the range on 99 % of TPPO's exploring episodes (26 steps each),
+  // though the flow was sound; a flow that does fail is caught by its status (non-finite, velocity_limit).
   i_reward = std::clamp(i_reward, -kImpulseRange, kImpulseRange);
   w_reward = std::clamp(w_reward, -kWorkRange, kWorkRange);
-  if (why.rfind("flow: ", 0) == 0) i_reward = w_reward = 0;  // no profit from the step that went wrong
   const RewardTerms t = step_reward(rp_, i_reward, w_reward, th_deg, ddth, q_.y_links, !why.empty());
   r.reward = t.total();
   r.reward_terms = {{"thrust", float(t.thrust)}, {"work", float(t.work)},       {"posture", float(t.posture)},
