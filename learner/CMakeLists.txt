@@ -5,6 +5,7 @@ add_subdirectory(ppo)
 add_library(fishrl_gait_search STATIC
   low_discrepancy.cpp
   gait_sampler.cpp
+  gait_repeats.cpp
   pareto.cpp
   gaits_csv.cpp)
 target_include_directories(fishrl_gait_search PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

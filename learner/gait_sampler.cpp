@@ -2,19 +2,32 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
 
+#include "gait_repeats.h"
 #include "gait_search_rules.h"
 #include "low_discrepancy.h"
 
 namespace fishrl {
 namespace {
 
+constexpr double kTwoPi = 2 * std::numbers::pi;
+
 bool close(double a, double b) {
   return std::abs(a - b) <= 1e-12 + 1e-9 * std::max(std::abs(a), std::abs(b));
+}
+
+// Into [0, 2 pi). fmod is exact, so a phase already in range keeps its bits (grid values stay exact); a
+// negative one is shifted by one rounding. Within round-off of either end it is 0 (never -0, never 2 pi - 1
+// ulp), so 2 pi - 1e-15, -1e-15 and 0 are one key.
+double wrap_phase(double p) {
+  double w = std::fmod(p, kTwoPi);
+  if (w < 0) w += kTwoPi;
+  return close(w, kTwoPi) || close(w, 0) ? 0.0 : w;
 }
 
 template <class R>
@@ -34,6 +47,13 @@ void set(Gait& g, int axis, double v) {
     g.omega = v;
   else
     g.phase[axis - 5] = v;
+}
+
+uint64_t sequence_length(const GaitSearch& s, const std::array<GaitAxis, 9>& ax) {
+  if (s.method() != GaitSearch::GRID) return s.samples();
+  uint64_t n = 1;
+  for (const auto& a : ax) n *= a.fixed() ? 1 : a.points;
+  return n;
 }
 
 }  // namespace
@@ -58,6 +78,19 @@ std::string Gait::describe() const {
                      phase[2], phase[3]);
 }
 
+Gait Gait::canonical() const {
+  Gait g = *this;
+  for (int i = 0; i < 4; ++i) {
+    double& p = g.phase[i];
+    p = wrap_phase(p);
+    // The action is A cos(...) = 0 whatever p is.
+    if (g.amplitude[i] == 0) p = 0;
+    // A constant action A cos p: p and 2 pi - p give the same one.
+    if (g.omega == 0 && p > std::numbers::pi) p = kTwoPi - p;
+  }
+  return g;
+}
+
 double GaitAxis::grid_value(uint32_t k) const {
   if (fixed() || points < 2) return min;
   // Weighted form, so the ends are exactly min and max.
@@ -78,27 +111,38 @@ std::array<GaitAxis, 9> gait_axes(const GaitSearch& s) {
       a = axis(fmt::format("p{}", i + 1), s.phase(i));
     else
       a.name = fmt::format("p{}", i + 1);
-    // A whole circle: cos(omega t + min) and cos(omega t + max) are the same gait.
-    a.periodic = a.max - a.min >= 2 * std::numbers::pi - 1e-9;
+    // A whole circle: cos(omega t + min) and cos(omega t + max) are the same gait. Written to 4 or 5 digits
+    // (6.2832), it is the exact circle (or circles), so that a sample covers it evenly, a grid's values are
+    // its fractions, and the points of a second turn fall on the first's (and are skipped as repeats).
+    const double span = a.max - a.min, turns = std::round(span / kTwoPi);
+    a.periodic = span >= kTwoPi - kFullCircleSlack;
+    if (turns >= 1 && std::abs(span - turns * kTwoPi) <= kFullCircleSlack) a.max = a.min + turns * kTwoPi;
   }
   return ax;
 }
 
-uint64_t gait_count(const GaitSearch& s) {
-  if (s.method() != GaitSearch::GRID) return s.samples();
-  uint64_t n = 1;
-  for (const auto& a : gait_axes(s)) n *= a.fixed() ? 1 : a.points;
-  return n;
+size_t GaitList::position(uint64_t index) const {
+  const auto it = std::lower_bound(gaits.begin(), gaits.end(), index,
+                                   [](const Gait& g, uint64_t i) { return g.index < i; });
+  return it != gaits.end() && it->index == index ? size_t(it - gaits.begin()) : gaits.size();
 }
 
-std::vector<Gait> gait_list(const GaitSearch& s) {
+uint64_t GaitList::kept_index(uint64_t index) const {
+  const auto it = std::lower_bound(repeats.begin(), repeats.end(), index,
+                                   [](const auto& r, uint64_t i) { return r.first < i; });
+  return it != repeats.end() && it->first == index ? it->second : index;
+}
+
+GaitList gait_list(const GaitSearch& s) {
   const auto ax = gait_axes(s);
-  const uint64_t n = gait_count(s);
-  if (n > kMaxGaits) throw std::invalid_argument("gait search lists " + std::to_string(n) + " gaits");
-  std::vector<Gait> out(n);
+  GaitList out;
+  out.listed = sequence_length(s, ax);
+  if (out.listed > kMaxGaits)
+    throw std::invalid_argument("gait search lists " + std::to_string(out.listed) + " gaits");
+  GaitRepeats repeats(&out);
   if (s.method() == GaitSearch::GRID) {
-    for (uint64_t i = 0; i < n; ++i) {
-      Gait& g = out[i];
+    for (uint64_t i = 0; i < out.listed; ++i) {
+      Gait g;
       g.index = i;
       uint64_t rest = i;
       for (int k = 8; k >= 0; --k) {  // p4 varies fastest
@@ -106,6 +150,7 @@ std::vector<Gait> gait_list(const GaitSearch& s) {
         set(g, k, ax[k].grid_value(uint32_t(rest % pts)));
         rest /= pts;
       }
+      repeats.add(g.canonical());
     }
     return out;
   }
@@ -119,8 +164,8 @@ std::vector<Gait> gait_list(const GaitSearch& s) {
     sobol = std::make_unique<SobolSequence>(int(free.size()), s.seed());
   else
     halton = std::make_unique<HaltonSequence>(int(free.size()), s.seed());
-  for (uint64_t i = 0; i < n; ++i) {
-    Gait& g = out[i];
+  for (uint64_t i = 0; i < out.listed; ++i) {
+    Gait g;
     g.index = i;
     for (int k = 0; k < 9; ++k) set(g, k, ax[k].min);
     const auto u = sobol ? sobol->point(i) : halton->point(i);
@@ -128,8 +173,11 @@ std::vector<Gait> gait_list(const GaitSearch& s) {
       const GaitAxis& a = ax[free[j]];
       set(g, free[j], a.min + u[j] * (a.max - a.min));
     }
+    repeats.add(g.canonical());
   }
   return out;
 }
+
+uint64_t gait_count(const GaitSearch& s) { return gait_list(s).gaits.size(); }
 
 }  // namespace fishrl

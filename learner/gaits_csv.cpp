@@ -119,26 +119,34 @@ GaitsCsv read_gaits_csv(const std::string& path) {
   return out;
 }
 
-std::vector<const GaitResult*> match_results(const GaitsCsv& csv, const std::vector<Gait>& gaits,
-                                             const std::string& path) {
-  std::vector<const GaitResult*> done(gaits.size(), nullptr);
+MatchedResults match_results(const GaitsCsv& csv, const GaitList& list, const std::string& path) {
+  MatchedResults out;
+  out.done.assign(list.gaits.size(), nullptr);
   for (const auto& r : csv.rows) {
     const uint64_t i = r.gait.index;
-    if (i >= gaits.size())
+    if (i >= list.listed)
       throw GaitsCsvError(
           where(path, r.line) + "gait " + std::to_string(i) + " is beyond this search's " +
-          std::to_string(gaits.size()) +
+          std::to_string(list.listed) +
           " gaits: the file was made with another job.gait_search. Use a new --run-dir, or run "
           "with the config that made it");
-    if (!r.gait.same_parameters(gaits[i]))
+    // A row written before canonical forms has its raw phases (p2 = pi on A2 = 0, p = -1): same gait.
+    const uint64_t kept = list.kept_index(i);
+    const size_t k = list.position(kept);
+    const Gait& want = list.gaits.at(k);
+    if (!r.gait.canonical().same_parameters(want))
       throw GaitsCsvError(
           where(path, r.line) + "gait " + std::to_string(i) + " was " + r.gait.describe() +
-          " but job.gait_search now gives " + gaits[i].describe() +
+          " but job.gait_search now gives " + want.describe() +
+          (kept != i ? " (as gait " + std::to_string(kept) + ", which it repeats)" : std::string()) +
           ": the file was made with another job.gait_search. Use a new --run-dir, or run with "
           "the config that made it");
-    if (!done[i]) done[i] = &r;
+    if (kept != i)
+      ++out.repeat_rows;
+    else if (!out.done[k])
+      out.done[k] = &r;
   }
-  return done;
+  return out;
 }
 
 void write_gaits_file(const std::string& path, const std::vector<const GaitResult*>& rows) {

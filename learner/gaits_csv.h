@@ -43,11 +43,17 @@ struct GaitsCsv {
 // complete line that does not parse; a last line without its newline is a torn tail, reported, not fatal.
 GaitsCsv read_gaits_csv(const std::string& path);
 
-// The results whose index and parameters match `gaits`, by index. Throws GaitsCsvError naming the first row
-// that does not (another gait_search config made this file), or a gait done twice with other parameters.
-// Rows repeating an index with the same parameters keep the first.
-std::vector<const GaitResult*> match_results(const GaitsCsv& csv, const std::vector<Gait>& gaits,
-                                             const std::string& path);
+struct MatchedResults {
+  std::vector<const GaitResult*> done;  // by position in GaitList::gaits; nullptr: not in the file
+  // Rows of gaits the list skips as repeats of another, matching that one: a file from before gaits were
+  // made canonical (quick's A2 = 0 with p2 = pi, say). Left in the file, not used.
+  size_t repeat_rows = 0;
+};
+
+// The results whose index and canonical parameters match the list's gaits. Throws GaitsCsvError naming the
+// first row that does not (another gait_search config made this file). Rows repeating an index with the
+// same parameters keep the first.
+MatchedResults match_results(const GaitsCsv& csv, const GaitList& list, const std::string& path);
 
 // Writes `rows` with the gaits.csv header to `path` whole: to PATH.tmp, then renamed over PATH, so a reader
 // (or a crash) never sees half a file. Used for pareto.csv. Throws std::runtime_error if it cannot.

@@ -61,7 +61,8 @@ class GaitsJob final : public Job {
   GaitsJob(const RunConfig& cfg, const std::string& run_dir)
       : cfg_(cfg),
         search_(cfg.job().gait_search()),
-        gaits_(gait_list(search_)),
+        list_(gait_list(search_)),
+        gaits_(list_.gaits),
         csv_path_(run_dir + "/gaits.csv"),
         pareto_path_(run_dir + "/pareto.csv"),
         results_(gaits_.size()) {
@@ -70,7 +71,11 @@ class GaitsJob final : public Job {
     csv_.open(csv_path_, std::ios::app);
     if (!csv_) throw std::runtime_error("cannot open " + csv_path_ + " for appending");
     if (fs::file_size(csv_path_) == 0) csv_ << kGaitsCsvHeader << '\n' << std::flush;
-    spdlog::info("gait search: {} gaits ({}), {} done in {}, {} to run", gaits_.size(),
+    spdlog::info(
+        "gait search: {} gaits listed, {} duplicates skipped (a phase on a zero amplitude, or a repeated "
+        "point)",
+        list_.listed, list_.duplicates());
+    spdlog::info("gait search: {} distinct gaits ({}), {} done in {}, {} to run", gaits_.size(),
                  GaitSearch::Method_Name(search_.method()), resumed_, csv_path_, pending_.size());
   }
 
@@ -86,7 +91,7 @@ class GaitsJob final : public Job {
       *spec.mutable_policy()->mutable_gait() = g.to_proto();
       spec.set_chunk_frames(cfg_.network().chunk_frames());
       spec.set_tag("gait");
-      gait_of_episode_[table.add_episode(std::move(spec))] = g.index;
+      gait_of_episode_[table.add_episode(std::move(spec))] = pending_[next_ - 1];
     }
     if (dirty_ && now_s - last_pareto_s_ >= search_.pareto_every_s()) {
       write_pareto();
@@ -100,7 +105,7 @@ class GaitsJob final : public Job {
       spdlog::warn("gait search: episode {} is not one of this search's; ignored", ep.spec.episode_id());
       return;
     }
-    const uint64_t index = it->second;
+    const size_t pos = it->second;
     gait_of_episode_.erase(it);
     const auto& s = ep.summary;
     auto metric = [&](const char* k) {
@@ -108,7 +113,7 @@ class GaitsJob final : public Job {
       return m == s.metrics().end() ? std::numeric_limits<double>::quiet_NaN() : m->second;
     };
     GaitResult r;
-    r.gait = gaits_[index];
+    r.gait = gaits_[pos];
     r.ct = metric("ct");
     r.cl = metric("cl");
     r.cp = metric("cp");
@@ -120,7 +125,7 @@ class GaitsJob final : public Job {
     r.steps = s.steps();
     r.early_stop = s.early_stop();
     r.episode_id = s.episode_id();
-    add(std::move(r));
+    add(pos, std::move(r));
   }
 
   // A gait whose episode fails every attempt is a result of the search too (it cannot run in this env), so
@@ -130,14 +135,15 @@ class GaitsJob final : public Job {
     const auto it = gait_of_episode_.find(spec.episode_id());
     if (it == gait_of_episode_.end()) return;
     GaitResult r;
-    r.gait = gaits_[it->second];
+    const size_t pos = it->second;
+    r.gait = gaits_[pos];
     gait_of_episode_.erase(it);
     r.ct = r.cl = r.cp = r.eta = r.st = r.ret = std::numeric_limits<double>::quiet_NaN();
     r.early_stop = std::string(kAbandoned) + reason;
     r.episode_id = spec.episode_id();
     spdlog::warn("gait search: gait {} recorded as failed in {} ({}); delete its row there to run it again",
                  r.gait.index, csv_path_, r.early_stop);
-    add(std::move(r));
+    add(pos, std::move(r));
   }
 
   bool done() const override { return resumed_ + done_now_ >= gaits_.size(); }
@@ -159,10 +165,10 @@ class GaitsJob final : public Job {
     write_pareto();
     if (done())
       spdlog::info(
-          "gait search done: {} gaits, best C_T {}, best eta {}, {} early stops, {} abandoned, Pareto front "
-          "{} gaits in {}",
-          gaits_.size(), best_text(best_ct_, &GaitResult::ct), best_text(best_eta_, &GaitResult::eta),
-          early_stops_, abandoned_, front_size_, pareto_path_);
+          "gait search done: {} gaits ({} duplicates skipped), best C_T {}, best eta {}, {} early stops, {} "
+          "abandoned, Pareto front {} gaits in {}",
+          gaits_.size(), list_.duplicates(), best_text(best_ct_, &GaitResult::ct),
+          best_text(best_eta_, &GaitResult::eta), early_stops_, abandoned_, front_size_, pareto_path_);
   }
 
  private:
@@ -173,8 +179,9 @@ class GaitsJob final : public Job {
                    csv_path_);
       fs::resize_file(csv_path_, csv.complete_bytes);  // appending must start on a fresh line
     }
-    const auto done = match_results(csv, gaits_, csv_path_);
-    size_t n_done = 0;
+    const auto matched = match_results(csv, list_, csv_path_);
+    const auto& done = matched.done;
+    size_t n_done = matched.repeat_rows;
     for (const auto* r : done) n_done += r != nullptr;
     if (n_done > 0) {
       const std::string diff = env_difference(cfg_, run_dir);
@@ -186,9 +193,14 @@ class GaitsJob final : public Job {
             "their C_T and eta would not compare with new ones. Use a new --run-dir, or the env "
             "of that run");
     }
+    if (matched.repeat_rows)
+      spdlog::info("{}: {} rows are of gaits this search now skips as repeats of another; not used",
+                   csv_path_, matched.repeat_rows);
     for (size_t i = 0; i < gaits_.size(); ++i) {
       if (done[i]) {
-        record(*done[i]);
+        GaitResult r = *done[i];
+        r.gait = gaits_[i];  // canonical, also for a row written before canonical forms
+        record(i, std::move(r));
         ++resumed_;
       } else {
         pending_.push_back(i);
@@ -197,15 +209,15 @@ class GaitsJob final : public Job {
     dirty_ = true;  // the front of what was read, even if nothing new arrives
   }
 
-  void add(GaitResult r) {
+  void add(size_t pos, GaitResult r) {
     csv_ << gaits_csv_row(r) << '\n' << std::flush;
     if (!csv_) throw std::runtime_error("cannot write " + csv_path_ + ": check the disk of the run dir");
-    record(std::move(r));
+    record(pos, std::move(r));
     ++done_now_;
   }
 
-  void record(GaitResult r) {
-    const uint64_t i = r.gait.index;
+  // i: the gait's position in gaits_ (its index may be larger: skipped repeats leave gaps).
+  void record(size_t i, GaitResult r) {
     if (r.early_stop.starts_with(kAbandoned))
       ++abandoned_;
     else if (!r.early_stop.empty())
@@ -219,8 +231,8 @@ class GaitsJob final : public Job {
     dirty_ = true;
   }
 
-  std::string best_text(const std::optional<uint64_t>& i, double GaitResult::*field) const {
-    return i ? fmt::format("{:.4g} (gait {})", (*results_[*i]).*field, *i) : std::string("-");
+  std::string best_text(const std::optional<size_t>& i, double GaitResult::*field) const {
+    return i ? fmt::format("{:.4g} (gait {})", (*results_[*i]).*field, gaits_[*i].index) : std::string("-");
   }
 
   void write_pareto() {
@@ -237,16 +249,17 @@ class GaitsJob final : public Job {
 
   RunConfig cfg_;
   GaitSearch search_;
-  std::vector<Gait> gaits_;
+  GaitList list_;
+  const std::vector<Gait>& gaits_;  // list_.gaits: distinct, canonical; positions index the members below
   std::string csv_path_, pareto_path_;
   std::ofstream csv_;
-  std::vector<std::optional<GaitResult>> results_;  // by gait index
-  std::vector<uint64_t> pending_;                   // gait indices not in gaits.csv, in order
+  std::vector<std::optional<GaitResult>> results_;  // by position in gaits_
+  std::vector<size_t> pending_;                     // positions of the gaits not in gaits.csv, in order
   size_t next_ = 0;                                 // pending_[next_] is the next gait to lease
-  std::map<uint64_t, uint64_t> gait_of_episode_;    // episode id -> gait index, for leased gaits
+  std::map<uint64_t, size_t> gait_of_episode_;      // episode id -> position in gaits_, for leased gaits
   uint64_t resumed_ = 0, done_now_ = 0, early_stops_ = 0, abandoned_ = 0;
   size_t front_size_ = 0;
-  std::optional<uint64_t> best_ct_, best_eta_;
+  std::optional<size_t> best_ct_, best_eta_;  // positions in gaits_
   double start_s_ = -1, last_pareto_s_ = 0;
   bool dirty_ = false;
 };

@@ -28,7 +28,7 @@ printf '5,0,0.02,0.0' >>"$RUN/gaits.csv"  # half a row
 
 start_learner "$CFG" "$RUN" "$WORK/gaits2.log"
 grep -q "last line was cut off" "$WORK/gaits2.log" || fail "the torn line was not reported"
-grep -q "$TOTAL gaits (GRID), $before done in" "$WORK/gaits2.log" || fail "the search did not resume from gaits.csv"
+grep -q "$TOTAL distinct gaits (GRID), $before done in" "$WORK/gaits2.log" || fail "the search did not resume from gaits.csv"
 kill -CONT "$W1" "$W2"  # they find the restarted learner by themselves
 wait_for "! kill -0 $LEARNER 2>/dev/null" 90 || fail "the resumed search did not finish"
 wait "$LEARNER" && rc=0 || rc=$?

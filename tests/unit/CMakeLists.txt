@@ -15,6 +15,7 @@ fishrl_test(test_fish_period SOURCES test_fish_period.cpp LIBS fishrl_fish LABEL
 fishrl_test(test_fish_spin_up SOURCES test_fish_spin_up.cpp LIBS fishrl_fish LABEL physics)
 fishrl_test(test_fish_thrust SOURCES test_fish_thrust.cpp LIBS fishrl_fish fishrl_env LABEL physics)
 fishrl_test(test_gait_sampler SOURCES test_gait_sampler.cpp LIBS fishrl_gait_search LABEL unit)
+fishrl_test(test_gait_canonical SOURCES test_gait_canonical.cpp LIBS fishrl_gait_search LABEL unit)
 fishrl_test(test_pareto SOURCES test_pareto.cpp LIBS fishrl_gait_search LABEL unit)
 fishrl_test(test_gaits_csv SOURCES test_gaits_csv.cpp LIBS fishrl_gait_search LABEL unit)
 fishrl_test(test_gait_search_config SOURCES test_gait_search_config.cpp LIBS fishrl_gait_search LABEL unit)

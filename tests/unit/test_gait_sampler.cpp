@@ -41,16 +41,16 @@ bool one_per_cell(const std::vector<double>& x, size_t n) {
 
 TEST(GaitSampler, GridCountIsTheProductOfFreeAxes) {
   const auto s = search(kAmps +
-                        "omega { min: 6 max: 12 points: 2 } phase { min: 0 max: 0 } phase { min: 0 max: 0 } "
-                        "phase { min: 0 max: 1 points: 5 } phase { min: 0 max: 0 }");
-  EXPECT_EQ(gait_count(s), 3u * 4u * 2u * 5u);
-  const auto g = gait_list(s);
+                        "omega { min: 6 max: 12 points: 2 } phase { min: 0 max: 0 } "
+                        "phase { min: 0 max: 1 points: 5 } phase { min: 0 max: 0 } phase { min: 0 max: 0 }");
+  EXPECT_EQ(gait_count(s), 3u * 4u * 2u * 5u);  // p2 is free on a non-zero A2: no repeats
+  const auto g = gait_list(s).gaits;
   ASSERT_EQ(g.size(), 120u);
   for (size_t i = 0; i < g.size(); ++i) EXPECT_EQ(g[i].index, i);
   // p4 varies fastest, then p3 ..., A1 slowest; fixed axes hold their value; ends are exact.
-  EXPECT_DOUBLE_EQ(g[0].phase[2], 0.0);
-  EXPECT_DOUBLE_EQ(g[1].phase[2], 0.25);
-  EXPECT_DOUBLE_EQ(g[4].phase[2], 1.0);
+  EXPECT_DOUBLE_EQ(g[0].phase[1], 0.0);
+  EXPECT_DOUBLE_EQ(g[1].phase[1], 0.25);
+  EXPECT_DOUBLE_EQ(g[4].phase[1], 1.0);
   EXPECT_DOUBLE_EQ(g[5].omega, 12.0);
   EXPECT_DOUBLE_EQ(g[10].amplitude[2], 0.01);
   EXPECT_DOUBLE_EQ(g[119].amplitude[0], 0.03);
@@ -72,7 +72,7 @@ TEST(GaitSampler, NoPhasesMeansPhasesZeroAndAllFixedIsOneGait) {
   const auto s = search(
       "amplitude { min: 0.01 max: 0.01 } amplitude { min: 0 max: 0 } amplitude { min: 0 max: 0 } "
       "amplitude { min: 0 max: 0 } omega { min: 6 max: 6 }");
-  const auto g = gait_list(s);
+  const auto g = gait_list(s).gaits;
   ASSERT_EQ(g.size(), 1u);
   EXPECT_EQ(g[0].phase, (std::array<double, 4>{0, 0, 0, 0}));
   const auto t = g[0].to_proto();
@@ -85,10 +85,12 @@ TEST(GaitSampler, FullCirclePhaseLeavesTheRepeatedEndOut) {
   const auto s = search(kAmps +
                         "omega { min: 6 max: 6 } phase { min: 0 max: 0 } phase { min: 0 max: 0 } "
                         "phase { min: 0 max: 6.283185307179586 points: 4 } phase { min: 0 max: 0 }");
-  const auto g = gait_list(s);
-  ASSERT_EQ(g.size(), 3u * 4u * 4u);
+  const auto l = gait_list(s);
+  // 3 A1 x 4 A3 x 4 p3, but on A3 = 0 the 4 phases are one gait: 3 x 3 repeats of it.
+  EXPECT_EQ(l.listed, 3u * 4u * 4u);
+  ASSERT_EQ(l.gaits.size(), 3u * 4u * 4u - 9u);
   std::set<double> p;
-  for (const auto& x : g) p.insert(x.phase[2]);
+  for (const auto& x : l.gaits) p.insert(x.phase[2]);
   ASSERT_EQ(p.size(), 4u);
   EXPECT_NEAR(*p.rbegin(), 1.5 * std::numbers::pi, 1e-12);  // 0, pi/2, pi, 3pi/2: no 2 pi
 }
@@ -97,7 +99,7 @@ TEST(GaitSampler, SameConfigSameList) {
   for (const char* method : {"GRID", "SOBOL", "HALTON"}) {
     const std::string text =
         kAmps + "omega { min: 6 max: 12 points: 2 } method: " + method + " samples: 37 seed: 5";
-    const auto a = gait_list(search(text)), b = gait_list(search(text));
+    const auto a = gait_list(search(text)).gaits, b = gait_list(search(text)).gaits;
     ASSERT_EQ(a.size(), b.size()) << method;
     for (size_t i = 0; i < a.size(); ++i) {
       EXPECT_EQ(a[i].index, b[i].index);
@@ -115,7 +117,7 @@ TEST(GaitSampler, SamplesStayInRangesAndFixedAxesStayFixed) {
                             "omega { min: 5 max: 20 } phase { min: 0 max: 0 } phase { min: -1 max: 1 } "
                             "phase { min: 0 max: 6.283185307179586 } phase { min: 0.5 max: 0.5 } method: " +
                             method + " samples: 200 seed: " + std::to_string(seed));
-      const auto g = gait_list(s);
+      const auto g = gait_list(s).gaits;
       ASSERT_EQ(g.size(), 200u);
       for (const auto& x : g) {
         EXPECT_GE(x.amplitude[0], 0.01);
@@ -127,16 +129,18 @@ TEST(GaitSampler, SamplesStayInRangesAndFixedAxesStayFixed) {
         EXPECT_GE(x.omega, 5.0);
         EXPECT_LT(x.omega, 20.0);
         EXPECT_EQ(x.phase[0], 0.0);
-        EXPECT_GE(x.phase[1], -1.0);
-        EXPECT_LT(x.phase[1], 1.0);
-        EXPECT_EQ(x.phase[3], 0.5);
+        // [-1, 1) wrapped onto the circle: [0, 1) and [2 pi - 1, 2 pi).
+        EXPECT_TRUE(x.phase[1] >= 0 && (x.phase[1] < 1.0 || x.phase[1] >= 2 * std::numbers::pi - 1.0))
+            << x.phase[1];
+        EXPECT_LT(x.phase[1], 2 * std::numbers::pi);
+        EXPECT_EQ(x.phase[3], 0.0);  // fixed at 0.5, but on A4 = 0: canonical 0
       }
     }
 }
 
 TEST(GaitSampler, LargerBudgetExtendsTheSameSample) {
   const std::string base = kAmps + "omega { min: 5 max: 20 } method: SOBOL seed: 9 samples: ";
-  const auto a = gait_list(search(base + "16")), b = gait_list(search(base + "64"));
+  const auto a = gait_list(search(base + "16")).gaits, b = gait_list(search(base + "64")).gaits;
   for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i].same_parameters(b[i])) << i;
 }
 

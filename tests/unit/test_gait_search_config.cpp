@@ -81,6 +81,15 @@ TEST(GaitSearchConfig, CountsAndPresence) {
   EXPECT_EQ(error_of("job { mode: BC gait_search { keep_best: 3 rank_by: ETA } }"), "");
 }
 
+TEST(GaitSearchConfig, AFullCircleOfPhaseMayBeWrittenRound) {
+  const std::string phases =
+      "    phase { min: 0 max: 6.2832 }\n    phase { min: -6.2832 max: 0 }\n"
+      "    phase { min: -3.1416 max: 3.1416 }\n    phase { min: 0 max: 6.283185307179586 }\n";
+  EXPECT_EQ(error_of(kHead + kFour + kOmega + phases + "    method: SOBOL\n" + kTail), "");
+  const std::string e = error_of(kHead + kFour + kOmega + "    phase { min: 0 max: 6.3 }\n" + kTail);
+  EXPECT_NE(e.find("job.gait_search.phase[0].max"), std::string::npos) << e;
+}
+
 TEST(GaitSearchConfig, HugeGridIsRefused) {
   std::string four;
   for (int i = 0; i < 4; ++i) four += "    amplitude { min: 0 max: 0.03 points: 100 }\n";

@@ -18,16 +18,19 @@ std::string tmp_path(const std::string& name) {
   return (fs::temp_directory_path() / (name + "-" + std::to_string(getpid()) + ".csv")).string();
 }
 
-std::vector<Gait> grid(double tail_max) {
+GaitList grid_list(double tail_max, const std::string& phases = "") {
   const auto cfg = parse_config_text(
       "env { fish {} } job { mode: GAITS gait_search { amplitude { min: 0 max: 0 } amplitude { min: 0.01 "
       "max: 0.01 } "
       "amplitude { min: 0.01 max: " +
           std::to_string(tail_max) +
-          " points: 3 } amplitude { min: 0 max: 0 } omega { min: 6.2832 max: 12.5664 points: 2 } } }",
+          " points: 3 } amplitude { min: 0 max: 0 } omega { min: 6.2832 max: 12.5664 points: 2 } " + phases +
+          " } }",
       "t.pbtxt");
   return gait_list(cfg.job().gait_search());
 }
+
+std::vector<Gait> grid(double tail_max) { return grid_list(tail_max).gaits; }
 
 GaitResult result(const Gait& g, double ct, double eta, double ret, uint64_t episode, std::string stop = "") {
   GaitResult r;
@@ -78,7 +81,7 @@ TEST(GaitsCsv, RoundTripIsExact) {
   EXPECT_EQ(r.line, 2);
   EXPECT_EQ(csv.rows[1].early_stop, "link 3 angle; beyond limit ");  // no comma, no line break
   EXPECT_FALSE(csv.rows[1].performance().usable);
-  const auto done = match_results(csv, g, p);
+  const auto done = match_results(csv, grid_list(0.03), p).done;
   EXPECT_EQ(done[3], &csv.rows[0]);
   EXPECT_EQ(done[0], &csv.rows[1]);
   EXPECT_EQ(done[1], nullptr);
@@ -125,14 +128,15 @@ TEST(GaitsCsv, DamagedLineOrHeaderNamesFileAndLine) {
 }
 
 TEST(GaitsCsv, AnotherSearchIsDetected) {
-  const auto old_grid = grid(0.03), new_grid = grid(0.02);
+  const auto old_list = grid_list(0.03), new_list = grid_list(0.02);
+  const auto& old_grid = old_list.gaits;
   const auto p = tmp_path("gaits-other");
   // Gait 0 is the same in both grids (tail amplitude 0.01), gait 2 is not (0.02 vs 0.015).
   write(p, file_text({result(old_grid[0], 0.1, 0.2, -1, 1), result(old_grid[2], 0.2, 0.1, -2, 2)}));
   const auto csv = read_gaits_csv(p);
-  EXPECT_NO_THROW(match_results(csv, old_grid, p));
+  EXPECT_NO_THROW(match_results(csv, old_list, p));
   try {
-    match_results(csv, new_grid, p);
+    match_results(csv, new_list, p);
     FAIL() << "mismatched config accepted";
   } catch (const GaitsCsvError& e) {
     const std::string m = e.what();
@@ -140,7 +144,9 @@ TEST(GaitsCsv, AnotherSearchIsDetected) {
     EXPECT_NE(m.find("another job.gait_search"), std::string::npos) << m;
   }
   // An index beyond the new search.
-  std::vector<Gait> shorter(old_grid.begin(), old_grid.begin() + 2);
+  GaitList shorter = old_list;
+  shorter.gaits.resize(2);
+  shorter.listed = 2;
   EXPECT_THROW(match_results(csv, shorter, p), GaitsCsvError);
   fs::remove(p);
 }
@@ -168,5 +174,44 @@ TEST(GaitsCsv, WriteWholeFileReplacesAtomically) {
   ASSERT_EQ(csv.rows.size(), 1u);
   EXPECT_EQ(csv.rows[0].gait.index, 5u);
   EXPECT_FALSE(fs::exists(p + ".tmp"));
+  fs::remove(p);
+}
+
+TEST(GaitsCsv, RowsWrittenBeforeCanonicalFormsStillMatch) {
+  // p1 in -pi .. 0 on A1 = 0 (points 2): indices 1, 3, ... repeat 0, 2, ...; p3 = -1 wraps to 2 pi - 1.
+  const std::string phases =
+      "phase { min: -3.141592653589793 max: 0 points: 2 } phase { min: 0 max: 0 } phase { min: -1 max: -1 } "
+      "phase { min: 0 max: 0 }";
+  const auto l = grid_list(0.03, phases);
+  ASSERT_EQ(l.listed, 12u);
+  ASSERT_EQ(l.gaits.size(), 6u);
+  EXPECT_EQ(l.gaits[1].index, 2u);
+  // An old run dir's rows: raw phases, at kept and at skipped indices.
+  auto raw = [&](uint64_t index, double p1) {
+    Gait g = l.gaits[l.position(l.kept_index(index))];
+    g.index = index;
+    g.phase[0] = p1;
+    g.phase[2] = -1;
+    return g;
+  };
+  const auto p = tmp_path("gaits-legacy");
+  write(p, file_text({result(raw(0, -3.141592653589793), 0.1, 0.2, -1, 1), result(raw(1, 0), 0.1, 0.2, -1, 2),
+                      result(raw(2, -3.141592653589793), 0.2, 0.1, -2, 3)}));
+  const auto csv = read_gaits_csv(p);
+  const auto m = match_results(csv, l, p);
+  EXPECT_EQ(m.repeat_rows, 1u);
+  EXPECT_EQ(m.done[0], &csv.rows[0]);
+  EXPECT_EQ(m.done[1], &csv.rows[2]);
+  EXPECT_EQ(m.done[2], nullptr);
+  // A row at a skipped index that is not the gait it would repeat: another search.
+  Gait other = raw(3, 0);
+  other.amplitude[2] = 0.025;
+  write(p, file_text({result(other, 0.1, 0.2, -1, 1)}));
+  try {
+    match_results(read_gaits_csv(p), l, p);
+    FAIL() << "mismatched repeat accepted";
+  } catch (const GaitsCsvError& e) {
+    EXPECT_NE(std::string(e.what()).find("(as gait 2, which it repeats)"), std::string::npos) << e.what();
+  }
   fs::remove(p);
 }

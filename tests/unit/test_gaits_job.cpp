@@ -200,3 +200,57 @@ TEST(GaitsJob, AGaitThatFailsEveryAttemptIsRecordedAsFailedAndTheSearchEnds) {
   EXPECT_NE(again->status(0).find("abandoned 1"), std::string::npos) << again->status(0);
   fs::remove_all(dir);
 }
+
+TEST(GaitsJob, ASearchWithSkippedRepeatsFinishesAndResumesOnItsIndices) {
+  // A2 in {0, 0.01} x p2 in {0, pi}: on A2 = 0 the two phases are one gait, so of the 24 grid points the 6
+  // odd indices below 12 are skipped and the search runs 18 gaits keyed by their grid index.
+  std::string text = kConfig;
+  text.replace(text.find("amplitude { min: 0.01 max: 0.02 points: 2 }"), 44,
+               "amplitude { min: 0 max: 0.01 points: 2 }");
+  text.replace(text.find("omega { min: 6 max: 12 points: 2 }"), 35,
+               "omega { min: 6 max: 12 points: 2 } phase { min: 0 max: 0 } "
+               "phase { min: 0 max: 3.141592653589793 points: 2 } phase { min: 0 max: 0 } "
+               "phase { min: 0 max: 0 }");
+  const auto cfg = parse_config_text(text, "gaps.pbtxt");
+  const auto dir = fresh_dir("gaits-job-gaps");
+  {
+    auto job = make_gaits_job(cfg, dir);
+    LeaseTable t(3);
+    job->poll(t, 0);
+    EXPECT_EQ(t.queued(), 18u);
+    for (int i = 0; i < 7; ++i) job->on_episode(std::move(*run_one(t, "a")));
+    EXPECT_NE(job->status(1).find("gaits 7/18"), std::string::npos) << job->status(1);
+  }  // a crash
+  {
+    auto job = make_gaits_job(cfg, dir);
+    LeaseTable t(3);
+    t.start_ids_after(100);
+    job->poll(t, 0);
+    EXPECT_EQ(t.queued(), 11u);
+    EXPECT_NE(job->status(0).find("(7 resumed)"), std::string::npos) << job->status(0);
+    while (auto ep = run_one(t, "b")) job->on_episode(std::move(*ep));
+    EXPECT_TRUE(job->done());
+    // ct = 10 (A3 - A2) is largest for A2 = 0, A3 = 0.03: grid index 8 (position 4 in the list).
+    EXPECT_NE(job->status(1).find("gaits 18/18"), std::string::npos) << job->status(1);
+    EXPECT_NE(job->status(1).find("best C_T 0.3 (gait 8)"), std::string::npos) << job->status(1);
+    job->on_shutdown();
+  }
+  const auto csv = read_gaits_csv(dir + "/gaits.csv");
+  ASSERT_EQ(csv.rows.size(), 18u);
+  std::set<uint64_t> idx;
+  for (const auto& r : csv.rows) {
+    idx.insert(r.gait.index);
+    EXPECT_FALSE(r.gait.index < 12 && r.gait.index % 2 == 1) << r.gait.index;  // a skipped repeat
+    if (r.gait.amplitude[1] == 0) {
+      EXPECT_EQ(r.gait.phase[1], 0.0);
+    }
+  }
+  EXPECT_EQ(idx.size(), 18u);
+  EXPECT_EQ(*idx.rbegin(), 23u);
+  const auto front = read_gaits_csv(dir + "/pareto.csv");
+  ASSERT_EQ(front.rows.size(), 2u);  // A2 0, A3 0.03 at both omegas
+  for (const auto& r : front.rows) EXPECT_TRUE(r.gait.index == 8 || r.gait.index == 10) << r.gait.index;
+  EXPECT_EQ(best_gait_episode_ids(dir + "/gaits.csv", GaitRank::kCt, 30).size(), 18u);
+  EXPECT_TRUE(make_gaits_job(cfg, dir)->done());
+  fs::remove_all(dir);
+}
