@@ -24,13 +24,13 @@ double lateral_penalty(double y) { return -std::max(std::abs(y) - 5.0, 0.0); }
 
 RewardTerms step_reward(const RewardParams& p, double impulse_x, double work,
                         const std::array<double, 3>& theta_deg, const std::array<double, 3>& ddtheta_rad,
-                        double y_links, bool early_stop) {
+                        double y_penalty_units, bool early_stop) {
   RewardTerms r;
   r.thrust = p.alpha * p.s_thrust * symlog(impulse_x / p.s_thrust);
   r.work = -p.beta * p.s_work * symlog(work / p.s_work);
   r.posture = posture_penalty(theta_deg);
   r.accel = accel_penalty(ddtheta_rad);
-  r.lateral = lateral_penalty(y_links);
+  r.lateral = lateral_penalty(y_penalty_units);
   r.early = early_stop ? p.early_stop_penalty : 0.0;
   return r;
 }

@@ -33,13 +33,14 @@ double posture_penalty(const std::array<double, 3>& theta_deg);
 // (radians per control step, per step) between consecutive steps.
 double accel_penalty(const std::array<double, 3>& ddtheta_rad);
 
-// xi_y = 5 - max(|y|, 5), y the lateral position of joint 0 in link lengths L.
-double lateral_penalty(double y_links);
+// xi_y = 5 - max(|y|, 5), y the lateral position of joint 0 in the penalty's unit
+// (env.fish.lateral_penalty_unit; the fish env converts).
+double lateral_penalty(double y_units);
 
 // All terms of one control step. impulse_x: thrust impulse over the step (upstream force x time);
 // work: input work over the step (energy the links put into the fluid).
 RewardTerms step_reward(const RewardParams& p, double impulse_x, double work,
                         const std::array<double, 3>& theta_deg, const std::array<double, 3>& ddtheta_rad,
-                        double y_links, bool early_stop);
+                        double y_penalty_units, bool early_stop);
 
 }  // namespace fishrl

@@ -3,7 +3,8 @@
 # figures over seeds (training_curves.png, pareto.png, pareto_bc.png) and one summary table. Run directories:
 # OUT/<config name>/seed<k>/.
 #   deploy/run-study.sh --out DIR [--seeds S] [--workers N] [--bin DIR] CONFIG...
-# A finished run (its summary.csv exists) is skipped, so an interrupted study continues where it stopped.
+# A finished run (its summary.csv exists) is skipped and a started one (its config.pbtxt exists) resumed, so an
+# interrupted study continues where it stopped.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 OUT=""
@@ -38,6 +39,14 @@ for c in "${CONFIGS[@]}"; do
       continue
     fi
     mkdir -p "$dir"
+    if [[ -f "$dir/config.pbtxt" ]]; then
+      t0=$(date +%s)
+      echo "[run-study] $name seed $s: resuming $dir" >&2
+      "$ROOT/deploy/run-local.sh" --resume --run-dir "$dir" --workers "$WORKERS" --bin "$BIN" \
+        || echo "[run-study] $name seed $s FAILED (see $dir/logs/learner.log); going on" >&2
+      echo "[run-study] $name seed $s took $(( $(date +%s) - t0 )) s" >&2
+      continue
+    fi
     # The seed is the config's; set it by rewriting the top-level `seed:` line (or adding one).
     if grep -q '^seed:' "$c"; then
       sed "s/^seed:.*/seed: $s/" "$c" >"$dir/study-config.pbtxt"

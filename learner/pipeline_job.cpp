@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <functional>
+#include <optional>
 
 #include "bc_job.h"
 #include "checkpoint.h"
@@ -39,17 +40,19 @@ EvalResult from_summary(const std::string& label, const std::string& what,
   return r;
 }
 
-// One trig gait, leased once (the summary's baseline when there was no search).
+// One trig gait, leased once: the summary's baseline when there was no search, and the best gait again on
+// a finer grid.
 class GaitEvalJob final : public Job {
  public:
-  GaitEvalJob(const RunConfig& cfg, EvalDone done) : cfg_(cfg), done_cb_(std::move(done)) {}
+  GaitEvalJob(const RunConfig& cfg, const TrigGait& gait, EvalDone done)
+      : cfg_(cfg), gait_(gait), done_cb_(std::move(done)) {}
   std::string name() const override { return "eval-gait"; }
   void poll(LeaseTable& table, double) override {
     if (queued_) return;
     wire::EpisodeSpec spec;
     spec.set_seed(cfg_.seed() * 7777ull);
     *spec.mutable_env() = cfg_.env();
-    *spec.mutable_policy()->mutable_gait() = cfg_.job().gait();
+    *spec.mutable_policy()->mutable_gait() = gait_;
     spec.set_chunk_frames(cfg_.network().chunk_frames());
     spec.set_tag("eval-gait");
     episode_ = table.add_episode(std::move(spec));
@@ -70,6 +73,7 @@ class GaitEvalJob final : public Job {
 
  private:
   RunConfig cfg_;
+  TrigGait gait_;
   EvalDone done_cb_;
   bool queued_ = false;
   uint64_t episode_ = 0;
@@ -154,13 +158,21 @@ class StudyPipelineJob final : public Job {
          }});
     stages_.push_back({"eval PPO checkpoints", [this] { return make_checkpoint_evals(); }});
     if (gait_dir_.empty() && cfg.job().has_gait())
-      stages_.push_back({"eval reference gait", [this] {
-                           return std::make_unique<GaitEvalJob>(cfg_, [this](auto& eps, auto& failure) {
-                             results_.insert(
-                                 results_.begin(),
-                                 from_summary("best trig gait", "job.gait (reference)", eps, failure));
-                           });
-                         }});
+      stages_.push_back(
+          {"eval reference gait", [this] {
+             return std::make_unique<GaitEvalJob>(cfg_, cfg_.job().gait(), [this](auto& eps, auto& failure) {
+               results_.insert(results_.begin(),
+                               from_summary("best trig gait", "job.gait (reference)", eps, failure));
+             });
+           }});
+    for (uint32_t f : cfg.job().refine_factors())
+      if (f < 2 || uint64_t(f) * cfg.env().fish().resolution() > 512)
+        throw std::invalid_argument(fmt::format(
+            "job.refine_factors: {} x env.fish.resolution {} must be a factor >= 2 giving at most 512 cells "
+            "per L*",
+            f, cfg.env().fish().resolution()));
+    if (cfg.job().refine_factors_size() > 0 || !gait_dir_.empty())
+      stages_.push_back({"refinement check", [this] { return make_refinement_evals(); }});
   }
 
   std::string name() const override { return "pipeline"; }
@@ -237,17 +249,83 @@ class StudyPipelineJob final : public Job {
     return std::make_unique<EvalSequenceJob>(std::move(evals));
   }
 
+  // "PPO final": as for the gaits (pareto.h), chosen among policies that swim to the time limit. An episode
+  // cut short by a limit is not a gait; measured: TPPO's best return on 200-step episodes was a sideways
+  // slide into the wall (C_T 0.84 at C_L 3.6) that a longer episode would lose. `full` counts those.
+  const EvalResult* choose_final(size_t& full) const {
+    const EvalResult* best = nullptr;
+    full = 0;
+    for (auto& e : ppo_evals_) full += e.failed.empty() && e.early_stop.empty();
+    for (auto& e : ppo_evals_)
+      if (e.failed.empty() && (full == 0 || e.early_stop.empty()) && (!best || e.ret > best->ret)) best = &e;
+    return best;
+  }
+
+  // The search's own ranking (pareto.h): by return, among gaits that ran to the time limit.
+  std::optional<GaitResult> best_gait_row() const {
+    if (gait_dir_.empty()) return std::nullopt;
+    const GaitsCsv g = read_gaits_csv(gait_dir_ + "/gaits.csv");
+    std::vector<GaitPerformance> perf;
+    for (auto& r : g.rows) perf.push_back(r.performance());
+    const auto top = best_gaits(perf, GaitRank::kReturn, 1);
+    if (top.empty()) return std::nullopt;
+    return g.rows[top.front()];
+  }
+
+  // The best gait, the BC start and the PPO final at resolution x each of job.refine_factors.
+  std::unique_ptr<Job> make_refinement_evals() {
+    std::vector<EvalSequenceJob::Make> evals;
+    std::optional<TrigGait> gait;
+    std::string gait_what = "job.gait (reference)";
+    if (cfg_.job().has_gait()) gait = cfg_.job().gait();
+    try {
+      if (auto row = best_gait_row()) gait = row->gait.to_proto(), gait_what = row->gait.describe();
+    } catch (const std::exception& e) {
+      spdlog::error("pipeline: refinement check: cannot read the gait search's results: {}", e.what());
+    }
+    size_t full = 0;
+    const EvalResult* final = choose_final(full);
+    const std::string bc = cfg_.job().pipeline_bc() ? ppo::latest_checkpoint(run_dir_ + "/bc") : "";
+    // Factor 1: the best gait again on the training grid, for the metrics gaits.csv does not keep (C_T, C_P,
+    // eta with and without the viscous force).
+    std::vector<uint32_t> factors = {1};
+    factors.insert(factors.end(), cfg_.job().refine_factors().begin(), cfg_.job().refine_factors().end());
+    for (uint32_t f : factors) {
+      RunConfig fine = cfg_;
+      const uint32_t res = f * cfg_.env().fish().resolution();
+      fine.mutable_env()->mutable_fish()->set_resolution(res);
+      auto keep = [this, res](const std::string& label, const std::string& what) {
+        return [this, res, label, what](auto& eps, auto& failure) {
+          EvalResult r = from_summary(label, what, eps, failure);
+          r.resolution = res;
+          if (res == cfg_.env().fish().resolution())
+            gait_again_ = r;
+          else
+            refined_.push_back(r);
+        };
+      };
+      if (gait)
+        evals.push_back([fine, g = *gait, cb = keep("best trig gait", gait_what)] {
+          return std::make_unique<GaitEvalJob>(fine, g, cb);
+        });
+      if (f == 1) continue;
+      if (!bc.empty())
+        evals.push_back([fine, bc, cb = keep("BC start", bc), n = cfg_.job().eval_episodes()] {
+          return make_eval_job(fine, bc, n, cb);
+        });
+      if (final)
+        evals.push_back([fine, ck = final->what, cb = keep("PPO final", final->what),
+                         n = cfg_.job().eval_episodes()] { return make_eval_job(fine, ck, n, cb); });
+    }
+    return std::make_unique<EvalSequenceJob>(std::move(evals));
+  }
+
   void finish() {
     finished_ = true;
     stage_.reset();
-    // As for the gaits (pareto.h): "final" is chosen among policies that swim to the time limit. An episode
-    // cut short by a limit is not a gait; measured: TPPO's best return on 200-step episodes was a sideways
-    // slide into the wall (C_T 0.84 at C_L 3.6) that a longer episode would lose.
-    const EvalResult* best = nullptr;
     size_t full = 0;
-    for (auto& e : ppo_evals_) full += e.failed.empty() && e.early_stop.empty();
+    const EvalResult* best = choose_final(full);
     for (auto& e : ppo_evals_) {
-      if (e.failed.empty() && (full == 0 || e.early_stop.empty()) && (!best || e.ret > best->ret)) best = &e;
       if (e.what == last_ckpt_) {
         EvalResult l = e;
         l.label = "PPO last";
@@ -274,13 +352,8 @@ class StudyPipelineJob final : public Job {
     }
     if (!gait_dir_.empty()) {
       try {
-        const GaitsCsv g = read_gaits_csv(gait_dir_ + "/gaits.csv");
-        // The search's own ranking (pareto.h): by return, among gaits that ran to the time limit.
-        std::vector<GaitPerformance> perf;
-        for (auto& r : g.rows) perf.push_back(r.performance());
-        const auto top = best_gaits(perf, GaitRank::kReturn, 1);
-        if (!top.empty()) {
-          const GaitResult* best = &g.rows[top.front()];
+        if (const auto row = best_gait_row()) {
+          const GaitResult* best = &*row;
           EvalResult e;
           e.label = "best trig gait", e.what = best->gait.describe();
           e.ret = best->ret;
@@ -288,6 +361,8 @@ class StudyPipelineJob final : public Job {
               {"ct", best->ct}, {"cl", best->cl}, {"cp", best->cp}, {"eta", best->eta}, {"st", best->st}};
           e.steps = best->steps;
           e.early_stop = best->early_stop;
+          // The same deterministic episode run again knows every metric.
+          if (gait_again_ && gait_again_->failed.empty()) e.metrics = gait_again_->metrics;
           results_.insert(results_.begin(), e);
         }
       } catch (const std::exception& e) {
@@ -295,7 +370,9 @@ class StudyPipelineJob final : public Job {
       }
     }
     try {
-      const std::string md = write_run_summary(run_dir_, cfg_, results_, times_);
+      std::vector<EvalResult> all = results_;
+      all.insert(all.end(), refined_.begin(), refined_.end());
+      const std::string md = write_run_summary(run_dir_, cfg_, all, times_);
       spdlog::info("pipeline: done; summary in {}", md);
       for (auto& r : results_)
         if (r.failed.empty())
@@ -315,7 +392,8 @@ class StudyPipelineJob final : public Job {
   size_t next_ = 0;
   std::unique_ptr<Job> stage_;
   double stage_start_s_ = 0;
-  std::vector<EvalResult> results_, ppo_evals_;
+  std::vector<EvalResult> results_, ppo_evals_, refined_;
+  std::optional<EvalResult> gait_again_;
   std::string last_ckpt_;
   std::vector<StageTime> times_;
   bool finished_ = false;

@@ -111,21 +111,32 @@ class PpoJob final : public Job {
     }
     if (done_) return;
     const uint64_t need = cfg_.ppo().num_steps();
+    const uint64_t per_update = cfg_.ppo().episodes_per_update();
     const uint64_t max_steps = cfg_.env().max_steps();
     if (max_lag > 0) {
-      // Asynchronous: train as soon as a round's frames are in, while episodes of older versions (within
+      // Asynchronous: train as soon as a round is in, while episodes of older versions (within
       // max_policy_lag) keep coming; keep about a round of episodes in flight at all times.
-      if (!training_.valid() && frames_ >= need) start_training();
-      const uint64_t in_flight = std::max<uint64_t>(2, (need + max_steps - 1) / max_steps);
+      if (!training_.valid() && round_ready()) start_training();
+      const uint64_t round = per_update ? per_update : (need + max_steps - 1) / max_steps;
+      const uint64_t in_flight = std::max<uint64_t>(2, round);
       while (outstanding_ < in_flight) queue_episode(table);
       return;
     }
-    if (frames_ >= need && outstanding_ == 0) {
+    if (round_ready() && outstanding_ == 0) {
       start_training();
       return;
     }
-    // Queue enough episodes to finish the round, assuming each runs to the time limit.
-    while (frames_ + outstanding_ * max_steps < need) queue_episode(table);
+    // Queue enough episodes to finish the round (a round of frames assumes each runs to the time limit).
+    if (per_update)
+      while (batch_.size() + outstanding_ < per_update) queue_episode(table);
+    else
+      while (frames_ + outstanding_ * max_steps < need) queue_episode(table);
+  }
+
+  // A round is num_steps frames, or with ppo.episodes_per_update N episodes whatever their length.
+  bool round_ready() const {
+    const uint64_t per_update = cfg_.ppo().episodes_per_update();
+    return per_update ? batch_.size() >= per_update : frames_ >= cfg_.ppo().num_steps();
   }
 
   void start_training() {
@@ -133,13 +144,14 @@ class PpoJob final : public Job {
     // whatever is now beyond the lag bound (relative to the weights being updated) is dropped and counted.
     std::vector<ppo::Trajectory> batch, rest;
     const uint64_t current = L_->version(), need = cfg_.ppo().num_steps();
+    const uint64_t per_update = cfg_.ppo().episodes_per_update();
     uint64_t taken = 0;
     for (auto& t : batch_) {
       if (current - t.weights_version > cfg_.learner().max_policy_lag()) {
         ++stale_;
         continue;
       }
-      if (taken < need) {
+      if (per_update ? batch.size() < per_update : taken < need) {
         taken += t.size();
         batch.push_back(std::move(t));
       } else {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 
@@ -37,25 +38,39 @@ std::string json_escape(const std::string& s) {
 }  // namespace
 
 std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
-                              const std::vector<EvalResult>& results, const std::vector<StageTime>& times) {
+                              const std::vector<EvalResult>& all, const std::vector<StageTime>& times) {
   const auto& f = cfg.env().fish();
+  std::vector<EvalResult> results, refined;  // on the run's grid; on finer grids
+  for (auto& r : all) (r.resolution == 0 || r.resolution == f.resolution() ? results : refined).push_back(r);
+  const bool pressure_only = f.reward_loads() == FishConfig::PRESSURE;
   std::string md = fmt::format("# {}: summary\n\n", cfg.name());
   md += fmt::format(
       "Reward preference alpha = {}, beta = {} (s_I = {}, s_W = {}); {} cells per L*, Re {}, {} steps of {} "
       "per "
       "episode. Every row is one deterministic episode of the same environment (C_T, C_P, eta over the "
-      "last whole periods).\n\n",
+      "last whole periods). C_T, C_P, eta are given with the viscous force (the force on the body) and "
+      "from the surface pressure alone (what Lily-Pad, the paper's solver, integrates); the reward uses {} "
+      "(env.fish.reward_loads).\n\n",
       f.alpha(), f.beta(), f.s_thrust(), f.s_work(), f.resolution(), f.reynolds(), cfg.env().max_steps(),
-      f.control_dt());
-  md += "| policy | return | C_T | C_L | C_P | eta | St | steps | early stop | what |\n";
-  md += "|---|---:|---:|---:|---:|---:|---:|---:|---|---|\n";
+      f.control_dt(), pressure_only ? "the pressure alone" : "pressure and viscous force");
+  md +=
+      "| policy | return | C_T | C_P | eta | C_T (p only) | C_P (p only) | eta (p only) | C_L | St | steps | "
+      "early stop | what |\n";
+  md += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n";
+  // Rows from gaits.csv know only the headline coefficients: "-" where a split is unknown.
+  auto num = [](const EvalResult& r, const char* k) {
+    auto it = r.metrics.find(k);
+    return it == r.metrics.end() ? std::string("-") : fmt::format("{:.4f}", it->second);
+  };
   for (auto& r : results)
-    md +=
-        r.failed.empty()
-            ? fmt::format("| {} | {:.2f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.3f} | {} | {} | {} |\n",
-                          r.label, r.ret, metric(r, "ct"), metric(r, "cl"), metric(r, "cp"), metric(r, "eta"),
-                          metric(r, "st"), r.steps, r.early_stop.empty() ? "-" : r.early_stop, r.what)
-            : fmt::format("| {} | - | - | - | - | - | - | - | {} | {} |\n", r.label, r.failed, r.what);
+    md += r.failed.empty()
+              ? fmt::format(
+                    "| {} | {:.2f} | {} | {} | {} | {} | {} | {} | {:.4f} | {:.3f} | {} | {} | {} |\n",
+                    r.label, r.ret, num(r, "ct_total"), num(r, "cp_total"), num(r, "eta_total"),
+                    num(r, "ct_pressure"), num(r, "cp_pressure"), num(r, "eta_pressure"), metric(r, "cl"),
+                    metric(r, "st"), r.steps, r.early_stop.empty() ? "-" : r.early_stop, r.what)
+              : fmt::format("| {} | - | - | - | - | - | - | - | - | - | - | {} | {} |\n", r.label, r.failed,
+                            r.what);
   // A failed evaluation has no numbers to compare.
   auto usable = [&](const char* label) {
     const EvalResult* r = find(results, label);
@@ -71,6 +86,48 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
   if (ppo && bc)
     md += fmt::format("PPO final against its BC start: return {:+.2f} ({}).\n", ppo->ret - bc->ret,
                       ppo->ret > bc->ret ? "better" : "NOT better");
+  if (!refined.empty()) {
+    // A result counts only where it survives refinement (DESIGN.md): the same policies on finer grids.
+    md += fmt::format(
+        "\n## Refinement check\n\nThe same deterministic policies evaluated on finer grids (trained and "
+        "selected at {} cells per L*).\n\n",
+        f.resolution());
+    md +=
+        "| policy | cells per L* | return | C_T | C_P | eta | C_T (p only) | eta (p only) | steps | early "
+        "stop |\n";
+    md += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+    std::vector<uint32_t> grids;
+    for (auto& r : refined)
+      if (std::find(grids.begin(), grids.end(), r.resolution) == grids.end()) grids.push_back(r.resolution);
+    auto row = [&](const EvalResult& r, uint32_t res) {
+      return r.failed.empty()
+                 ? fmt::format("| {} | {} | {:.2f} | {} | {} | {} | {} | {} | {} | {} |\n", r.label, res,
+                               r.ret, num(r, "ct_total"), num(r, "cp_total"), num(r, "eta_total"),
+                               num(r, "ct_pressure"), num(r, "eta_pressure"), r.steps,
+                               r.early_stop.empty() ? "-" : r.early_stop)
+                 : fmt::format("| {} | {} | - | - | - | - | - | - | - | {} |\n", r.label, res, r.failed);
+    };
+    for (const char* label : {"best trig gait", "BC start", "PPO final"}) {
+      if (const EvalResult* r = find(results, label)) md += row(*r, f.resolution());
+      for (uint32_t g : grids)
+        for (auto& r : refined)
+          if (r.resolution == g && r.label == label) md += row(r, g);
+    }
+    md += "\n";
+    for (uint32_t g : grids) {
+      const EvalResult *pg = nullptr, *gg = nullptr;
+      for (auto& r : refined)
+        if (r.resolution == g && r.failed.empty()) {
+          if (r.label == "PPO final") pg = &r;
+          if (r.label == "best trig gait") gg = &r;
+        }
+      if (pg && gg)
+        md += fmt::format(
+            "At {} cells per L*: PPO final against the best trig gait: return {:+.2f} ({}), C_T {:+.4f}.\n",
+            g, pg->ret - gg->ret, pg->ret > gg->ret ? "better: survives" : "NOT better: does not survive",
+            metric(*pg, "ct") - metric(*gg, "ct"));
+    }
+  }
   if (!times.empty()) {
     md += "\n| stage | wall time |\n|---|---:|\n";
     double total = 0;
@@ -93,6 +150,10 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
         r.early_stop.empty() ? std::string("null") : fmt::format("\"{}\"", json_escape(r.early_stop)), m);
   };
   for (size_t i = 0; i < results.size(); ++i) js += fmt::format("{}{}", i ? "," : "", one(results[i]));
+  js += "],\"refined\":[";
+  for (size_t i = 0; i < refined.size(); ++i)
+    js += fmt::format("{}{{\"resolution\":{},\"result\":{}}}", i ? "," : "", refined[i].resolution,
+                      one(refined[i]));
   js += "]";
   if (ppo) js += fmt::format(",\"final_eval\":{}", one(*ppo));
   if (gait) js += fmt::format(",\"best_gait\":{}", one(*gait));

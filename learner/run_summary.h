@@ -17,7 +17,8 @@ struct EvalResult {
   std::map<std::string, double> metrics;  // ct, cl, cp, eta, st ...
   uint32_t steps = 0;
   std::string early_stop;
-  std::string failed;  // why the evaluation has no result (its episodes were abandoned); empty if it has
+  std::string failed;       // why the evaluation has no result (its episodes were abandoned); empty if it has
+  uint32_t resolution = 0;  // cells per L* the evaluation ran at; 0: the run's own (training) grid
 };
 
 struct StageTime {

@@ -42,19 +42,28 @@ start_worker() {  # start_worker ID LOG
   LAST_WORKER=$!
 }
 # tiny_quick_config DEST [SED_ARGS...]: the quick config (the main job) with tiny budgets for a whole-pipeline
-# test: a 2-gait search, 100-step episodes, 1000-step PPO rounds and 2000 steps; SED_ARGS edit further.
+# test: 16 cells (its refinement check at 32), a 2-gait grid, 100-step episodes, 1000-step PPO rounds and 2000
+# steps; SED_ARGS edit further.
 tiny_quick_config() {
   local dest=$1
   shift
   sed -e 's/^  max_steps: 200/  max_steps: 100/' \
+      -e 's/resolution: 32 /resolution: 16 /' \
       -e 's/^  total_steps: .*/  total_steps: 2000/' \
-      -e 's/^    amplitude { min: 0 max: 0.02 points: 3 }.*/    amplitude { min: 0.02 max: 0.02 }/' \
-      -e 's/^    amplitude { min: 0.01 max: 0.03 points: 3 }.*/    amplitude { min: 0.02 max: 0.03 points: 2 }/' \
-      -e 's/^    omega { .*/    omega { min: 12.5664 max: 12.5664 }/' \
-      -e 's/^    phase { min: 0 max: 3.1416 points: 2 }.*/    phase { min: 0 max: 0 }/' \
-      -e 's/^    keep_best: 8/    keep_best: 2/' \
+      -e '/^  gait_search {/,/^  }/c\
+  gait_search {\
+    method: GRID\
+    amplitude { min: 0 max: 0 }\
+    amplitude { min: 0.02 max: 0.02 }\
+    amplitude { min: 0.02 max: 0.03 points: 2 }\
+    amplitude { min: 0 max: 0 }\
+    omega { min: 12.5664 max: 12.5664 }\
+    keep_best: 2\
+    rank_by: RETURN\
+  }' \
       -e 's/^  num_steps: 2000/  num_steps: 1000/' \
       "$@" "$SRC/deploy/configs/quick.pbtxt" >"$dest"
   grep -q "total_steps: " "$dest" && grep -q "points: 2 }" "$dest" && grep -q "max_steps: 100" "$dest" \
+    && grep -q "resolution: 16 " "$dest" && grep -q "refine_factors: 2" "$dest" \
     || fail "quick.pbtxt changed shape: update tiny_quick_config in tests/integration/lib.sh"
 }

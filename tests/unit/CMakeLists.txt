@@ -20,4 +20,5 @@ fishrl_test(test_pareto SOURCES test_pareto.cpp LIBS fishrl_gait_search LABEL un
 fishrl_test(test_gaits_csv SOURCES test_gaits_csv.cpp LIBS fishrl_gait_search LABEL unit)
 fishrl_test(test_gait_search_config SOURCES test_gait_search_config.cpp LIBS fishrl_gait_search LABEL unit)
 fishrl_test(test_gaits_job SOURCES test_gaits_job.cpp LIBS fishrl_learner_lib LABEL unit)
+fishrl_test(test_run_summary SOURCES test_run_summary.cpp LIBS fishrl_learner_lib LABEL unit)
 fishrl_test(test_job_abandon SOURCES test_job_abandon.cpp LIBS fishrl_learner_lib LABEL unit)

@@ -172,3 +172,75 @@ TEST(FishEnv, PowerPartsSumToTheTotal) {
   }
   EXPECT_GT(scale, 1e-4);  // the fish really moved and did work
 }
+
+// The observation means the same on every grid: the sensors sit a fixed distance in L* outside the surface
+// (the body's own signed distance says so), and a config that would put them inside the BDIM band is refused.
+TEST(FishEnv, SensorsSitAFixedDistanceInLStarOutsideTheSurfaceOnEveryGrid) {
+  FishConfig c = test_config();
+  c.set_spin_up_time(0);
+  std::vector<std::vector<cfd::Vec2>> at;
+  for (uint32_t res : {16u, 32u, 64u}) {
+    c.set_resolution(res);
+    fish::FishEnv env(c, 10);
+    env.reset(1);
+    at.push_back(env.sensor_points());
+    const cfd::Body* body = env.flow().body();
+    ASSERT_NE(body, nullptr);
+    for (auto& p : at.back())
+      // The distance from the surface, not from the chord: the offset is along the local chord normal,
+      // so the surface distance is the offset to within the profile's slope (a few per cent).
+      EXPECT_NEAR(body->sample(p, 0).d, c.sensor_offset(), 0.1 * c.sensor_offset()) << "res " << res;
+  }
+  for (std::size_t i = 0; i < at[0].size(); ++i)
+    for (std::size_t g = 1; g < at.size(); ++g) {
+      EXPECT_DOUBLE_EQ(at[g][i].x, at[0][i].x);
+      EXPECT_DOUBLE_EQ(at[g][i].y, at[0][i].y);
+    }
+  c.set_resolution(16);
+  c.set_sensor_offset(0.0625);  // one cell at 16 cells per L*: inside the band (eps + 1 = 2 cells)
+  try {
+    fish::FishEnv env(c, 10);
+    FAIL() << "a sensor inside the BDIM band was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("env.fish.sensor_offset"), std::string::npos) << e.what();
+  }
+  c.set_pressure_sensors(false);  // PTPPO-7 has no sensors to misplace
+  EXPECT_NO_THROW(fish::FishEnv(c, 10));
+}
+
+// Lily-Pad (the paper's solver) integrates the surface pressure only. A straight fish held still feels a
+// friction drag on top of its pressure drag, so the force on the body is more drag than the pressure alone,
+// and a body at rest does no work either way; reward_loads PRESSURE makes the headline the pressure's.
+TEST(FishEnv, PressureOnlyLoadsLeaveOutTheSkinFrictionDrag) {
+  FishConfig c = test_config();
+  for (auto loads : {FishConfig::TOTAL, FishConfig::PRESSURE}) {
+    c.set_reward_loads(loads);
+    fish::FishEnv env(c, 50);
+    env.reset(1);
+    const float zero[4] = {0, 0, 0, 0};
+    for (int i = 0; i < 50; ++i) env.step(zero);
+    auto m = env.episode_metrics();
+    EXPECT_LT(m["ct_total"], m["ct_pressure"]);
+    EXPECT_LT(m["ct_total"], 0);
+    EXPECT_NEAR(m["cp_pressure"], 0.0, 1e-6);
+    EXPECT_DOUBLE_EQ(m["ct"], loads == FishConfig::PRESSURE ? m["ct_pressure"] : m["ct_total"]);
+  }
+}
+
+// xi_y = 5 - max(|y|, 5) with y in env.fish.lateral_penalty_unit (default one cell of the 96-cell reward
+// grid, 1/96 L*): a heave of 6 steps at 0.03 L puts joint 0 at 0.18 L = 5.76 units, 0.76 past the edge.
+TEST(FishEnv, TheLateralPenaltyCountsYInItsUnit) {
+  FishConfig c = test_config();
+  c.set_spin_up_time(0.2);
+  fish::FishEnv env(c, 100);
+  env.reset(1);
+  const float heave[4] = {0, 0, 0, 0.03f};
+  StepResult r;
+  for (int i = 0; i < 6; ++i) r = env.step(heave);
+  EXPECT_NEAR(r.reward_terms.at("lateral"), -(6 * 0.03 / 3 * 96 - 5), 1e-4);
+  c.set_lateral_penalty_unit(1.0 / 3);  // y in link lengths: 0.18 L is far inside the band
+  fish::FishEnv in_links(c, 100);
+  in_links.reset(1);
+  for (int i = 0; i < 6; ++i) r = in_links.step(heave);
+  EXPECT_EQ(r.reward_terms.at("lateral"), 0.f);
+}

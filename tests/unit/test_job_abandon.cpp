@@ -1,5 +1,6 @@
-// Jobs and abandoned episodes, driven through a LeaseTable without sockets: PPO runs another episode in the
-// place of one that was abandoned and fails only when they all are; an evaluation ends and says it failed.
+// Jobs driven through a LeaseTable without sockets: PPO runs another episode in the place of one that was
+// abandoned and fails only when they all are; an evaluation ends and says it failed; PPO's update cadence
+// (rounds of frames, or an update after every N episodes as in the paper).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -46,8 +47,9 @@ uint64_t abandon_next(LeaseTable& t, Job& job, uint32_t attempts) {
   return seed;
 }
 
-// Runs the next queued episode to a one-frame summary.
-std::optional<CompletedEpisode> complete_next(LeaseTable& t) {
+// Runs the next queued episode to a one-frame summary (a terminal frame when `terminal`: nothing to
+// bootstrap, so PPO can train on it).
+std::optional<CompletedEpisode> complete_next(LeaseTable& t, bool terminal = false) {
   auto l = t.issue("w", 0, 100);
   if (!l) return std::nullopt;
   wire::FrameChunk c;
@@ -59,6 +61,7 @@ std::optional<CompletedEpisode> complete_next(LeaseTable& t) {
   for (int i = 0; i < 3; ++i) f->add_obs(0.f);
   f->add_action(0.f);
   f->add_raw_action(0.f);
+  f->set_terminated(terminal);
   EXPECT_EQ(t.on_chunk("w", c), ChunkVerdict::kAccepted);
   wire::EpisodeSummary s;
   s.set_lease_id(l->lease_id());
@@ -152,4 +155,39 @@ TEST(JobAbandon, AnEvaluationWithAnAbandonedEpisodeEndsAndSaysItFailed) {
       << json;
   EXPECT_NE(json.find("\"failed\":\"evaluation failed"), std::string::npos) << json;
   fs::remove_all(dir);
+}
+
+// ppo.episodes_per_update: an update after every N accepted episodes, whatever their length; without it a
+// round is num_steps frames, and two one-frame episodes are far from the 400 it needs.
+TEST(JobCadence, EpisodesPerUpdateTrainsAfterEveryNEpisodes) {
+  for (uint32_t per_update : {0u, 2u}) {
+    auto cfg = parse_config_text(kConfig, "ppo.pbtxt");
+    cfg.mutable_ppo()->set_episodes_per_update(per_update);
+    const auto dir = fresh_dir("job-cadence-" + std::to_string(per_update));
+    auto job = make_ppo_job(cfg, PpoJobOptions{dir, false, ""});
+    LeaseTable t(cfg.learner().max_episode_attempts());
+    job->poll(t, 0);
+    EXPECT_EQ(t.queued(), 2u);
+    for (int i = 0; i < 2; ++i) {
+      auto ep = complete_next(t, true);
+      ASSERT_TRUE(ep);
+      job->on_episode(std::move(*ep));
+    }
+    job->poll(t, 0);
+    const bool training = job->status(0).find("[training]") != std::string::npos;
+    EXPECT_EQ(training, per_update == 2) << job->status(0);
+    if (per_update == 2) {
+      // The update runs on its own thread; the next poll after it publishes the next weights.
+      for (int i = 0; i < 600 && job->status(0).find("[training]") != std::string::npos; ++i) {
+        usleep(50000);
+        job->poll(t, 0);
+      }
+      EXPECT_NE(job->status(0).find("iter 1 steps 2/"), std::string::npos) << job->status(0);
+      EXPECT_EQ(job->latest_weights_version(), 2u);
+    } else {
+      EXPECT_GT(t.queued(), 0u);  // more episodes to fill the round of frames
+    }
+    job->on_shutdown();
+    fs::remove_all(dir);
+  }
 }

@@ -3,6 +3,7 @@
 # LibTorch comes in through the worker's network-policy adapter and the learner's checkpoint loader.
 add_library(fishrl_episode_source STATIC
   episode_source.cpp
+  action_file.cpp
   policy_file.cpp
   number_list.cpp
   step_schedule.cpp

@@ -1,5 +1,7 @@
 #include "episode_source.h"
 
+#include "action_file.h"
+
 #include <filesystem>
 #include <stdexcept>
 
@@ -20,7 +22,12 @@ void add_episode_options(CLI::App& app, EpisodeOptions& o) {
       app.add_option("--checkpoint", o.checkpoint,
                      "trained policy instead of --gait: a checkpoint (.fishckpt), a run directory (its "
                      "latest checkpoint) or a weights blob; acts with the policy mean");
+  auto* acts = app.add_option("--actions", o.actions,
+                              "replay an action file instead: one step a line, 4 numbers (dtheta_1..3 in "
+                              "radians, dy in L), the last held after the file ends");
   gait->excludes(ckpt);
+  gait->excludes(acts);
+  ckpt->excludes(acts);
 }
 
 TrigGait parse_gait(const std::string& text) {
@@ -36,8 +43,8 @@ TrigGait parse_gait(const std::string& text) {
 }
 
 EpisodeSource make_episode_source(const EpisodeOptions& o) {
-  if (o.gait.empty() == o.checkpoint.empty())
-    throw std::invalid_argument("give one of --gait A1,...,P4 or --checkpoint FILE");
+  if (int(!o.gait.empty()) + int(!o.checkpoint.empty()) + int(!o.actions.empty()) != 1)
+    throw std::invalid_argument("give one of --gait A1,...,P4, --checkpoint FILE or --actions FILE");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(o.config, ec))
     throw std::invalid_argument("--config " + o.config + ": no such file");
@@ -55,6 +62,9 @@ EpisodeSource make_episode_source(const EpisodeOptions& o) {
     s.gait = parse_gait(o.gait);
     s.policy = make_trig_gait(*s.gait, s.env->act_dim(), s.env->action_low(), s.env->action_high());
     s.policy_name = "gait";
+  } else if (!o.actions.empty()) {
+    s.policy = read_action_file(o.actions, s.env->act_dim());
+    s.policy_name = "actions";
   } else {
     wire::Weights w;
     try {

@@ -18,10 +18,11 @@ struct EpisodeOptions {
   uint32_t resolution = 0;  // 0: keep env.fish.resolution
   std::string gait;         // A1,A2,A3,A4,OMEGA,P1,P2,P3,P4
   std::string checkpoint;   // checkpoint file, run directory or weights blob
+  std::string actions;      // an action file (action_file.h)
 };
 
-// Adds --config, --resolution, --gait and --checkpoint (one of the last two is required: checked by
-// make_episode_source, so the message can say which).
+// Adds --config, --resolution, --gait, --checkpoint and --actions (one of the last three is required:
+// checked by make_episode_source, so the message can say which).
 void add_episode_options(CLI::App& app, EpisodeOptions& o);
 
 struct EpisodeSource {
@@ -29,12 +30,12 @@ struct EpisodeSource {
   std::unique_ptr<Env> env;
   std::unique_ptr<ActingPolicy> policy;
   std::optional<TrigGait> gait;  // set when a trig gait drives the episode (its omega fixes the period)
-  std::string policy_name;       // "gait" or the checkpoint path, for reports
+  std::string policy_name;       // "gait", "actions" or the checkpoint path, for reports
 };
 
 // Loads the config, builds the environment and the policy. Throws std::invalid_argument or
 // std::runtime_error with a message naming the option at fault (bad numbers, missing files, both or neither
-// of --gait and --checkpoint, a checkpoint of another architecture).
+// of --gait, --checkpoint and --actions, a checkpoint of another architecture).
 EpisodeSource make_episode_source(const EpisodeOptions& o);
 
 // The gait's nine numbers as a TrigGait (amplitudes, omega, phases); throws std::invalid_argument.

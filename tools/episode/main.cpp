@@ -1,12 +1,15 @@
 // fishrl-episode: one fish episode run locally from a config and a trig gait or a trained policy; prints one
 // JSON object.
-//   fishrl-episode --config FILE [--resolution N] (--gait A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 | --checkpoint FILE)
+//   fishrl-episode --config FILE [--resolution N] (--gait A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 | --checkpoint FILE |
+//                  --actions FILE)
 //                  [--csv FILE] [--snapshots T1,T2,... [--out-dir DIR]]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <numbers>
 
 #include "dominant_period.h"
@@ -25,6 +28,31 @@ std::string json_string_list(const std::vector<std::string>& v) {
   std::string s = "[";
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + fishrl::tools::json_quote(v[i]);
   return s + "]";
+}
+
+// Each reward term over the episode: its sum, its range and on how many steps it was not zero (a penalty
+// that never fires is a finding, docs/fish.md).
+struct TermStats {
+  double sum = 0, min = std::numeric_limits<double>::infinity(),
+         max = -std::numeric_limits<double>::infinity();
+  uint32_t nonzero = 0;
+  void add(double v) { sum += v, min = std::min(min, v), max = std::max(max, v), nonzero += v != 0; }
+};
+
+std::string json_terms(const std::map<std::string, TermStats>& t) {
+  std::string s = "{";
+  for (auto& [k, v] : t)
+    s += fmt::format("{}{}:{{\"sum\":{:.6g},\"min\":{:.6g},\"max\":{:.6g},\"steps_nonzero\":{}}}",
+                     s.size() > 1 ? "," : "", fishrl::tools::json_quote(k), v.sum, v.min, v.max, v.nonzero);
+  return s + "}";
+}
+
+std::string json_metrics(const std::map<std::string, double>& m) {
+  std::string s = "{";
+  for (auto& [k, v] : m)
+    s += fmt::format("{}{}:{}", s.size() > 1 ? "," : "", fishrl::tools::json_quote(k),
+                     std::isfinite(v) ? fmt::format("{:.6g}", v) : "null");
+  return s + "}";
 }
 
 }  // namespace
@@ -76,10 +104,12 @@ int main(int argc, char** argv) {
     bool header = false;
     std::vector<double> theta3;  // for the dominant period when no omega is known
     std::vector<std::string> written;
+    std::map<std::string, TermStats> terms;
     for (bool done = false; !done; ++steps) {
       auto a = src.policy->act(obs, steps, steps * dt);
       auto r = env->step(a.action);
       ret += r.reward;
+      for (auto& [k, v] : r.reward_terms) terms[k].add(v);
       if (out) {
         if (!header) {
           out << "step,t";
@@ -126,9 +156,10 @@ int main(int argc, char** argv) {
       st = fishrl::tools::dominant_period(theta3, dt).frequency;
     std::printf(
         "{\"ct\":%.6g,\"cl\":%.6g,\"cp\":%.6g,\"eta\":%.6g,\"st\":%.6g,\"return\":%.6g,\"steps\":%u,"
-        "\"early_stop\":%s,\"wall_s\":%.3f%s}\n",
+        "\"early_stop\":%s,\"wall_s\":%.3f,\"resolution\":%u,\"metrics\":%s,\"reward_terms\":%s%s}\n",
         m["ct"], m["cl"], m["cp"], m["eta"], st, ret, steps,
         early.empty() ? "null" : fishrl::tools::json_quote(early).c_str(), wall,
+        src.cfg.env().fish().resolution(), json_metrics(m).c_str(), json_terms(terms).c_str(),
         snapshots_text.empty() ? "" : (",\"snapshots\":" + json_string_list(written)).c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -98,6 +98,7 @@ void Flow::accumulate_loads(double dt) {
     I.viscous_force += dt * l.viscous_force;
     I.moment += dt * l.moment;
     I.power += dt * l.power;
+    I.pressure_power += dt * l.pressure_power;
   }
 }
 

@@ -66,6 +66,7 @@ struct PartLoads {
   Vec2 viscous_force{0, 0};   ///< F_v = ∮ 2ν S·n ds
   double moment = 0;          ///< M = ∮ (x − about) × (−p n + 2ν S·n) ds, z-component
   double power = 0;  ///< P = −∮ (−p n + 2ν S·n)·V_body ds: power the part puts into the fluid
+  double pressure_power = 0;  ///< P_p = −∮ (−p n)·V_body ds: the pressure's share of it (Lily-Pad's power)
   /// force() = F_p + F_v.
   Vec2 force() const { return pressure_force + viscous_force; }
 };

@@ -2,7 +2,7 @@
 // integrals into sums over cells near the surface (d in cells, ε the BDIM half-width):
 //   F_p = −Σ p n kern(d) Δx                 (WaterLily's nds, two-sided, width ±1 cell)
 //   F_v =  Σ 2ν S·n kern(d − ε) Δx          (one-cell delta centred at the outer edge of the band)
-//   M = Σ (x − about) × dF,   P = −Σ dF·V_body.
+//   M = Σ (x − about) × dF,   P = −Σ dF·V_body,   P_p = −Σ dF_p·V_body.
 // The viscous delta sits outside the band because BDIM smooths the velocity over ±ε: inside the
 // band the strain is the smoothed one (the two-sided delta gives about half the skin friction of a
 // Re 100 cylinder, see docs/cfd.md).
@@ -31,7 +31,7 @@ PartLoads Flow::loads(int part, Vec2 about) const {
   const double two_nu = 2 * nu_g_;  // 2ν_g S_g = physical stress (ν_g = ν/h, S_g = S h)
   const float* u = u_[0].data();
   const float* v = u_[1].data();
-  double fpx = 0, fpy = 0, fvx = 0, fvy = 0, mz = 0, pw = 0;
+  double fpx = 0, fpy = 0, fvx = 0, fvy = 0, mz = 0, pw = 0, pwp = 0;
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
       const Vec2 x = cell_centre(i, j);
@@ -64,11 +64,13 @@ PartLoads Flow::loads(int part, Vec2 about) const {
       fpx += dFp.x, fpy += dFp.y, fvx += dFv.x, fvy += dFv.y;
       mz += cross(x - about, dF);
       pw -= dot(dF, s.V);
+      pwp -= dot(dFp, s.V);
     }
   out.pressure_force = {fpx, fpy};
   out.viscous_force = {fvx, fvy};
   out.moment = mz;
   out.power = pw;
+  out.pressure_power = pwp;
   return out;
 }
 
@@ -81,6 +83,7 @@ PartLoads Flow::total_loads(Vec2 about) const {
     sum.viscous_force += l.viscous_force;
     sum.moment += l.moment;
     sum.power += l.power;
+    sum.pressure_power += l.pressure_power;
   }
   return sum;
 }

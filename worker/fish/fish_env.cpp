@@ -39,6 +39,15 @@ FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps) : cfg_(cfg), max_ste
         " L*: the straight fish is only " + std::to_string(c) +
         " L* from a domain boundary; enlarge env.fish.domain_width / domain_length, move "
         "joint0_x, or lower wall_clearance");
+  // A sensor inside the BDIM band (eps cells each side of the surface, one more for the bilinear stencil)
+  // reads the blended, not the fluid's, pressure.
+  if (cfg.pressure_sensors() && cfg.sensor_offset() * cfg.resolution() < cfg.eps() + 1 - 1e-9)
+    throw std::invalid_argument("env.fish.sensor_offset " + std::to_string(cfg.sensor_offset()) + " L* is " +
+                                std::to_string(cfg.sensor_offset() * cfg.resolution()) +
+                                " cells at resolution " + std::to_string(cfg.resolution()) +
+                                ", inside the BDIM band (eps + 1 = " + std::to_string(cfg.eps() + 1) +
+                                " cells): raise sensor_offset to at least " +
+                                std::to_string((cfg.eps() + 1) / cfg.resolution()) + " or the resolution");
   rp_.alpha = cfg.alpha();
   rp_.beta = cfg.beta();
   rp_.s_thrust = cfg.s_thrust();
@@ -80,9 +89,15 @@ cfd::Vec2 FishEnv::sensor_point(int i) const {
   const double half =
       5 * t *
       (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
-  // Just outside the surface: the BDIM band is eps cells wide on each side, sample 2 cells out.
-  const double off = sn.side * (half + 2.0 / cfg_.resolution());
+  // A fixed distance in L*, so that a sensor reads the same point of the flow on every grid.
+  const double off = sn.side * (half + cfg_.sensor_offset());
   return {p.x - off * std::sin(th), p.y + off * std::cos(th)};
+}
+
+std::vector<cfd::Vec2> FishEnv::sensor_points() const {
+  std::vector<cfd::Vec2> p;
+  for (int i = 0; i < kSensors; ++i) p.push_back(sensor_point(i));
+  return p;
 }
 
 std::vector<float> FishEnv::observe() {
@@ -168,12 +183,14 @@ StepResult FishEnv::step(std::span<const float> action) {
 
   StepResult r;
   const bool flow_ok = st == cfd::FlowStatus::Ok;
-  double impulse_x = 0, impulse_y = 0, work = 0;
+  double impulse_x = 0, impulse_y = 0, work = 0, impulse_x_p = 0, work_p = 0;
   for (int k = 0; k < 3; ++k) {
     const cfd::Vec2 f = li[k].force();
     impulse_x += -f.x;  // thrust: the upstream component of the force on the body
     impulse_y += f.y;
     work += li[k].power;
+    impulse_x_p += -li[k].pressure_force.x;
+    work_p += li[k].pressure_power;
     r.info["fx_" + std::to_string(k)] = float(f.x / dt);
     r.info["fy_" + std::to_string(k)] = float(f.y / dt);
     r.info["power_" + std::to_string(k)] = float(li[k].power / dt);
@@ -184,11 +201,11 @@ StepResult FishEnv::step(std::span<const float> action) {
   if (!flow_ok) {
     // A diverged flow's loads are not numbers: the step ends the episode with its penalty only, and no
     // non-finite value reaches a frame (the learner would reject the episode, and a rerun diverges again).
-    impulse_x = impulse_y = work = 0;
+    impulse_x = impulse_y = work = impulse_x_p = work_p = 0;
     for (auto& [k, v] : r.info) v = 0.f;
     split_ = {};
   }
-  record_.push_back({impulse_x, impulse_y, work});
+  record_.push_back({impulse_x, impulse_y, work, impulse_x_p, work_p});
   std::array<double, 3> ddth, th_deg;
   for (int i = 0; i < 3; ++i) {
     ddth[i] = d[i] - last_delta_[i];
@@ -211,20 +228,25 @@ StepResult FishEnv::step(std::span<const float> action) {
   // The paper's reward constants (75, 1000) are in its solver's grid units: impulse and work scale with the
   // square of the cells per length (force ~ rho U^2 length, time ~ length / U), independent of our grid.
   const double to_reward = cfg_.reward_length_cells() * cfg_.reward_length_cells();
-  double i_reward = impulse_x * to_reward, w_reward = work * to_reward;
+  const bool pressure_only = cfg_.reward_loads() == FishConfig::PRESSURE;
+  double i_reward = (pressure_only ? impulse_x_p : impulse_x) * to_reward;
+  double w_reward = (pressure_only ? work_p : work) * to_reward;
   // The paper clips a step's I_x and W to its ranges ("filter out invalid information from the simulator").
   // Not an early stop: once the load integral took each sub-step's own pressure (flow.cpp), a jerky policy's
   // added-mass impulses passed even 10x the range on 99 % of TPPO's exploring episodes (26 steps each),
   // though the flow was sound; a flow that does fail is caught by its status (non-finite, velocity_limit).
   i_reward = std::clamp(i_reward, -kImpulseRange, kImpulseRange);
   w_reward = std::clamp(w_reward, -kWorkRange, kWorkRange);
-  const RewardTerms t = step_reward(rp_, i_reward, w_reward, th_deg, ddth, q_.y_links, !why.empty());
+  const double y_penalty_units = q_.y_links * g_.link / cfg_.lateral_penalty_unit();
+  const RewardTerms t = step_reward(rp_, i_reward, w_reward, th_deg, ddth, y_penalty_units, !why.empty());
   r.reward = t.total();
   r.reward_terms = {{"thrust", float(t.thrust)}, {"work", float(t.work)},       {"posture", float(t.posture)},
                     {"accel", float(t.accel)},   {"lateral", float(t.lateral)}, {"early", float(t.early)}};
   r.info["thrust"] = float(impulse_x / dt);
   r.info["lateral"] = float(impulse_y / dt);
   r.info["power"] = float(work / dt);
+  r.info["thrust_pressure"] = float(impulse_x_p / dt);
+  r.info["power_pressure"] = float(work_p / dt);
   motion_.push_back({q_.theta_rad[0], q_.theta_rad[1], q_.theta_rad[2], q_.y_links});
   r.terminated = !why.empty();
   r.early_stop = why;
@@ -237,15 +259,25 @@ std::map<std::string, double> FishEnv::episode_metrics() const {
   if (record_.empty()) return {};
   const double dt = cfg_.control_dt();
   // Coefficients of steps [a, b): c = 1, L = L*, so C = F / (1/2 rho U^2 L) = 2 x the mean.
+  // The headline ct/cp/eta use the reward's loads (env.fish.reward_loads); _total and _pressure say both.
+  const bool pressure_only = cfg_.reward_loads() == FishConfig::PRESSURE;
   auto coeffs = [&](std::size_t a, std::size_t b, const std::string& suffix,
                     std::map<std::string, double>& m) {
-    double fx = 0, fy = 0, w = 0;
-    for (std::size_t k = a; k < b; ++k)
-      fx += record_[k].impulse_x, fy += record_[k].impulse_y, w += record_[k].work;
+    double fx = 0, fy = 0, w = 0, fxp = 0, wp = 0;
+    for (std::size_t k = a; k < b; ++k) {
+      const StepRecord& s = record_[k];
+      fx += s.impulse_x, fy += s.impulse_y, w += s.work, fxp += s.impulse_x_p, wp += s.work_p;
+    }
     const double t = double(b - a) * dt;
-    const double ct = 2 * fx / t, cl = 2 * fy / t, cp = 2 * w / t;
-    m["ct" + suffix] = ct, m["cl" + suffix] = cl, m["cp" + suffix] = cp;
-    m["eta" + suffix] = cp > 0 ? ct / cp : 0.0;
+    auto eta = [](double ct, double cp) { return cp > 0 ? ct / cp : 0.0; };
+    const double ct = 2 * fx / t, cl = 2 * fy / t, cp = 2 * w / t, ctp = 2 * fxp / t, cpp = 2 * wp / t;
+    m["ct_total" + suffix] = ct, m["cp_total" + suffix] = cp, m["eta_total" + suffix] = eta(ct, cp);
+    m["ct_pressure" + suffix] = ctp, m["cp_pressure" + suffix] = cpp,
+                      m["eta_pressure" + suffix] = eta(ctp, cpp);
+    m["ct" + suffix] = pressure_only ? ctp : ct;
+    m["cp" + suffix] = pressure_only ? cpp : cp;
+    m["eta" + suffix] = pressure_only ? eta(ctp, cpp) : eta(ct, cp);
+    m["cl" + suffix] = cl;
   };
   std::map<std::string, double> m;
   const std::size_t n = record_.size();
@@ -259,8 +291,9 @@ std::map<std::string, double> FishEnv::episode_metrics() const {
   if (w.periods >= 2) {
     const auto per = std::size_t(std::lround(1.0 / (f * dt)));
     double a = 0, b = 0;
-    for (std::size_t k = n - per; k < n; ++k) a += record_[k].impulse_x;
-    for (std::size_t k = n - 2 * per; k < n - per; ++k) b += record_[k].impulse_x;
+    auto fx = [&](std::size_t k) { return pressure_only ? record_[k].impulse_x_p : record_[k].impulse_x; };
+    for (std::size_t k = n - per; k < n; ++k) a += fx(k);
+    for (std::size_t k = n - 2 * per; k < n - per; ++k) b += fx(k);
     m["ct_last_period"] = 2 * a / (double(per) * dt);
     m["ct_previous_period"] = 2 * b / (double(per) * dt);
   }

@@ -36,6 +36,8 @@ class FishEnv final : public Env {
   const char* spin_up_source() const { return spin_up_source_; }
 
   const cfd::Flow& flow() const { return *flow_; }
+  // Where the 13 pressure sensors sample now (L*): env.fish.sensor_offset outside the surface.
+  std::vector<cfd::Vec2> sensor_points() const;
   const State& state() const { return q_; }
   // Last step's per-link power into the fluid, the step's mean over its CFD sub-steps: x, y and rotation
   // parts (of P = -F.v_o - M_o omega) and the solver's total (double precision).
@@ -66,9 +68,10 @@ class FishEnv final : public Env {
   };
   std::vector<Sensor> sensors_;
   PowerSplit split_;
-  // Per step: thrust impulse, lateral impulse, work, and q after the step.
+  // Per step: thrust impulse, lateral impulse, work (pressure and viscous), and the pressure's thrust impulse
+  // and work alone.
   struct StepRecord {
-    double impulse_x, impulse_y, work;
+    double impulse_x, impulse_y, work, impulse_x_p, work_p;
   };
   std::vector<StepRecord> record_;
   std::vector<std::array<double, 4>> motion_;

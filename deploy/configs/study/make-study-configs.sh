@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Writes the study configs of this folder from deploy/configs/quick.pbtxt (the main job), so that every one
+# differs from it only in what its name says. Run it after changing quick.pbtxt:
+#   deploy/configs/study/make-study-configs.sh
+set -euo pipefail
+HERE=$(cd "$(dirname "$0")" && pwd)
+QUICK=$HERE/../quick.pbtxt
+# variant NAME "HEADER" SED_ARGS...: quick.pbtxt without its header comment, renamed, edited.
+variant() {
+  local name=$1 header=$2
+  shift 2
+  {
+    echo "# $header"
+    echo "# Written by make-study-configs.sh from quick.pbtxt (see its header for what is the project's choice);"
+    echo "# run with deploy/run-study.sh."
+    sed -e '/^#/d' -e "s/^name: .*/name: \"$name\"/" "$@" "$QUICK"
+  } >"$HERE/$name.pbtxt"
+  grep -q "^name: \"$name\"" "$HERE/$name.pbtxt" || { echo "make-study-configs: $name: edit failed" >&2; exit 1; }
+}
+variant ptppo-20 "PTPPO-20 (the paper's method): BC pre-training, transformer, 20 observations (with pressures)" -e ''
+variant tppo-20 "TPPO-20: no pre-training (PPO from fresh weights), transformer, 20 observations; the gait search runs for the comparison only" \
+  -e 's/^  eval_episodes: 1/  eval_episodes: 1\n  pipeline_bc: false/' \
+  -e 's/^  freeze_obs_norm: true/  freeze_obs_norm: false  # nothing to keep: the normaliser learns from PPO'"'"'s own episodes/'
+variant ptppo-7 "PTPPO-7: BC pre-training, transformer, 7 observations (no pressures)" \
+  -e 's/alpha: 1 beta: 0.05 }/alpha: 1 beta: 0.05 pressure_sensors: false }/'
+variant pmppo "PMPPO: BC pre-training, MLP on the current observation only (20 numbers)" \
+  -e 's/^policy { .*/policy { arch: MLP hidden: 64 mlp_layers: 2 squash: TANH }/'
+variant pref-thrust "Preference for thrust: beta 0.02 (PTPPO-20)" -e 's/beta: 0.05 }/beta: 0.02 }/'
+variant pref-balanced "Balanced preference: beta 0.05 (PTPPO-20; the main job's)" -e ''
+variant pref-efficiency "Preference for efficiency: beta 0.08 (PTPPO-20)" -e 's/beta: 0.05 }/beta: 0.08 }/'
+# The paper's update cadence (its Fig. 2: an update at the end of each episode); one learner version of lag
+# lets the second worker run an episode while the first one's update trains; a checkpoint every 50 updates
+# is every 10k frames, as the rounds of 2000 frames checkpoint every 5.
+cadence='s/^  freeze_obs_norm: \(.*\)/  episodes_per_update: 1\n  freeze_obs_norm: \1/'
+variant ptppo-20-ep1 "PTPPO-20 with the paper's cadence: one PPO update after every episode" -e "$cadence" \
+  -e 's/^learner { checkpoint_every: 5 /learner { max_policy_lag: 1 checkpoint_every: 50 /'
+variant tppo-20-ep1 "TPPO-20 with the paper's cadence: one PPO update after every episode" \
+  -e 's/^  freeze_obs_norm: true/  freeze_obs_norm: false/' -e "$cadence" \
+  -e 's/^learner { checkpoint_every: 5 /learner { max_policy_lag: 1 checkpoint_every: 50 /' -e 's/^  eval_episodes: 1/  eval_episodes: 1\n  pipeline_bc: false/'
+echo "make-study-configs: wrote $(ls "$HERE"/*.pbtxt | wc -l) configs in $HERE"

@@ -1,0 +1,72 @@
+// The pipeline's summary: both force conventions in the table, and the refinement check that says whether the
+// PPO final still beats the best trig gait on a finer grid (a result counts only where it survives).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "run_summary.h"
+
+using namespace fishrl;
+namespace fs = std::filesystem;
+
+namespace {
+
+EvalResult result(const std::string& label, double ret, double ct, uint32_t resolution) {
+  EvalResult r;
+  r.label = label, r.what = label + " source", r.ret = ret, r.steps = 200, r.resolution = resolution;
+  r.metrics = {{"ct", ct},
+               {"ct_total", ct},
+               {"cp_total", 2.0},
+               {"eta_total", ct / 2},
+               {"ct_pressure", ct + 0.01},
+               {"cp_pressure", 2.0},
+               {"eta_pressure", (ct + 0.01) / 2}};
+  return r;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
+  const auto dir = (fs::temp_directory_path() / ("run-summary-" + std::to_string(getpid()))).string();
+  fs::create_directories(dir);
+  RunConfig cfg;
+  cfg.set_name("t");
+  cfg.mutable_env()->mutable_fish()->set_resolution(32);
+  std::vector<EvalResult> rs = {
+      result("best trig gait", 1000, 0.3, 0), result("BC start", 500, 0.2, 0),
+      result("PPO final", 1500, 0.5, 0),      result("best trig gait", 1900, 0.45, 64),
+      result("PPO final", 1700, 0.4, 64),     result("best trig gait", 2000, 0.5, 128),
+      result("PPO final", 2100, 0.55, 128)};
+  write_run_summary(dir, cfg, rs, {});
+  const std::string md = slurp(dir + "/summary.md");
+  EXPECT_NE(md.find("PPO final against the best trig gait: return +500.00 (better)"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("## Refinement check"), std::string::npos) << md;
+  EXPECT_NE(
+      md.find("At 64 cells per L*: PPO final against the best trig gait: return -200.00 (NOT better: does "
+              "not survive)"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("At 128 cells per L*: PPO final against the best trig gait: return +100.00 (better: survives)"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| PPO final | 64 | 1700.00 | 0.4000 |"), std::string::npos) << md;
+  // Both conventions in the main table: with the viscous force and from the pressure alone.
+  EXPECT_NE(md.find("| PPO final | 1500.00 | 0.5000 | 2.0000 | 0.2500 | 0.5100 | 2.0000 | 0.2550 |"),
+            std::string::npos)
+      << md;
+  const std::string js = slurp(dir + "/summary.json");
+  EXPECT_NE(js.find("\"refined\":[{\"resolution\":64,"), std::string::npos) << js;
+  fs::remove_all(dir);
+}
