@@ -161,6 +161,9 @@ class PpoJob final : public Job {
     batch_.swap(rest);
     frames_ = 0;
     for (auto& t : batch_) frames_ += t.size();
+    // Asynchronous rounds of a few episodes can lose them all to the lag bound while the last update ran:
+    // nothing to train on, wait for the next.
+    if (batch.empty()) return;
     training_ = std::async(std::launch::async,
                            [this, b = std::move(batch)]() mutable { return L_->update(std::move(b)); });
   }

@@ -31,7 +31,9 @@ variant pref-efficiency "Preference for efficiency: beta 0.08 (PTPPO-20)" -e 's/
 # The paper's update cadence (its Fig. 2: an update at the end of each episode); one learner version of lag
 # lets the second worker run an episode while the first one's update trains; a checkpoint every 50 updates
 # is every 10k frames, as the rounds of 2000 frames checkpoint every 5.
-cadence='s/^  freeze_obs_norm: \(.*\)/  episodes_per_update: 1\n  freeze_obs_norm: \1/'
+# 60k steps (300 to 500 episodes) show when C_T turns positive (the paper: ~200 episodes for TPPO); an update
+# per episode costs the learner about a second here, so these runs are learner-bound.
+cadence='s/^  freeze_obs_norm: \(.*\)/  episodes_per_update: 1\n  freeze_obs_norm: \1/;s/^  total_steps: 150000/  total_steps: 60000/'
 variant ptppo-20-ep1 "PTPPO-20 with the paper's cadence: one PPO update after every episode" -e "$cadence" \
   -e 's/^learner { checkpoint_every: 5 /learner { max_policy_lag: 1 checkpoint_every: 50 /'
 variant tppo-20-ep1 "TPPO-20 with the paper's cadence: one PPO update after every episode" \
