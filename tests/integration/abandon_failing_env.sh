@@ -7,7 +7,7 @@ source "$(dirname "$0")/lib.sh"
 cat >"$WORK/bad-env.pbtxt" <<CFG
 name: "abandon-failing-env"
 network { heartbeat_interval_ms: 200 }
-env { fish { resolution: 10 } max_steps: 20 }
+env { fish { resolution: 10 pressure_sensors: false } max_steps: 20 }  # no sensors: at 10 cells they would be refused earlier, at construction
 job { mode: ROLLOUT episodes: 2 gait { amplitude: [0, 0, 0.03, 0] omega: 1.0 phase: [0, 0, 0, 0] } }
 learner { max_episode_attempts: 2 }
 CFG
