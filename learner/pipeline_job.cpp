@@ -58,7 +58,10 @@ class GaitEvalJob final : public Job {
     episode_ = table.add_episode(std::move(spec));
     queued_ = true;
   }
-  void on_episode(CompletedEpisode&& ep) override { results_.push_back(ep.summary); }
+  // Only its own episode (see EvalJob::on_episode).
+  void on_episode(CompletedEpisode&& ep) override {
+    if (ep.spec.episode_id() == episode_) results_.push_back(ep.summary);
+  }
   void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override {
     if (spec.episode_id() == episode_)
       failure_ = "evaluation failed: its episode was abandoned (" + reason + ")";

@@ -332,7 +332,11 @@ class EvalJob final : public Job {
       ++queued_;
     }
   }
-  void on_episode(CompletedEpisode&& ep) override { results_.push_back(ep.summary); }
+  // Only its own: in a pipeline, an episode of the stage before (PPO's last asynchronous ones) may end now,
+  // and taking it would shift every later evaluation's result onto the wrong checkpoint.
+  void on_episode(CompletedEpisode&& ep) override {
+    if (mine_.count(ep.spec.episode_id())) results_.push_back(ep.summary);
+  }
   // Not replaced: an evaluation is of its episodes; one that cannot run makes the evaluation fail, said so
   // in the JSON (or to on_done) instead of a mean over what happened to run.
   void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override {

@@ -191,3 +191,32 @@ TEST(JobCadence, EpisodesPerUpdateTrainsAfterEveryNEpisodes) {
     fs::remove_all(dir);
   }
 }
+
+// In a pipeline an asynchronous PPO stage's last episodes end during the evaluations; an evaluation takes
+// only the episodes it queued, or every later checkpoint's result would be its predecessor's.
+TEST(JobCadence, AnEvaluationIgnoresEpisodesItDidNotQueue) {
+  const auto cfg = parse_config_text(kConfig, "ppo.pbtxt");
+  const auto dir = fresh_dir("job-eval-foreign");
+  LeaseTable t(cfg.learner().max_episode_attempts());
+  auto ppo = make_ppo_job(cfg, PpoJobOptions{dir, false, ""});
+  ppo->poll(t, 0);  // PPO's episodes, still queued when the evaluation starts
+  ppo->on_shutdown();
+  const std::string ck = ppo::latest_checkpoint(dir);
+  ASSERT_FALSE(ck.empty());
+  size_t ran = 0;
+  auto eval = make_eval_job(cfg, ck, 1, [&](auto& eps, auto&) { ran = eps.size(); });
+  eval->poll(t, 0);
+  auto foreign = complete_next(t);  // the first queued: PPO's
+  ASSERT_TRUE(foreign);
+  eval->on_episode(std::move(*foreign));
+  EXPECT_FALSE(eval->done()) << "took a PPO episode as its result";
+  std::optional<CompletedEpisode> own;
+  while (auto ep = complete_next(t))
+    if (ep->spec.tag() == "eval") own = std::move(ep);
+  ASSERT_TRUE(own);
+  eval->on_episode(std::move(*own));
+  EXPECT_TRUE(eval->done());
+  eval->on_shutdown();
+  EXPECT_EQ(ran, 1u);
+  fs::remove_all(dir);
+}
