@@ -121,11 +121,17 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
           if (r.label == "PPO final") pg = &r;
           if (r.label == "best trig gait") gg = &r;
         }
-      if (pg && gg)
+      // An episode cut short by a limit is no swimming gait (as in the ranking): its return does not compare.
+      if (pg && gg && !pg->early_stop.empty())
         md += fmt::format(
-            "At {} cells per L*: PPO final against the best trig gait: return {:+.2f} ({}), C_T {:+.4f}.\n",
+            "At {} cells per L*: the PPO final stopped early ({}, after {} steps): it does not survive.\n", g,
+            pg->early_stop, pg->steps);
+      else if (pg && gg)
+        md += fmt::format(
+            "At {} cells per L*: PPO final against the best trig gait: return {:+.2f} ({}), C_T {:+.4f}{}.\n",
             g, pg->ret - gg->ret, pg->ret > gg->ret ? "better: survives" : "NOT better: does not survive",
-            metric(*pg, "ct") - metric(*gg, "ct"));
+            metric(*pg, "ct") - metric(*gg, "ct"),
+            gg->early_stop.empty() ? "" : fmt::format(" (the gait stopped early: {})", gg->early_stop));
     }
   }
   if (!times.empty()) {

@@ -66,6 +66,14 @@ TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
   EXPECT_NE(md.find("| PPO final | 1500.00 | 0.5000 | 2.0000 | 0.2500 | 0.5100 | 2.0000 | 0.2550 |"),
             std::string::npos)
       << md;
+  // A final that stops early on the finer grid is no swimmer there, whatever its return.
+  rs.back().early_stop = "flow: velocity-limit", rs.back().steps = 90;
+  write_run_summary(dir, cfg, rs, {});
+  EXPECT_NE(
+      slurp(dir + "/summary.md")
+          .find("At 128 cells per L*: the PPO final stopped early (flow: velocity-limit, after 90 steps): it "
+                "does not survive."),
+      std::string::npos);
   const std::string js = slurp(dir + "/summary.json");
   EXPECT_NE(js.find("\"refined\":[{\"resolution\":64,"), std::string::npos) << js;
   fs::remove_all(dir);
