@@ -97,14 +97,4 @@ TEST(Config, ResolvedTextKeepsAbsentPresenceMessagesAbsent) {
   EXPECT_NE(none.policy().SerializeAsString(), back.policy().SerializeAsString());
 }
 
-TEST(Config, ShippedConfigsLoad) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::path(FISHRL_SOURCE_DIR) / "deploy" / "configs";
-  int n = 0;
-  for (auto& f : fs::directory_iterator(dir)) {
-    if (f.path().extension() != ".pbtxt") continue;
-    EXPECT_NO_THROW(fishrl::load_config_file(f.path().string())) << f.path();
-    ++n;
-  }
-  EXPECT_GT(n, 0);
-}
+// Every shipped config loads and builds its environment: tests/unit/test_shipped_configs.cpp.
