@@ -24,6 +24,7 @@ add_library(fishrl_learner_lib STATIC
   pipeline_job.cpp
   run_summary.cpp
   learner_run.cpp
+  run_dir_guard.cpp
   trajectory_convert.cpp)
 target_include_directories(fishrl_learner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fishrl_learner_lib PUBLIC fishrl_gait_search fishrl_ppo fishrl_policy fishrl_env fishrl_common cppzmq)

@@ -7,6 +7,7 @@
 #include "gaits_job.h"
 #include "learner_run.h"
 #include "log.h"
+#include "run_dir_guard.h"
 
 int main(int argc, char** argv) {
   setenv("OPENBLAS_NUM_THREADS", "1", 0);
@@ -15,7 +16,10 @@ int main(int argc, char** argv) {
   std::string config_path, run_dir, bind, level = "info";
   app.add_option("--config", config_path, "RunConfig with env { fish {...} } and job { gait_search {...} }")
       ->required();
-  app.add_option("--run-dir", run_dir, "gaits.csv, pareto.csv, capture.fishrec; an existing one is continued")
+  app.add_option(
+         "--run-dir", run_dir,
+         "gaits.csv, pareto.csv, capture.fishrec; one of the same search is continued, one of another "
+         "run refused")
       ->required();
   app.add_option("--bind", bind, "ZeroMQ endpoint to bind, overrides network.bind");
   app.add_option("--log-level", level, "trace, debug, info, warn, error");
@@ -27,6 +31,7 @@ int main(int argc, char** argv) {
       c.mutable_job()->set_mode(fishrl::JobConfig::GAITS);
       if (!bind.empty()) c.mutable_network()->set_bind(bind);
     });
+    fishrl::check_run_dir(run_dir, cfg, fishrl::RunStart::kNew);  // a gait search's own dir continues
     return fishrl::serve_job(cfg, run_dir, fishrl::make_gaits_job(cfg, run_dir));
   });
 }

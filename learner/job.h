@@ -36,8 +36,11 @@ class Job {
   virtual void on_shutdown() {}
 };
 
-// " abandoned N" for a status line, empty when none: the line stays short in the normal case.
-inline std::string abandoned_note(uint64_t n) { return n ? " abandoned " + std::to_string(n) : ""; }
+// " NAME N" for a status line, empty when N is 0: the line stays short in the normal case.
+inline std::string count_note(const std::string& name, uint64_t n) {
+  return n ? " " + name + " " + std::to_string(n) : "";
+}
+inline std::string abandoned_note(uint64_t n) { return count_note("abandoned", n); }
 
 // ROLLOUT: `job.episodes` episodes of the fixed policy in the config; exits when all are accepted or
 // abandoned, with exit code 1 if any was abandoned.

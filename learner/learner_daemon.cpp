@@ -91,6 +91,24 @@ std::string LearnerDaemon::endpoint() const {
 int LearnerDaemon::run() {
   Impl& m = *impl_;
   const auto& net = m.cfg.network();
+  // Bound before anything is written: a learner that cannot bind leaves no run behind, so the same run dir
+  // can be tried again on another port (the run-dir rule refuses one that holds a run).
+  m.router.set(zmq::sockopt::router_mandatory, 1);  // sends to vanished peers fail loudly
+  m.router.set(zmq::sockopt::router_handover, 1);   // a restarted worker with the same id takes over
+  m.router.set(zmq::sockopt::linger, 2000);         // give Shutdown messages a moment on exit, never hang
+  m.router.set(zmq::sockopt::maxmsgsize, int64_t(net.max_message_bytes()));  // oversized -> peer dropped
+  m.router.set(zmq::sockopt::rcvhwm, 100000);
+  m.router.set(zmq::sockopt::sndhwm, 10000);
+  try {
+    m.router.bind(net.bind());
+  } catch (const zmq::error_t& e) {
+    throw std::runtime_error("cannot bind " + net.bind() + ": " + e.what() +
+                             " (another learner running? use --bind tcp://HOST:PORT)");
+  }
+  {
+    std::lock_guard lk(m.ep_mu);
+    m.endpoint = m.router.get(zmq::sockopt::last_endpoint);
+  }
   std::error_code ec;
   fs::create_directories(m.run_dir, ec);
   if (ec) throw std::runtime_error("cannot create run directory " + m.run_dir + ": " + ec.message());
@@ -117,22 +135,6 @@ int LearnerDaemon::run() {
     }
   }
 
-  m.router.set(zmq::sockopt::router_mandatory, 1);  // sends to vanished peers fail loudly
-  m.router.set(zmq::sockopt::router_handover, 1);   // a restarted worker with the same id takes over
-  m.router.set(zmq::sockopt::linger, 2000);         // give Shutdown messages a moment on exit, never hang
-  m.router.set(zmq::sockopt::maxmsgsize, int64_t(net.max_message_bytes()));  // oversized -> peer dropped
-  m.router.set(zmq::sockopt::rcvhwm, 100000);
-  m.router.set(zmq::sockopt::sndhwm, 10000);
-  try {
-    m.router.bind(net.bind());
-  } catch (const zmq::error_t& e) {
-    throw std::runtime_error("cannot bind " + net.bind() + ": " + e.what() +
-                             " (another learner running? use --bind tcp://HOST:PORT)");
-  }
-  {
-    std::lock_guard lk(m.ep_mu);
-    m.endpoint = m.router.get(zmq::sockopt::last_endpoint);
-  }
   spdlog::info("learner '{}' job {} listening on {}; run dir {}", m.cfg.name(), m.job->name(), m.endpoint,
                m.run_dir);
 
@@ -209,9 +211,11 @@ int LearnerDaemon::run() {
     m.send_all(out);
     if (now >= next_status) {
       const auto& st = handler.stats();
-      spdlog::info("{} | workers {} leased {} queued {} reissued {}{} | bad msgs {}", m.job->status(now),
-                   registry.size(), table.in_flight(), table.queued(), table.reissued(),
-                   abandoned_note(table.abandoned()), st.bad_messages);
+      spdlog::info("{} | workers {} leased {} queued {} reissued {}{} | bad msgs {}{}{}{}",
+                   m.job->status(now), registry.size(), table.in_flight(), table.queued(), table.reissued(),
+                   abandoned_note(table.abandoned()), st.bad_messages, count_note("lost", st.workers_lost),
+                   count_note("chunks dropped", st.chunks_dropped),
+                   count_note("send failures", m.send_failures));
       next_status = now + 5;
     }
     if (const std::string f = m.job->failure(); !f.empty()) {
@@ -229,9 +233,9 @@ int LearnerDaemon::run() {
   const auto& st = handler.stats();
   spdlog::info(
       "learner done ({}): {} episodes, {} frames accepted, {} episodes abandoned, {} chunks dropped, {} bad "
-      "messages, {} workers lost",
+      "messages, {} workers lost, {} leases issued, {} reissued, {} weights sent, {} send failures",
       stop_reason, st.episodes_accepted, st.frames_accepted, st.episodes_abandoned, st.chunks_dropped,
-      st.bad_messages, st.workers_lost);
+      st.bad_messages, st.workers_lost, st.leases_issued, table.reissued(), st.weights_sent, m.send_failures);
   spdlog::info("{}", m.job->status(m.now()));
   m.router.close();
   return exit_code;

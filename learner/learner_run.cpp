@@ -6,6 +6,7 @@
 
 #include "config_load.h"
 #include "learner_daemon.h"
+#include "run_dir_guard.h"
 #include "stop_signals.h"
 
 namespace fishrl {
@@ -29,6 +30,9 @@ int guarded_main(const std::function<int()>& body) {
   try {
     return body();
   } catch (const ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const RunDirError& e) {
     spdlog::error("{}", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -14,7 +14,8 @@ namespace fishrl {
 // code. Setup errors propagate (see guarded_main).
 int serve_job(const RunConfig& cfg, const std::string& run_dir, std::unique_ptr<Job> job);
 
-// Runs `body`, logging what it throws: exit code 2 for a bad config (ConfigError), 1 for any other error.
+// Runs `body`, logging what it throws: exit code 2 for a bad config (ConfigError) or a run dir refused
+// (RunDirError), neither of which a restart would cure; 1 for any other error.
 int guarded_main(const std::function<int()>& body);
 
 }  // namespace fishrl

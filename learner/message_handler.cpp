@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "worker_network.h"
+
 namespace fishrl {
 
 std::string printable_peer(const std::string& id) {
@@ -29,7 +31,17 @@ MessageHandler::MessageHandler(const RunConfig& cfg, WorkerRegistry& registry, L
       sink_(std::move(sink)),
       faults_(cfg.learner().log_faults_per_minute()),
       heartbeat_s_(cfg.network().heartbeat_interval_ms() / 1000.0),
-      dead_after_s_(cfg.network().heartbeat_interval_ms() / 1000.0 * cfg.network().heartbeat_liveness()) {}
+      dead_after_s_(cfg.network().heartbeat_interval_ms() / 1000.0 * cfg.network().heartbeat_liveness()),
+      worker_network_(worker_network(cfg.network())) {}
+
+wire::Envelope MessageHandler::heartbeat() const {
+  wire::Envelope env;
+  env.mutable_heartbeat()->set_weights_version(job_.latest_weights_version());
+  // In every heartbeat, not only the answer to a Hello: whichever reaches a fresh connection first configures
+  // the worker before it asks for work.
+  *env.mutable_heartbeat()->mutable_network() = worker_network_;
+  return env;
+}
 
 void MessageHandler::fault(const std::string& kind, const std::string& peer, const std::string& detail) {
   uint64_t suppressed = 0;
@@ -163,9 +175,7 @@ void MessageHandler::on_hello(const std::string& peer, const wire::Hello& h, dou
   registry_.find(peer)->weights_version = h.weights_version();
   spdlog::info("worker {} {} (host {}, pid {})", printable_peer(peer), known ? "re-registered" : "registered",
                h.hostname(), h.pid());
-  wire::Envelope hb;
-  hb.mutable_heartbeat();
-  send(out, peer, std::move(hb), now_s);
+  send(out, peer, heartbeat(), now_s);
 }
 
 void MessageHandler::on_chunk(const std::string& peer, const wire::FrameChunk& c, double now_s,
@@ -247,11 +257,7 @@ void MessageHandler::tick(double now_s, std::vector<Outgoing>& out) {
     if (!dispatch(id, now_s, out)) break;
 
   for (auto& [id, w] : registry_.all()) {
-    if (now_s - w.last_sent_s >= heartbeat_s_) {
-      wire::Envelope env;
-      env.mutable_heartbeat()->set_weights_version(job_.latest_weights_version());
-      send(out, id, std::move(env), now_s);
-    }
+    if (now_s - w.last_sent_s >= heartbeat_s_) send(out, id, heartbeat(), now_s);
   }
 }
 

@@ -53,6 +53,8 @@ class MessageHandler {
 
  private:
   void fault(const std::string& kind, const std::string& peer, const std::string& detail);
+  // A heartbeat with the newest weights version and the run's worker network settings.
+  wire::Envelope heartbeat() const;
   void send(std::vector<Outgoing>& out, const std::string& to, wire::Envelope&& env, double now_s);
   void send_error(std::vector<Outgoing>& out, const std::string& to, wire::Error::Code code,
                   const std::string& msg, uint64_t lease_id, double now_s);
@@ -76,6 +78,7 @@ class MessageHandler {
   LogRateLimiter faults_;
   HandlerStats stats_;
   double heartbeat_s_, dead_after_s_;
+  NetworkConfig worker_network_;  // what every heartbeat tells the workers (common/worker_network.h)
   uint64_t broadcast_version_ = 0;
 };
 

@@ -11,7 +11,8 @@ target_link_libraries(fishrl_env PUBLIC fishrl_fish fishrl_common)
 target_compile_options(fishrl_env PRIVATE ${FISHRL_WARNINGS})
 
 # The worker daemon
-add_library(fishrl_worker_lib STATIC worker_daemon.cpp episode_runner.cpp policy_cache.cpp network_policy.cpp)
+add_library(fishrl_worker_lib STATIC worker_daemon.cpp worker_status.cpp episode_runner.cpp policy_cache.cpp
+  network_policy.cpp)
 target_include_directories(fishrl_worker_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fishrl_worker_lib PUBLIC fishrl_env fishrl_policy fishrl_common cppzmq)
 target_compile_options(fishrl_worker_lib PRIVATE ${FISHRL_WARNINGS})

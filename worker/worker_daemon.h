@@ -10,15 +10,13 @@
 
 namespace fishrl {
 
+// Heartbeat interval, liveness, reconnect back-off and message size are not options: the worker takes them
+// from the learner's heartbeats (common/worker_network.h), the schema's defaults until the first arrives.
 struct WorkerOptions {
   std::string endpoint = "tcp://127.0.0.1:5555";
-  std::string id;  // routing id; default host:pid
-  uint32_t heartbeat_interval_ms = 1000;
-  uint32_t heartbeat_liveness = 5;  // learner silent this many intervals -> reconnect
-  uint32_t reconnect_min_ms = 250;
-  uint32_t reconnect_max_ms = 8000;
-  bool persist = false;  // on Shutdown keep waiting for a next learner instead of exiting
-  int64_t max_message_bytes = 256 << 20;
+  std::string id;              // routing id; default host:pid
+  bool persist = false;        // on Shutdown keep waiting for a next learner instead of exiting
+  double status_every_s = 30;  // the status line, while working or when a counter moved
   std::function<void(uint64_t version)> on_weights;  // called on the I/O thread when a version is stored
 };
 

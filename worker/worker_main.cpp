@@ -19,12 +19,18 @@ int main(int argc, char** argv) {
   std::string level = "info";
   app.add_option("--connect", opt.endpoint, "learner endpoint, e.g. tcp://learner-host:5555")->required();
   app.add_option("--id", opt.id, "worker id (ZeroMQ routing id); default hostname:pid");
-  app.add_option("--heartbeat-ms", opt.heartbeat_interval_ms, "heartbeat interval")
-      ->check(CLI::Range(10u, 60000u));
-  app.add_option("--liveness", opt.heartbeat_liveness, "missed intervals before reconnecting")
-      ->check(CLI::Range(2u, 100u));
-  app.add_option("--reconnect-max-ms", opt.reconnect_max_ms, "longest reconnect back-off")
-      ->check(CLI::Range(10u, 600000u));
+  // Flags of earlier versions, refused with what replaced them: the learner's config is the one source of
+  // these settings (docs/service.md), and a worker flag could only disagree with it.
+  for (const char* gone : {"--heartbeat-ms", "--liveness", "--reconnect-max-ms"})
+    app.add_option_function<std::string>(gone,
+                                         [gone](const std::string&) {
+                                           throw CLI::ValidationError(
+                                               gone,
+                                               "is gone: workers take heartbeat, liveness and "
+                                               "reconnect settings from the learner's network "
+                                               "config; set them there");
+                                         })
+        ->group("");
   app.add_flag("--persist", opt.persist, "on Shutdown keep waiting for the next learner (systemd daemons)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error");
   std::string cache_dir;

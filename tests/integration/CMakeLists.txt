@@ -36,3 +36,15 @@ set_tests_properties(integration.pipeline_resume PROPERTIES LABELS integration T
 add_test(NAME integration.abandon_failing_env
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/abandon_failing_env.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.abandon_failing_env PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL ON)
+# 200 ms heartbeats and a 0.1 s env step: a stock worker takes the learner's settings and is never purged.
+add_test(NAME integration.short_heartbeats
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/short_heartbeats.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.short_heartbeats PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL ON)
+# A run dir that holds a run is refused to a second run (naming --resume) and left unchanged.
+add_test(NAME integration.run_dir_reuse
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_dir_reuse.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.run_dir_reuse PROPERTIES LABELS integration TIMEOUT 200 RUN_SERIAL ON)
+# The learner's max_message_bytes reaches the worker; a chunk beyond it fails its lease with the limit named.
+add_test(NAME integration.message_size
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/message_size.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.message_size PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL ON)

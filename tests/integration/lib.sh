@@ -28,7 +28,7 @@ start_learner() {  # start_learner CONFIG RUN_DIR LOG; LEARNER_BIN=fishrl-gaits 
     "$BIN/${LEARNER_BIN:-fishrl-learner}" --config "$1" --run-dir "$2" --bind "$EP" >"$3" 2>&1 &
     LEARNER=$!
     PIDS+=("$LEARNER")
-    wait_for "grep -q listening '$3' || ! kill -0 $LEARNER 2>/dev/null" 60 || fail "learner did not start"
+    wait_for "grep -q listening '$3' 2>/dev/null || ! kill -0 $LEARNER 2>/dev/null" 60 || fail "learner did not start"
     kill -0 "$LEARNER" 2>/dev/null && return 0
     grep -q "Address already in use" "$3" || fail "learner exited at start"
     PORT=$((20000 + RANDOM % 12000))
@@ -36,8 +36,8 @@ start_learner() {  # start_learner CONFIG RUN_DIR LOG; LEARNER_BIN=fishrl-gaits 
   done
   fail "no free port for the learner"
 }
-start_worker() {  # start_worker ID LOG
-  "$BIN/fishrl-worker" --connect "$EP" --id "$1" --heartbeat-ms 200 >>"$2" 2>&1 &
+start_worker() {  # start_worker ID LOG: a stock worker; it takes heartbeats and the rest from the learner
+  "$BIN/fishrl-worker" --connect "$EP" --id "$1" >>"$2" 2>&1 &
   PIDS+=("$!")
   LAST_WORKER=$!
 }

@@ -143,8 +143,8 @@ TEST(BadInput, LearnerKeepsServingAndLosesNothing) {
     }
   };
   hostile_burst(24);
-  pid_t worker = spawn({bin + "/fishrl-worker", "--connect", ep, "--id", "honest", "--heartbeat-ms", "200"},
-                       (dir.p / "worker.log").string());
+  pid_t worker =
+      spawn({bin + "/fishrl-worker", "--connect", ep, "--id", "honest"}, (dir.p / "worker.log").string());
   hostile_burst(24);
   int status = 0;
   const bool exited = wait_exit(learner, &status, 120s);
@@ -178,9 +178,8 @@ TEST(BadInput, WorkerAnswersGarbageLeasesWithErrorsAndStaysUp) {
   zmq::socket_t router(ctx, zmq::socket_type::router);
   router.set(zmq::sockopt::linger, 0);
   router.bind(ep);
-  pid_t worker = spawn(
-      {std::string(FISHRL_BIN_DIR) + "/fishrl-worker", "--connect", ep, "--id", "w", "--heartbeat-ms", "200"},
-      (dir.p / "worker.log").string());
+  pid_t worker = spawn({std::string(FISHRL_BIN_DIR) + "/fishrl-worker", "--connect", ep, "--id", "w"},
+                       (dir.p / "worker.log").string());
   EnvelopeWriter w;
   auto recv_until = [&](auto pred, std::chrono::seconds limit) -> std::optional<wire::Envelope> {
     auto until = std::chrono::steady_clock::now() + limit;
@@ -200,6 +199,11 @@ TEST(BadInput, WorkerAnswersGarbageLeasesWithErrorsAndStaysUp) {
     router.send(zmq::buffer(std::string("w")), zmq::send_flags::sndmore);
     router.send(zmq::buffer(bytes));
   };
+  // Answer the Hello as a learner does: a worker asks for work only after the learner's first heartbeat.
+  ASSERT_TRUE(recv_until([](auto& e) { return e.has_hello(); }, 20s));
+  wire::Envelope answer;
+  answer.mutable_heartbeat();
+  send(w.encode(answer));
   ASSERT_TRUE(recv_until([](auto& e) { return e.has_ready(); }, 20s));
   send("\x01\x02garbage");
   auto err = recv_until([](auto& e) { return e.has_error(); }, 10s);

@@ -23,3 +23,6 @@ fishrl_test(test_gait_search_config SOURCES test_gait_search_config.cpp LIBS fis
 fishrl_test(test_gaits_job SOURCES test_gaits_job.cpp LIBS fishrl_learner_lib LABEL unit)
 fishrl_test(test_run_summary SOURCES test_run_summary.cpp LIBS fishrl_learner_lib LABEL unit)
 fishrl_test(test_job_abandon SOURCES test_job_abandon.cpp LIBS fishrl_learner_lib LABEL unit)
+fishrl_test(test_worker_network SOURCES test_worker_network.cpp LIBS fishrl_common LABEL unit)
+fishrl_test(test_worker_status SOURCES test_worker_status.cpp LIBS fishrl_worker_lib LABEL unit)
+fishrl_test(test_run_dir_guard SOURCES test_run_dir_guard.cpp LIBS fishrl_learner_lib LABEL unit)

@@ -22,9 +22,9 @@ struct Harness {
   std::unique_ptr<MessageHandler> handler;
   uint64_t chunks = 0, episodes = 0;
   std::vector<Outgoing> out;
-  explicit Harness(uint32_t episodes_wanted) {
-    cfg = parse_config_text("network { max_workers: 64 } job { episodes: " + std::to_string(episodes_wanted) +
-                                " } env { pendulum {} }",
+  explicit Harness(uint32_t episodes_wanted, const std::string& network = "") {
+    cfg = parse_config_text("network { max_workers: 64 " + network + " } job { episodes: " +
+                                std::to_string(episodes_wanted) + " } env { pendulum {} }",
                             "fuzz");
     job = make_rollout_job(cfg);
     AcceptSink sink;
@@ -234,4 +234,27 @@ TEST(HandlerFuzz, AnEpisodeThatAlwaysFailsIsAbandonedAndTheJobEnds) {
   EXPECT_EQ(h.handler->stats().workers_lost, 0u);  // the worker is alive; only its episodes failed
   EXPECT_EQ(h.table.abandoned(), 1u);
   EXPECT_EQ(h.episodes, 0u);
+}
+
+// Workers take heartbeat, liveness, back-off and message size from the learner: the answer to a Hello and
+// every heartbeat after it carry the config's values, so no worker runs on a second set of defaults.
+TEST(HandlerFuzz, EveryHeartbeatCarriesTheRunsNetworkSettings) {
+  Harness h(1,
+            "heartbeat_interval_ms: 200 heartbeat_liveness: 3 reconnect_min_ms: 100 reconnect_max_ms: 900 "
+            "max_message_bytes: 1000000 bind: \"tcp://0.0.0.0:7777\"");
+  h.deliver("w", enc(hello("w")), 0);
+  ASSERT_EQ(h.out.size(), 1u);
+  ASSERT_TRUE(h.out[0].env.has_heartbeat()) << "a Hello is answered with a heartbeat";
+  h.handler->tick(0.25, h.out);  // silent towards "w" for more than an interval: a heartbeat goes out
+  ASSERT_EQ(h.out.size(), 2u);
+  for (const auto& o : h.out) {
+    ASSERT_TRUE(o.env.has_heartbeat());
+    const NetworkConfig& n = o.env.heartbeat().network();
+    EXPECT_EQ(n.heartbeat_interval_ms(), 200u);
+    EXPECT_EQ(n.heartbeat_liveness(), 3u);
+    EXPECT_EQ(n.reconnect_min_ms(), 100u);
+    EXPECT_EQ(n.reconnect_max_ms(), 900u);
+    EXPECT_EQ(n.max_message_bytes(), 1000000u);
+    EXPECT_FALSE(n.has_bind()) << "only what a worker needs crosses the wire";
+  }
 }

@@ -80,7 +80,6 @@ FISHRL_BENCH(weights, "weights broadcast: new version -> every worker holds it, 
         WorkerOptions o;
         o.endpoint = ep;
         o.id = "bw" + std::to_string(i);
-        o.heartbeat_interval_ms = 200;
         o.on_weights = [&](uint64_t v) {
           std::lock_guard lk(mu);
           auto& g = got[v];
