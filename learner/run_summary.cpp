@@ -172,13 +172,30 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
 
   auto col = [&](const EvalResult* r, const char* k) { return r ? fmt::format("{}", metric(*r, k)) : ""; };
   auto ret = [&](const EvalResult* r) { return r ? fmt::format("{}", r->ret) : ""; };
+  // One row per run for a study's table: the headline (the reward's loads), the pressure-only pair, and the
+  // first finer grid of the refinement check.
+  const EvalResult *fine_gait = nullptr, *fine_ppo = nullptr;
+  const uint32_t fine_res = refined.empty() ? 0 : refined.front().resolution;
+  for (auto& r : refined)
+    if (r.resolution == fine_res && r.failed.empty()) {
+      if (r.label == "best trig gait") fine_gait = &r;
+      if (r.label == "PPO final") fine_ppo = &r;
+    }
+  auto stop = [](const EvalResult* r) { return r ? (r->early_stop.empty() ? "-" : "stopped") : ""; };
   std::string csv =
       "name,alpha,beta,gait_return,gait_ct,gait_eta,bc_return,bc_ct,bc_eta,ppo_return,ppo_ct,ppo_eta,ppo_"
-      "minus_gait\n";
-  csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", cfg.name(), f.alpha(), f.beta(), ret(gait),
-                     col(gait, "ct"), col(gait, "eta"), ret(bc), col(bc, "ct"), col(bc, "eta"), ret(ppo),
-                     col(ppo, "ct"), col(ppo, "eta"),
-                     ppo && gait ? fmt::format("{}", ppo->ret - gait->ret) : "");
+      "minus_gait,gait_ct_pressure,gait_eta_pressure,ppo_ct_pressure,ppo_eta_pressure,fine_resolution,"
+      "fine_gait_return,fine_gait_ct,fine_gait_eta,fine_ppo_return,fine_ppo_ct,fine_ppo_eta,fine_ppo_stop,"
+      "fine_ppo_minus_gait\n";
+  csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                     cfg.name(), f.alpha(), f.beta(), ret(gait), col(gait, "ct"), col(gait, "eta"), ret(bc),
+                     col(bc, "ct"), col(bc, "eta"), ret(ppo), col(ppo, "ct"), col(ppo, "eta"),
+                     ppo && gait ? fmt::format("{}", ppo->ret - gait->ret) : "", col(gait, "ct_pressure"),
+                     col(gait, "eta_pressure"), col(ppo, "ct_pressure"), col(ppo, "eta_pressure"),
+                     fine_res ? std::to_string(fine_res) : "", ret(fine_gait), col(fine_gait, "ct"),
+                     col(fine_gait, "eta"), ret(fine_ppo), col(fine_ppo, "ct"), col(fine_ppo, "eta"),
+                     stop(fine_ppo),
+                     fine_ppo && fine_gait ? fmt::format("{}", fine_ppo->ret - fine_gait->ret) : "");
   write_file(run_dir + "/summary.csv", csv);
   return run_dir + "/summary.md";
 }

@@ -74,6 +74,9 @@ TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
           .find("At 128 cells per L*: the PPO final stopped early (flow: velocity-limit, after 90 steps): it "
                 "does not survive."),
       std::string::npos);
+  const std::string csv = slurp(dir + "/summary.csv");
+  EXPECT_NE(csv.find("fine_resolution,fine_gait_return"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",0.51,0.255,64,1900,0.45,0,1700,0.4,0,-,-200\n"), std::string::npos) << csv;
   const std::string js = slurp(dir + "/summary.json");
   EXPECT_NE(js.find("\"refined\":[{\"resolution\":64,"), std::string::npos) << js;
   fs::remove_all(dir);
