@@ -64,12 +64,13 @@ done
 {
   echo "# Study summary ($(date -u +%Y-%m-%d), $(( $(date +%s) - t_study )) s this invocation)"
   echo
-  first=1
+  # The header of the widest file: runs of an older build have fewer (leading) columns.
+  widest=""
   for f in $(find "$OUT" -name summary.csv | sort); do
-    if ((first)); then
-      head -1 "$f" | awk -F, '{ printf "| run |"; for (i = 1; i <= NF; i++) printf " %s |", $i; printf "\n|---|"; for (i = 1; i <= NF; i++) printf "---|"; printf "\n" }'
-      first=0
-    fi
+    [[ -z "$widest" || $(head -1 "$f" | tr ',' '\n' | wc -l) -gt $(head -1 "$widest" | tr ',' '\n' | wc -l) ]] && widest=$f
+  done
+  [[ -n "$widest" ]] && head -1 "$widest" | awk -F, '{ printf "| run |"; for (i = 1; i <= NF; i++) printf " %s |", $i; printf "\n|---|"; for (i = 1; i <= NF; i++) printf "---|"; printf "\n" }'
+  for f in $(find "$OUT" -name summary.csv | sort); do
     tail -n +2 "$f" | awk -F, -v run="$(dirname "${f#"$OUT"/}")" '{ printf "| %s |", run; for (i = 1; i <= NF; i++) printf " %s |", $i; printf "\n" }'
   done
 } >"$OUT/summary.md"
