@@ -289,9 +289,10 @@ class StudyPipelineJob final : public Job {
     size_t full = 0;
     const EvalResult* final = choose_final(full);
     const std::string bc = cfg_.job().pipeline_bc() ? ppo::latest_checkpoint(run_dir_ + "/bc") : "";
-    // Factor 1: the best gait again on the training grid, for the metrics gaits.csv does not keep (C_T, C_P,
-    // eta with and without the viscous force).
-    std::vector<uint32_t> factors = {1};
+    // Factor 1: the search's best gait again on the training grid, for the metrics gaits.csv does not keep
+    // (C_T, C_P, eta with and without the viscous force); a reference job.gait has its own full evaluation.
+    std::vector<uint32_t> factors;
+    if (!gait_dir_.empty()) factors.push_back(1);
     factors.insert(factors.end(), cfg_.job().refine_factors().begin(), cfg_.job().refine_factors().end());
     for (uint32_t f : factors) {
       RunConfig fine = cfg_;
