@@ -14,7 +14,7 @@ PACKAGES=(build-essential cmake ccache pkg-config git
   libtorch-dev libopenblas0-pthread libeigen3-dev
   libzmq3-dev cppzmq-dev protobuf-compiler libprotobuf-dev
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev
-  libpng-dev libcli11-dev python3-matplotlib clang-format)
+  libpng-dev libcli11-dev nlohmann-json3-dev python3-matplotlib clang-format)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

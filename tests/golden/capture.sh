@@ -14,7 +14,7 @@ OUT=$(cd "$OUT" && pwd)
 export OPENBLAS_NUM_THREADS=1
 GAIT=0,0.02,0.03,0,12.5664,0,0,1.5,0
 
-strip_json() { jq -S 'del(.wall_s)' ; }
+strip_json() { python3 -c 'import json,sys; d=json.load(sys.stdin); d.pop("wall_s", None); print(json.dumps(d, sort_keys=True, indent=1))'; }
 
 for cfg in "$SRC"/deploy/configs/*.pbtxt "$SRC"/deploy/configs/study/*.pbtxt; do
   grep -q '^ *fish *{' "$cfg" || continue
