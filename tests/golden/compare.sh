@@ -8,7 +8,8 @@ A=$1
 B=$2
 norm() { python3 -c 'import json,sys
 def r(x):
-    if isinstance(x, float): return float("%.6g" % x)
+    if isinstance(x, bool): return x
+    if isinstance(x, (int, float)): return float("%.6g" % x) + 0.0  # 3 == 3.0, -0 == 0
     if isinstance(x, dict): return {k: r(v) for k, v in x.items()}
     if isinstance(x, list): return [r(v) for v in x]
     return x
