@@ -8,7 +8,6 @@
 #include "analysis_window.h"
 #include "dominant_period.h"
 #include "fish_shape.h"
-#include "json_text.h"
 #include "number_list.h"
 #include "step_schedule.h"
 
@@ -120,4 +119,3 @@ TEST(FishShape, NormalsPointOutOfTheBodyAndTheBodyCoversItsMidline) {
   EXPECT_FALSE(shape.inside(q, {m[0].x - 0.01, m[0].y}));
 }
 
-TEST(JsonText, QuotesPathsAndReasons) { EXPECT_EQ(tools::json_quote("a\"b\\c\n"), "\"a\\\"b\\\\c\\u000a\""); }

@@ -48,3 +48,5 @@ set_tests_properties(integration.run_dir_reuse PROPERTIES LABELS integration TIM
 add_test(NAME integration.message_size
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/message_size.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.message_size PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL ON)
+# Every tool's JSON on stdout parses (escaped paths, early-stop reasons, non-finite figures as null).
+fishrl_test(test_tool_json SOURCES test_tool_json.cpp LIBS nlohmann_json::nlohmann_json LABEL integration)

@@ -15,5 +15,5 @@ target_link_libraries(fishrl_episode_source PUBLIC fishrl_worker_lib fishrl_lear
 target_compile_options(fishrl_episode_source PRIVATE ${FISHRL_WARNINGS})
 
 add_executable(fishrl-episode main.cpp)
-target_link_libraries(fishrl-episode PRIVATE fishrl_episode_source)
+target_link_libraries(fishrl-episode PRIVATE fishrl_episode_source nlohmann_json::nlohmann_json)
 target_compile_options(fishrl-episode PRIVATE ${FISHRL_WARNINGS})

@@ -10,12 +10,12 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "dominant_period.h"
 #include "episode_source.h"
 #include "fish/fish_env.h"
-#include "json_text.h"
 #include "log.h"
 #include "number_list.h"
 #include "output_dir.h"
@@ -23,12 +23,6 @@
 #include "step_schedule.h"
 
 namespace {
-
-std::string json_string_list(const std::vector<std::string>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + fishrl::tools::json_quote(v[i]);
-  return s + "]";
-}
 
 // Each reward term over the episode: its sum, its range and on how many steps it was not zero (a penalty
 // that never fires is a finding, docs/fish.md).
@@ -39,20 +33,11 @@ struct TermStats {
   void add(double v) { sum += v, min = std::min(min, v), max = std::max(max, v), nonzero += v != 0; }
 };
 
-std::string json_terms(const std::map<std::string, TermStats>& t) {
-  std::string s = "{";
+nlohmann::ordered_json terms_json(const std::map<std::string, TermStats>& t) {
+  auto o = nlohmann::ordered_json::object();
   for (auto& [k, v] : t)
-    s += fmt::format("{}{}:{{\"sum\":{:.6g},\"min\":{:.6g},\"max\":{:.6g},\"steps_nonzero\":{}}}",
-                     s.size() > 1 ? "," : "", fishrl::tools::json_quote(k), v.sum, v.min, v.max, v.nonzero);
-  return s + "}";
-}
-
-std::string json_metrics(const std::map<std::string, double>& m) {
-  std::string s = "{";
-  for (auto& [k, v] : m)
-    s += fmt::format("{}{}:{}", s.size() > 1 ? "," : "", fishrl::tools::json_quote(k),
-                     std::isfinite(v) ? fmt::format("{:.6g}", v) : "null");
-  return s + "}";
+    o[k] = {{"sum", v.sum}, {"min", v.min}, {"max", v.max}, {"steps_nonzero", v.nonzero}};
+  return o;
 }
 
 }  // namespace
@@ -154,13 +139,22 @@ int main(int argc, char** argv) {
       st = src.gait->omega() / (2 * std::numbers::pi);
     else
       st = fishrl::tools::dominant_period(theta3, dt).frequency;
-    std::printf(
-        "{\"ct\":%.6g,\"cl\":%.6g,\"cp\":%.6g,\"eta\":%.6g,\"st\":%.6g,\"return\":%.6g,\"steps\":%u,"
-        "\"early_stop\":%s,\"wall_s\":%.3f,\"resolution\":%u,\"metrics\":%s,\"reward_terms\":%s%s}\n",
-        m["ct"], m["cl"], m["cp"], m["eta"], st, ret, steps,
-        early.empty() ? "null" : fishrl::tools::json_quote(early).c_str(), wall,
-        src.cfg.env().fish().resolution(), json_metrics(m).c_str(), json_terms(terms).c_str(),
-        snapshots_text.empty() ? "" : (",\"snapshots\":" + json_string_list(written)).c_str());
+    // Non-finite figures print as null (nlohmann's rule), so the line always parses.
+    nlohmann::ordered_json line = {
+        {"ct", m["ct"]},
+        {"cl", m["cl"]},
+        {"cp", m["cp"]},
+        {"eta", m["eta"]},
+        {"st", st},
+        {"return", ret},
+        {"steps", steps},
+        {"early_stop", early.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(early)},
+        {"wall_s", std::round(wall * 1000) / 1000},
+        {"resolution", src.cfg.env().fish().resolution()},
+        {"metrics", m},
+        {"reward_terms", terms_json(terms)}};
+    if (!snapshots_text.empty()) line["snapshots"] = written;
+    std::printf("%s\n", line.dump().c_str());
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -17,7 +17,7 @@ target_compile_definitions(fishrl_flow_analysis PRIVATE FISHRL_FLOW_SOURCE_DIR="
 target_compile_options(fishrl_flow_analysis PRIVATE ${FISHRL_WARNINGS})
 
 add_executable(fishrl-flow main.cpp)
-target_link_libraries(fishrl-flow PRIVATE fishrl_flow_analysis)
+target_link_libraries(fishrl-flow PRIVATE fishrl_flow_analysis nlohmann_json::nlohmann_json)
 target_compile_options(fishrl-flow PRIVATE ${FISHRL_WARNINGS})
 # The script travels with the binary (build/bin/plot_flow.py), so a copied bin/ keeps its line plots;
 # configure_file re-copies it whenever it changes.

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "analysis_window.h"
@@ -19,7 +20,6 @@
 #include "episode_source.h"
 #include "fish_shape.h"
 #include "flow_frame.h"
-#include "json_text.h"
 #include "line_plots.h"
 #include "log.h"
 #include "midline.h"
@@ -33,8 +33,6 @@
 using namespace fishrl;
 
 namespace {
-
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "null"; }
 
 // What one pass over the episode collects from the flow (everything else comes from the trace).
 struct FlowSamples {
@@ -160,15 +158,16 @@ int main(int argc, char** argv) {
     };
     // Vorticity pictures, one colour range and arrow scale for all.
     style = flow::resolve_style(style, samples.frames, shape);
-    std::string images;
+    auto images = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < samples.frames.size(); ++i) {
       const auto& f = samples.frames[i];
       const std::string p = path("vorticity_" + tools::time_tag(f.t) + ".png");
       if (i > 0 && samples.frames[i - 1].t == f.t) continue;  // two times on one step: one picture
       wrote(flow::write_vorticity_png(f, shape, style, p), p);
-      images += fmt::format("{}{{\"file\":{},\"t\":{},\"requested\":{},\"phase\":{}}}",
-                            images.empty() ? "" : ",", tools::json_quote(p), num(f.t), num(f.requested),
-                            num(std::fmod(f.t, window.period) / window.period));
+      images.push_back({{"file", p},
+                        {"t", f.t},
+                        {"requested", f.requested},
+                        {"phase", std::fmod(f.t, window.period) / window.period}});
     }
     wrote(samples.wake->write_csv(path("wake_profiles.csv")), path("wake_profiles.csv"));
     const flow::LinkEnergy energy = flow::window_energy(trace, window);
@@ -206,44 +205,64 @@ int main(int argc, char** argv) {
       st = it->second, st_source = "env";
     else if (window.period_source != "none (whole episode)")
       st = 1.0 / window.period, st_source = window.period_source;  // St = L* / (T U) with L* = U = 1
-    std::string wake;
+    auto wake = nlohmann::ordered_json::array();
     for (std::size_t l = 0; l < samples.wake->lines().size(); ++l) {
-      const auto s = samples.wake->stats(l);
-      wake += fmt::format(
-          "{}{{\"line\":\"{}L\",\"x\":{},\"u_min\":{},\"y_min\":{},\"u_max\":{},\"y_max\":{},\"u_centre\":{},"
-          "\"flux_deficit\":{},\"u_far\":{}}}",
-          l ? "," : "", samples.wake->lines()[l].k, num(s.x), num(s.u_min), num(s.y_min), num(s.u_max),
-          num(s.y_max), num(s.u_centre), num(s.flux_deficit), num(s.u_far));
+      const auto w = samples.wake->stats(l);
+      wake.push_back({{"line", fmt::format("{}L", samples.wake->lines()[l].k)},
+                      {"x", w.x},
+                      {"u_min", w.u_min},
+                      {"y_min", w.y_min},
+                      {"u_max", w.u_max},
+                      {"y_max", w.y_max},
+                      {"u_centre", w.u_centre},
+                      {"flux_deficit", w.flux_deficit},
+                      {"u_far", w.u_far}});
     }
-    std::string en;
+    auto energy_json = nlohmann::ordered_json::object();
+    auto parts = [](const double* v) {
+      return nlohmann::ordered_json{
+          {"x", v[0]}, {"y", v[1]}, {"rot", v[2]}, {"total", v[3]}, {"total_substeps", v[4]}};
+    };
     std::array<double, 5> all{};
     for (int k = 0; k < 3; ++k) {
       const double v[5] = {energy.x[k], energy.y[k], energy.rot[k], energy.total[k],
                            energy.total_substeps[k]};
       for (int p = 0; p < 5; ++p) all[p] += v[p];
-      en += fmt::format("\"link_{}\":{{\"x\":{},\"y\":{},\"rot\":{},\"total\":{},\"total_substeps\":{}}},",
-                        k + 1, num(v[0]), num(v[1]), num(v[2]), num(v[3]), num(v[4]));
+      energy_json[fmt::format("link_{}", k + 1)] = parts(v);
     }
-    en += fmt::format("\"all\":{{\"x\":{},\"y\":{},\"rot\":{},\"total\":{},\"total_substeps\":{}}}",
-                      num(all[0]), num(all[1]), num(all[2]), num(all[3]), num(all[4]));
-    std::string fl;
-    for (const auto& f : files) fl += (fl.empty() ? "" : ",") + tools::json_quote(f);
+    energy_json["all"] = parts(all.data());
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    std::printf(
-        "{\"ct\":%s,\"cl\":%s,\"cp\":%s,\"eta\":%s,\"st\":%s,\"st_source\":%s,\"return\":%s,\"steps\":%zu,"
-        "\"early_stop\":%s,\"policy\":%s,\"period\":%s,\"period_source\":%s,\"window\":{\"t0\":%s,\"t1\":%s,"
-        "\"steps\":%u,\"whole_period\":%s},\"passes\":%d,\"tail_x_mean\":%s,\"wake\":[%s],\"energy\":{%s},"
-        "\"images\":[%s],\"vorticity_range\":%s,\"arrow_scale\":%s,\"line_plots\":%s,\"files\":[%s],"
-        "\"wall_s\":%.3f}\n",
-        num(m["ct"]).c_str(), num(m["cl"]).c_str(), num(m["cp"]).c_str(), num(m["eta"]).c_str(),
-        num(st).c_str(), tools::json_quote(st_source).c_str(), num(trace.episode_return).c_str(),
-        trace.steps.size(), trace.early_stop.empty() ? "null" : tools::json_quote(trace.early_stop).c_str(),
-        tools::json_quote(src.policy_name).c_str(), num(window.period).c_str(),
-        tools::json_quote(window.period_source).c_str(), num(window.t0).c_str(), num(window.t1).c_str(),
-        window.last_step - window.first_step + 1, window.whole_period ? "true" : "false", passes,
-        num(flow::mean_tail_x(trace, window, shape)).c_str(), wake.c_str(), en.c_str(), images.c_str(),
-        num(style.vorticity_range).c_str(), num(style.arrow_scale).c_str(), plotted ? "true" : "false",
-        fl.c_str(), wall);
+    // Non-finite figures print as null (nlohmann's rule), so the line always parses.
+    const nlohmann::ordered_json out = {
+        {"ct", m["ct"]},
+        {"cl", m["cl"]},
+        {"cp", m["cp"]},
+        {"eta", m["eta"]},
+        {"st", st},
+        {"st_source", st_source},
+        {"return", trace.episode_return},
+        {"steps", trace.steps.size()},
+        {"early_stop",
+         trace.early_stop.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(trace.early_stop)},
+        {"policy", src.policy_name},
+        {"period", window.period},
+        {"period_source", window.period_source},
+        {"window",
+         {{"t0", window.t0},
+          {"t1", window.t1},
+          {"steps", window.last_step - window.first_step + 1},
+          {"whole_period", window.whole_period}}},
+        {"passes", passes},
+        {"tail_x_mean", flow::mean_tail_x(trace, window, shape)},
+        {"wake", wake},
+        {"energy", energy_json},
+        {"images", images},
+        {"vorticity_range", style.vorticity_range},
+        {"arrow_scale", style.arrow_scale},
+        {"line_plots", plotted},
+        {"files", files},
+        {"wall_s", std::round(wall * 1000) / 1000}};
+    std::printf("%s\n", out.dump().c_str());
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

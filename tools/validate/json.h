@@ -1,64 +1,33 @@
-// A tiny ordered JSON object writer for the validation figures (one object per case).
+// One validation case's figures as a JSON object, keys in the order they are added (nlohmann writes it).
 #pragma once
-#include <cmath>
-#include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
-#include <utility>
 #include <vector>
 
 namespace fishrl::validate {
 
+// A builder so each case reads as its list of figures: Json().add("n", n).add("error_rms", e).
+// Non-finite numbers (a diverged run) print as null.
 class Json {
  public:
-  Json& add(const std::string& k, double v) { return raw(k, num(v)); }
-  Json& add(const std::string& k, int v) { return raw(k, std::to_string(v)); }
-  Json& add(const std::string& k, long v) { return raw(k, std::to_string(v)); }
-  Json& add(const std::string& k, bool v) { return raw(k, v ? "true" : "false"); }
-  Json& add(const std::string& k, const char* v) { return raw(k, quote(v)); }
-  Json& add(const std::string& k, const std::string& v) { return raw(k, quote(v)); }
-  Json& add(const std::string& k, const std::vector<double>& v) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
-    return raw(k, s + "]");
-  }
-  Json& add(const std::string& k, const Json& obj) { return raw(k, obj.str()); }
-  Json& add(const std::string& k, const std::vector<Json>& v) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i].str();
-    return raw(k, s + "]");
-  }
-  Json& raw(const std::string& k, const std::string& v) {
-    kv_.emplace_back(k, v);
+  template <class T>
+  Json& add(const std::string& k, const T& v) {
+    j_[k] = v;
     return *this;
   }
-  std::string str() const {
-    std::string s = "{";
-    for (std::size_t i = 0; i < kv_.size(); ++i) {
-      if (i) s += ", ";
-      s += quote(kv_[i].first);
-      s += ": ";
-      s += kv_[i].second;
-    }
-    return s + "}";
+  Json& add(const std::string& k, const Json& obj) {
+    j_[k] = obj.j_;
+    return *this;
   }
-  // quote(s) = "s" (built by appends: GCC 12 warns falsely on operator+ with literals).
-  static std::string quote(const std::string& v) {
-    std::string s;
-    s.reserve(v.size() + 2);
-    s += '"';
-    s += v;
-    s += '"';
-    return s;
+  Json& add(const std::string& k, const std::vector<Json>& v) {
+    auto& a = j_[k] = nlohmann::ordered_json::array();
+    for (const auto& o : v) a.push_back(o.j_);
+    return *this;
   }
-  static std::string num(double v) {
-    if (!std::isfinite(v)) return "null";
-    char b[32];
-    std::snprintf(b, sizeof b, "%.6g", v);
-    return b;
-  }
+  std::string str() const { return j_.dump(); }
 
  private:
-  std::vector<std::pair<std::string, std::string>> kv_;
+  nlohmann::ordered_json j_ = nlohmann::ordered_json::object();
 };
 
 }  // namespace fishrl::validate

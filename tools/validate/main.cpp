@@ -50,88 +50,94 @@ int main(int argc, char** argv) {
   app.add_flag("--zero-thrust", zero_thrust, "pitching-foil: A_D of zero thrust over --srs");
   CLI11_PARSE(app, argc, argv);
 
-  Json out;
-  if (which == "taylor-green") {
-    TaylorGreenOptions o;
-    if (app.count("--resolutions")) {
-      o.resolutions.clear();
-      for (double r : parse_list(resolutions)) o.resolutions.push_back(int(r));
-    } else if (resolution > 0) {
-      o.resolutions = {resolution, 2 * resolution, 4 * resolution};
-    }
-    if (re > 0) o.re = re;
-    if (t_end > 0) o.t_end = t_end;
-    if (cfl > 0) o.cfl = cfl;
-    out = run_taylor_green(o).json;
-  } else if (which == "poisson") {
-    PoissonOptions o;
-    if (resolution > 0) o.n = resolution;
-    out = run_poisson(o).json;
-  } else if (which == "cylinder") {
-    CylinderOptions o;
-    if (resolution > 0) o.resolution = resolution;
-    if (re > 0) o.re = re;
-    if (t_end > 0) o.t_end = t_end;
-    if (t_stats >= 0) o.t_stats = t_stats;
-    if (domain_x > 0) o.domain_x = domain_x;
-    if (domain_y > 0) o.domain_y = domain_y;
-    if (cfl > 0) o.cfl = cfl;
-    if (eps > 0) o.eps = eps;
-    o.series = series;
-    o.output = output;
-    out = run_cylinder(o).json;
-  } else if (which == "added-mass") {
-    AddedMassOptions o;
-    if (resolution > 0) o.resolution = resolution;
-    if (re > 0) o.re = re;
-    out = run_added_mass(o).json;
-  } else if (which == "pitching-foil") {
-    FoilOptions o;
-    if (resolution > 0) o.resolution = resolution;
-    if (re > 0) o.re = re;
-    if (cfl > 0) o.cfl = cfl;
-    if (eps > 0) o.eps = eps;
-    if (cycles > 0) o.cycles = cycles;
-    o.sr = sr, o.ad = ad;
-    o.output = output;
-    if (convergence) {
-      std::vector<Json> rows;
-      for (double r : parse_list(resolutions)) {
-        FoilOptions q = o;
-        q.resolution = int(r);
-        rows.push_back(run_pitching_foil(q).json);
-        std::fprintf(stderr, "%s\n", rows.back().str().c_str());
+  // A bad option value (a grid the multigrid cannot coarsen, say) is a message and exit 2, not an abort.
+  try {
+    Json out;
+    if (which == "taylor-green") {
+      TaylorGreenOptions o;
+      if (app.count("--resolutions")) {
+        o.resolutions.clear();
+        for (double r : parse_list(resolutions)) o.resolutions.push_back(int(r));
+      } else if (resolution > 0) {
+        o.resolutions = {resolution, 2 * resolution, 4 * resolution};
       }
-      out.add("case", "pitching-foil-convergence")
-          .add("sr", o.sr)
-          .add("ad", o.ad)
-          .add("re", o.re)
-          .add("rows", rows);
-    } else if (zero_thrust) {
-      std::vector<Json> rows;
-      for (double s : parse_list(srs)) {
-        FoilOptions q = o;
-        q.sr = s;
-        const ZeroThrust z = find_zero_thrust(q, 0.25, 4.0, 8);
-        rows.push_back(Json()
-                           .add("sr", z.sr)
-                           .add("ad_zero_thrust", z.ad)
-                           .add("st_a", z.st_a)
-                           .add("bracketed", z.bracketed)
-                           .add("evaluations", z.evaluations));
-        std::fprintf(stderr, "%s\n", rows.back().str().c_str());
+      if (re > 0) o.re = re;
+      if (t_end > 0) o.t_end = t_end;
+      if (cfl > 0) o.cfl = cfl;
+      out = run_taylor_green(o).json;
+    } else if (which == "poisson") {
+      PoissonOptions o;
+      if (resolution > 0) o.n = resolution;
+      out = run_poisson(o).json;
+    } else if (which == "cylinder") {
+      CylinderOptions o;
+      if (resolution > 0) o.resolution = resolution;
+      if (re > 0) o.re = re;
+      if (t_end > 0) o.t_end = t_end;
+      if (t_stats >= 0) o.t_stats = t_stats;
+      if (domain_x > 0) o.domain_x = domain_x;
+      if (domain_y > 0) o.domain_y = domain_y;
+      if (cfl > 0) o.cfl = cfl;
+      if (eps > 0) o.eps = eps;
+      o.series = series;
+      o.output = output;
+      out = run_cylinder(o).json;
+    } else if (which == "added-mass") {
+      AddedMassOptions o;
+      if (resolution > 0) o.resolution = resolution;
+      if (re > 0) o.re = re;
+      out = run_added_mass(o).json;
+    } else if (which == "pitching-foil") {
+      FoilOptions o;
+      if (resolution > 0) o.resolution = resolution;
+      if (re > 0) o.re = re;
+      if (cfl > 0) o.cfl = cfl;
+      if (eps > 0) o.eps = eps;
+      if (cycles > 0) o.cycles = cycles;
+      o.sr = sr, o.ad = ad;
+      o.output = output;
+      if (convergence) {
+        std::vector<Json> rows;
+        for (double r : parse_list(resolutions)) {
+          FoilOptions q = o;
+          q.resolution = int(r);
+          rows.push_back(run_pitching_foil(q).json);
+          std::fprintf(stderr, "%s\n", rows.back().str().c_str());
+        }
+        out.add("case", "pitching-foil-convergence")
+            .add("sr", o.sr)
+            .add("ad", o.ad)
+            .add("re", o.re)
+            .add("rows", rows);
+      } else if (zero_thrust) {
+        std::vector<Json> rows;
+        for (double s : parse_list(srs)) {
+          FoilOptions q = o;
+          q.sr = s;
+          const ZeroThrust z = find_zero_thrust(q, 0.25, 4.0, 8);
+          rows.push_back(Json()
+                             .add("sr", z.sr)
+                             .add("ad_zero_thrust", z.ad)
+                             .add("st_a", z.st_a)
+                             .add("bracketed", z.bracketed)
+                             .add("evaluations", z.evaluations));
+          std::fprintf(stderr, "%s\n", rows.back().str().c_str());
+        }
+        out.add("case", "pitching-foil-zero-thrust")
+            .add("resolution", o.resolution)
+            .add("re", o.re)
+            .add("rows", rows);
+      } else {
+        out = run_pitching_foil(o).json;
       }
-      out.add("case", "pitching-foil-zero-thrust")
-          .add("resolution", o.resolution)
-          .add("re", o.re)
-          .add("rows", rows);
     } else {
-      out = run_pitching_foil(o).json;
+      std::fprintf(stderr, "unknown case '%s'\n", which.c_str());
+      return 2;
     }
-  } else {
-    std::fprintf(stderr, "unknown case '%s'\n", which.c_str());
+    std::printf("%s\n", out.str().c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fishrl-validate %s: %s\n", which.c_str(), e.what());
     return 2;
   }
-  std::printf("%s\n", out.str().c_str());
-  return 0;
 }
