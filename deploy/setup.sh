@@ -15,6 +15,9 @@ PACKAGES=(build-essential cmake ccache pkg-config git
   libzmq3-dev cppzmq-dev protobuf-compiler libprotobuf-dev
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev
   libpng-dev libcli11-dev nlohmann-json3-dev python3-matplotlib clang-format)
+# The test suite also checks the installed systemd units (systemd-analyze, from the systemd package; it is
+# only installed, not started).
+[[ "$what" == test ]] && PACKAGES+=(systemd)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -50,3 +50,7 @@ add_test(NAME integration.message_size
 set_tests_properties(integration.message_size PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL ON)
 # Every tool's JSON on stdout parses (escaped paths, early-stop reasons, non-finite figures as null).
 fishrl_test(test_tool_json SOURCES test_tool_json.cpp LIBS nlohmann_json::nlohmann_json LABEL integration)
+# cmake --install into a clean prefix and cpack -G DEB: contents, dependencies, units, a run from the package.
+add_test(NAME integration.install_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_package.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.install_package PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL ON)

@@ -24,7 +24,10 @@ std::optional<std::string> find_plot_script() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   std::vector<fs::path> where;
-  if (!ec) where.push_back(exe.parent_path() / "plot_flow.py");
+  if (!ec) {
+    where.push_back(exe.parent_path() / "plot_flow.py");  // the build's bin/
+    where.push_back(exe.parent_path().parent_path() / "share" / "fishrl" / "plot_flow.py");  // installed
+  }
   where.push_back(fs::path(FISHRL_FLOW_SOURCE_DIR) / "plot_flow.py");
   for (const auto& p : where)
     if (fs::is_regular_file(p, ec)) return p.string();

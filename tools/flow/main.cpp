@@ -184,7 +184,8 @@ int main(int argc, char** argv) {
       const auto py = flow::find_matplotlib_python(python);
       if (!script)
         spdlog::warn(
-            "plot_flow.py not found next to the executable or in the source tree: CSVs written, PNG "
+            "plot_flow.py not found next to the executable, in ../share/fishrl or in the source tree: CSVs "
+            "written, PNG "
             "line plots skipped");
       else if (!py)
         spdlog::warn(
