@@ -54,3 +54,7 @@ fishrl_test(test_tool_json SOURCES test_tool_json.cpp LIBS nlohmann_json::nlohma
 add_test(NAME integration.install_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_package.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.install_package PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL ON)
+# deploy/slurm/ on a private single-node Slurm (munged, slurmctld, slurmd): sbatch, scancel + resubmit, array.
+add_test(NAME integration.slurm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.slurm PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL ON)
