@@ -58,3 +58,11 @@ set_tests_properties(integration.install_package PROPERTIES LABELS integration T
 add_test(NAME integration.slurm
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.slurm PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL ON)
+# Learner and 2 workers in network namespaces through a bridge, 50 +- 10 ms and 2 % loss, a 20 s partition.
+add_executable(lag_relay lag_relay.cpp)
+target_compile_options(lag_relay PRIVATE ${FISHRL_WARNINGS})
+set_target_properties(lag_relay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME integration.netns_partition
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_partition.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/tests/lag_relay)
+set_tests_properties(integration.netns_partition PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL ON)
