@@ -16,8 +16,9 @@ PACKAGES=(build-essential cmake ccache pkg-config git
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev
   libpng-dev libcli11-dev nlohmann-json3-dev python3-matplotlib clang-format)
 # The test suite also checks the installed systemd units (systemd-analyze, from the systemd package; it is
-# only installed, not started) and runs deploy/slurm/ on a private single-node Slurm (started by the test).
-[[ "$what" == test ]] && PACKAGES+=(systemd munge slurmctld slurmd slurm-client)
+# only installed, not started), runs deploy/slurm/ on a private single-node Slurm (started by the test) and
+# the multi-host fault test in network namespaces (ip, nft).
+[[ "$what" == test ]] && PACKAGES+=(systemd munge slurmctld slurmd slurm-client iproute2 nftables)
 
 missing=()
 for p in "${PACKAGES[@]}"; do
