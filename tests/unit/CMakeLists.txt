@@ -26,3 +26,4 @@ fishrl_test(test_job_abandon SOURCES test_job_abandon.cpp LIBS fishrl_learner_li
 fishrl_test(test_worker_network SOURCES test_worker_network.cpp LIBS fishrl_common LABEL unit)
 fishrl_test(test_worker_status SOURCES test_worker_status.cpp LIBS fishrl_worker_lib LABEL unit)
 fishrl_test(test_run_dir_guard SOURCES test_run_dir_guard.cpp LIBS fishrl_learner_lib LABEL unit)
+fishrl_test(test_curve_keys SOURCES test_curve_keys.cpp LIBS fishrl_common LABEL unit)
