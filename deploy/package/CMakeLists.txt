@@ -4,7 +4,7 @@
 include(GNUInstallDirs)
 
 install(TARGETS fishrl-learner fishrl-worker fishrl-gaits fishrl-episode fishrl-flow fishrl-validate fishrl-replay
-                fishrl-bench fishrl-ppo-pendulum
+                fishrl-bench fishrl-ppo-pendulum fishrl-keys fishrl-status
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fishrl/configs
         FILES_MATCHING PATTERN "*.pbtxt" PATTERN "*.sh")

@@ -9,7 +9,7 @@ BUILD=$(cd "$BIN/.." && pwd)
 # 1. A prefix install: the units point at the prefix's bin/, and systemd accepts them.
 cmake --install "$BUILD" --prefix "$WORK/prefix" >"$WORK/install.log" 2>&1 || fail "cmake --install failed"
 for exe in fishrl-learner fishrl-worker fishrl-gaits fishrl-episode fishrl-flow fishrl-validate fishrl-replay \
-    fishrl-bench fishrl-ppo-pendulum; do
+    fishrl-bench fishrl-ppo-pendulum fishrl-keys fishrl-status; do
   [[ -x "$WORK/prefix/bin/$exe" ]] || fail "$exe not installed"
 done
 [[ -f "$WORK/prefix/share/fishrl/configs/quick.pbtxt" && -f "$WORK/prefix/share/fishrl/configs/study/ptppo-20.pbtxt" \
