@@ -12,7 +12,8 @@ add_library(fishrl_common STATIC
   reward.cpp
   stop_signals.cpp
   worker_network.cpp
-  curve_keys.cpp)
+  curve_keys.cpp
+  curve_socket.cpp)
 target_include_directories(fishrl_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fishrl_common PUBLIC fishrl_proto spdlog::spdlog cppzmq Threads::Threads)
 target_compile_options(fishrl_common PRIVATE ${FISHRL_WARNINGS})

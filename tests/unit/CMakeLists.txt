@@ -27,3 +27,5 @@ fishrl_test(test_worker_network SOURCES test_worker_network.cpp LIBS fishrl_comm
 fishrl_test(test_worker_status SOURCES test_worker_status.cpp LIBS fishrl_worker_lib LABEL unit)
 fishrl_test(test_run_dir_guard SOURCES test_run_dir_guard.cpp LIBS fishrl_learner_lib LABEL unit)
 fishrl_test(test_curve_keys SOURCES test_curve_keys.cpp LIBS fishrl_common LABEL unit)
+fishrl_test(test_curve_auth SOURCES test_curve_auth.cpp ${CMAKE_SOURCE_DIR}/learner/curve_auth.cpp LIBS fishrl_common LABEL unit)
+target_include_directories(test_curve_auth PRIVATE ${CMAKE_SOURCE_DIR}/learner)
