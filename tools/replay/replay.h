@@ -17,6 +17,8 @@ struct FeedOptions {
   uint32_t workers = 1;
   double rate_hz = 0;  // frames per second per replay worker; 0 = as fast as possible
   bool loop = false;   // start over at the end of the capture (benchmarks)
+  std::string server_key_file,
+      key_file;  // CURVE: the learner's .pub and this replayer's .key (both or neither)
 };
 // Acts as N workers: each lease the learner hands out is answered with the next captured episode.
 int feed(const std::string& path, const FeedOptions& opt);

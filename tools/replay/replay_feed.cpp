@@ -3,10 +3,12 @@
 
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <thread>
 #include <zmq.hpp>
 
 #include "capture_episodes.h"
+#include "curve_socket.h"
 #include "replay.h"
 #include "wire.h"
 
@@ -30,8 +32,13 @@ struct Shared {
 void replay_worker(zmq::context_t& ctx, const FeedOptions& opt, Shared& sh, int index) {
   const std::string id = "replay-" + std::to_string(getpid()) + "-" + std::to_string(index);
   zmq::socket_t s;
+  std::optional<CurveKeyPair> own;
+  std::string server;
+  if (!opt.key_file.empty())
+    own = load_curve_key_pair(opt.key_file), server = load_curve_public_key(opt.server_key_file);
   auto open_socket = [&] {
     s = zmq::socket_t(ctx, zmq::socket_type::dealer);
+    if (own) make_curve_client(s, *own, server);
     s.set(zmq::sockopt::routing_id, id);
     s.set(zmq::sockopt::linger, 1000);
     s.set(zmq::sockopt::sndhwm, 100000);
@@ -139,6 +146,10 @@ void replay_worker(zmq::context_t& ctx, const FeedOptions& opt, Shared& sh, int 
 }  // namespace
 
 int feed(const std::string& path, const FeedOptions& opt) {
+  if (!opt.key_file.empty()) {  // here, so a bad key file is an error message and not a thread's abort
+    load_curve_key_pair(opt.key_file);
+    load_curve_public_key(opt.server_key_file);
+  }
   Shared sh;
   sh.loop = opt.loop;
   CaptureStats st =

@@ -1,4 +1,5 @@
-// fishrl-replay FILE (--verify | --csv OUT | --to ENDPOINT [--workers N] [--rate HZ] [--loop])
+// fishrl-replay FILE (--verify | --csv OUT | --to ENDPOINT [--workers N] [--rate HZ] [--loop]
+//                                            [--server-key LEARNER.pub --key OWN.key])
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 
@@ -18,6 +19,12 @@ int main(int argc, char** argv) {
   app.add_option("--rate", feed.rate_hz, "frames per second per worker (0 = unlimited)")
       ->check(CLI::Range(0.0, 1e9));
   app.add_flag("--loop", feed.loop, "start over at the end of the capture");
+  auto* sk =
+      app.add_option("--server-key", feed.server_key_file, "CURVE: the learner's public key file (.pub)");
+  auto* k = app.add_option("--key", feed.key_file,
+                           "CURVE: this replayer's key pair (.key), allowed by the learner");
+  sk->needs(k);
+  k->needs(sk);
   CLI11_PARSE(app, argc, argv);
   fishrl::init_logging("replay");
   try {
