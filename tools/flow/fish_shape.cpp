@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cfd/naca.h"
+
 namespace fishrl::flow {
 
 FishShape::FishShape(const FishConfig& cfg) : thickness_(cfg.thickness()) {
@@ -10,17 +12,10 @@ FishShape::FishShape(const FishConfig& cfg) : thickness_(cfg.thickness()) {
   g_.joint0_home = {cfg.joint0_x(), cfg.domain_width() / 2};
 }
 
-double FishShape::half_thickness(double s) const {
-  s = std::clamp(s, 0.0, 1.0);
-  return 5 * thickness_ *
-         (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
-}
+double FishShape::half_thickness(double s) const { return cfd::naca_half_thickness(s, thickness_); }
 
 double FishShape::half_thickness_slope(double s) const {
-  s = std::clamp(s, 1e-9, 1.0);
-  return 5 * thickness_ *
-         (0.5 * 0.2969 / std::sqrt(s) - 0.1260 - 2 * 0.3516 * s + 3 * 0.2843 * s * s -
-          4 * 0.1036 * s * s * s);
+  return cfd::naca_half_thickness_slope(s, thickness_);
 }
 
 bool FishShape::inside(const fish::State& q, fish::P2 x) const {

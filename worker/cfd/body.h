@@ -130,7 +130,8 @@ class Circle : public Shape {
 
 /// NACA 4-digit foil (camber m, its position p, thickness t as fractions of the chord, e.g.
 /// NACA0016: m = 0, p = 0, t = 0.16), closed trailing edge (the −0.1036 x⁴ coefficient):
-///   y_t(s) = 5 t c (0.2969√s − 0.1260 s − 0.3516 s² + 0.2843 s³ − 0.1036 s⁴),  s = x/c ∈ [0, 1].
+///   y_t(s) = 5 t c (0.2969√s − 0.1260 s − 0.3516 s² + 0.2843 s³ − 0.1036 s⁴),  s = x/c ∈ [0, 1]
+/// (naca_half_thickness, cfd/naca.h).
 /// Body frame: leading edge at ξ = (−pivot·c, 0), chord along +ξ_x, so the pivot (a fraction of
 /// the chord from the leading edge) is the origin. A section [s0, s1] ⊂ [0, 1] keeps only that
 /// part of the chord; cut ends get a circular cap of the local half-thickness (so bent links of a

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cfd/body.h"
+#include "cfd/naca.h"
 
 namespace fishrl::cfd {
 namespace {
@@ -14,11 +15,7 @@ double camber_line(double s, double m, double p) {
 }
 }  // namespace
 
-double NacaFoil::half_thickness(double s) const {
-  s = std::clamp(s, 0.0, 1.0);
-  return 5 * t_ * chord_ *
-         (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
-}
+double NacaFoil::half_thickness(double s) const { return naca_half_thickness(s, t_, chord_); }
 
 NacaFoil::NacaFoil(double chord, double thickness, double pivot, double camber, double camber_pos, double s0,
                    double s1)

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "cfd/naca.h"
 #include "period.h"
 #include "spin_up_cache.h"
 #include "wall_clearance.h"
@@ -57,11 +58,7 @@ FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps) : cfg_(cfg), max_ste
   const int n = 2000;
   std::vector<double> xs, ys, arc;
   const double t = cfg.thickness();
-  auto yt = [t](double s) {
-    return 5 * t *
-           (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s -
-            0.1036 * s * s * s * s);
-  };
+  auto yt = [t](double s) { return cfd::naca_half_thickness(s, t); };
   for (int k = 0; k <= 2 * n; ++k) {
     const double u = k <= n ? double(k) / n : double(2 * n - k) / n;
     const double s = u * u;  // dense near the nose
@@ -86,9 +83,7 @@ cfd::Vec2 FishEnv::sensor_point(int i) const {
   const double th = q_.theta_rad[sn.link];
   const double s = sn.link / 3.0 + sn.a;
   const double t = cfg_.thickness();
-  const double half =
-      5 * t *
-      (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
+  const double half = cfd::naca_half_thickness(s, t);
   // A fixed distance in L*, so that a sensor reads the same point of the flow on every grid.
   const double off = sn.side * (half + cfg_.sensor_offset());
   return {p.x - off * std::sin(th), p.y + off * std::cos(th)};
