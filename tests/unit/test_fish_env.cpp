@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "fish/fish_env.h"
+#include "fish/fish_geometry.h"
 
 using namespace fishrl;
 
@@ -136,8 +137,7 @@ TEST(FishEnv, TailPitchingAboutAFixedJointPutsInMinusMomentTimesOmega) {
     auto r = env.step(a);
     ASSERT_FALSE(r.terminated) << r.early_stop;
     const auto& li = env.flow().load_integrals();
-    const fish::P2 o =
-        fish::joint1(fish::Geometry{1.0 / 3, {c.joint0_x(), c.domain_width() / 2}}, env.state());
+    const fish::P2 o = fish::joint1(fish::fish_geometry(c), env.state());
     const auto F = li[2].force();
     const double m_o = li[2].moment - (o.x * F.y - o.y * F.x);
     const double omega = a[2] / c.control_dt();

@@ -5,13 +5,14 @@
 #include <vector>
 
 #include "config.pb.h"
+#include "fish/fish_geometry.h"
 #include "fish/kinematics.h"
 
 namespace fishrl::flow {
 
 class FishShape {
  public:
-  // Geometry as FishEnv builds it: link L = L*/3, joint 0 at (joint0_x, domain_width / 2) when y = 0.
+  // The fish cfg describes (fish_geometry.h).
   explicit FishShape(const FishConfig& cfg);
 
   const fish::Geometry& geometry() const { return g_; }

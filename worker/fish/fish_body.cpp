@@ -1,12 +1,14 @@
 #include "fish_body.h"
 
+#include "fish_geometry.h"
+
 namespace fishrl::fish {
 
 FishBody::FishBody(const Geometry& g, double thickness) : g_(g), body_(std::make_shared<cfd::RigidBody>()) {
-  const double chord = 3 * g.link;
   for (int k = 0; k < 3; ++k) {
-    // Section [k/3, (k+1)/3] of the chord, its frame origin at the section's leading end (the pivot).
-    auto shape = std::make_shared<cfd::NacaFoil>(chord, thickness, k / 3.0, 0.0, 0.4, k / 3.0, (k + 1) / 3.0);
+    // Link k's section of the profile, its frame origin at the section's leading end (the pivot).
+    const double s0 = section_start(k), s1 = section_start(k + 1);
+    auto shape = std::make_shared<cfd::NacaFoil>(chord(g), thickness, s0, 0.0, 0.4, s0, s1);
     motion_[k] = std::make_shared<cfd::ProgrammedMotion>();
     body_->add(shape, motion_[k]);
   }

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "cfd/naca.h"
+#include "fish_geometry.h"
 #include "period.h"
 #include "spin_up_cache.h"
 #include "wall_clearance.h"
@@ -29,8 +29,7 @@ int cells(double length, uint32_t resolution, const char* what) {
 }  // namespace
 
 FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps) : cfg_(cfg), max_steps_(max_steps) {
-  g_.link = 1.0 / 3.0;
-  g_.joint0_home = {cfg.joint0_x(), cfg.domain_width() / 2};
+  g_ = fish_geometry(cfg);
   if (cfg.joint0_x() - g_.link < 0.1 || cfg.joint0_x() + 2 * g_.link > cfg.domain_length() - 0.1)
     throw std::invalid_argument("env.fish.joint0_x: the fish must lie inside the domain");
   domain_ = {cfg.domain_length(), cfg.domain_width()};
@@ -58,7 +57,7 @@ FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps) : cfg_(cfg), max_ste
   const int n = 2000;
   std::vector<double> xs, ys, arc;
   const double t = cfg.thickness();
-  auto yt = [t](double s) { return cfd::naca_half_thickness(s, t); };
+  auto yt = [t](double s) { return half_thickness(s, t); };
   for (int k = 0; k <= 2 * n; ++k) {
     const double u = k <= n ? double(k) / n : double(2 * n - k) / n;
     const double s = u * u;  // dense near the nose
@@ -73,7 +72,7 @@ FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps) : cfg_(cfg), max_ste
     const size_t k = std::lower_bound(arc.begin(), arc.end(), target) - arc.begin();
     const double s = std::clamp(xs[std::min(k, xs.size() - 1)], 1e-6, 1.0 - 1e-6);
     const int link = std::min(2, int(s * 3));
-    sensors_.push_back({link, s - link / 3.0, k <= size_t(n) ? 1.0 : -1.0});
+    sensors_.push_back({link, s - section_start(link), k <= size_t(n) ? 1.0 : -1.0});
   }
 }
 
@@ -81,9 +80,7 @@ cfd::Vec2 FishEnv::sensor_point(int i) const {
   const Sensor& sn = sensors_[i];
   const P2 p = point(g_, q_, sn.link, sn.a);
   const double th = q_.theta_rad[sn.link];
-  const double s = sn.link / 3.0 + sn.a;
-  const double t = cfg_.thickness();
-  const double half = cfd::naca_half_thickness(s, t);
+  const double half = half_thickness(section_start(sn.link) + sn.a, cfg_.thickness());
   // A fixed distance in L*, so that a sensor reads the same point of the flow on every grid.
   const double off = sn.side * (half + cfg_.sensor_offset());
   return {p.x - off * std::sin(th), p.y + off * std::cos(th)};

@@ -21,7 +21,7 @@ struct Rates {
 };
 
 struct Geometry {
-  double link = 1.0 / 3.0;  // L
+  double link = 1.0 / 3.0;  // L = L*/3; fish_geometry.h places the fish in a domain
   P2 joint0_home{0, 0};     // joint 0 at y = 0 (x is fixed)
 };
 

@@ -14,6 +14,7 @@
 
 #include "crc32c.h"
 #include "fish_body.h"
+#include "fish_geometry.h"
 
 namespace fishrl::fish {
 namespace {
@@ -118,10 +119,7 @@ uint64_t solver_fingerprint() {
   static const uint64_t fp = [] {
     // A fish moving every degree of freedom on a 64 x 32 grid for a few control steps touches the
     // measure, convection, diffusion, projection and load code: any change of theirs changes these bits.
-    Geometry g;
-    g.link = 1.0 / 3.0;
-    g.joint0_home = {0.75, 0.5};
-    FishBody fish(g, 0.12);
+    FishBody fish(fish_geometry({0.75, 0.5}), 0.12);
     cfd::FlowParams fp;
     fp.nx = 64, fp.ny = 32, fp.cells_per_length = 32, fp.nu = 1.0 / 6000, fp.integrate_loads = true;
     cfd::Flow flow(fp, fish.body());
