@@ -1,4 +1,4 @@
-# What both sides need, without LibTorch: config loading, logging, wire helpers, capture records, reward.
+# What both sides need, without LibTorch: config loading, logging, wire helpers, capture records.
 add_library(fishrl_common STATIC
   crc32c.cpp
   log.cpp
@@ -9,7 +9,6 @@ add_library(fishrl_common STATIC
   capture.cpp
   capture_episodes.cpp
   rate_limit.cpp
-  reward.cpp
   stop_signals.cpp
   worker_network.cpp)
 target_include_directories(fishrl_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -8,9 +8,10 @@
 
 #include "acting_policy.h"
 #include "fish/fish_env.h"
-#include "reward.h"
+#include "fish/reward.h"
 
 using namespace fishrl;
+using fish::symlog;
 
 namespace {
 

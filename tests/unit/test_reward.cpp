@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "reward.h"
+#include "fish/reward.h"
 
-using namespace fishrl;
+using namespace fishrl::fish;
 
 TEST(Reward, Symlog) {
   EXPECT_EQ(symlog(0.0), 0.0);

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 
 #include "fish_geometry.h"
@@ -14,8 +13,6 @@
 
 namespace fishrl::fish {
 namespace {
-
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 int cells(double length, uint32_t resolution, const char* what) {
   const double n = length * resolution;
@@ -28,11 +25,14 @@ int cells(double length, uint32_t resolution, const char* what) {
 
 }  // namespace
 
-FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps) : cfg_(cfg), max_steps_(max_steps) {
-  g_ = fish_geometry(cfg);
+FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps)
+    : cfg_(cfg),
+      max_steps_(max_steps),
+      g_(fish_geometry(cfg)),
+      domain_{cfg.domain_length(), cfg.domain_width()},
+      reward_(cfg, g_, domain_) {
   if (cfg.joint0_x() - g_.link < 0.1 || cfg.joint0_x() + 2 * g_.link > cfg.domain_length() - 0.1)
     throw std::invalid_argument("env.fish.joint0_x: the fish must lie inside the domain");
-  domain_ = {cfg.domain_length(), cfg.domain_width()};
   if (const double c = wall_clearance(g_, State{}, cfg.thickness(), domain_); c < cfg.wall_clearance())
     throw std::invalid_argument(
         "env.fish.wall_clearance " + std::to_string(cfg.wall_clearance()) +
@@ -48,10 +48,6 @@ FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps) : cfg_(cfg), max_ste
                                 ", inside the BDIM band (eps + 1 = " + std::to_string(cfg.eps() + 1) +
                                 " cells): raise sensor_offset to at least " +
                                 std::to_string((cfg.eps() + 1) / cfg.resolution()) + " or the resolution");
-  rp_.alpha = cfg.alpha();
-  rp_.beta = cfg.beta();
-  rp_.s_thrust = cfg.s_thrust();
-  rp_.s_work = cfg.s_work();
   // 13 sensors evenly spaced along the straight body's perimeter by arc length (upper side from the head tip
   // to the tail, then the lower side back), each attached to the link it sits on.
   const int n = 2000;
@@ -198,39 +194,14 @@ StepResult FishEnv::step(std::span<const float> action) {
     split_ = {};
   }
   record_.push_back({impulse_x, impulse_y, work, impulse_x_p, work_p});
-  std::array<double, 3> ddth, th_deg;
+  StepOutcome outcome{st, impulse_x, work, impulse_x_p, work_p, q_, {}};
   for (int i = 0; i < 3; ++i) {
-    ddth[i] = d[i] - last_delta_[i];
+    outcome.ddtheta_rad[i] = d[i] - last_delta_[i];
     last_delta_[i] = d[i];
-    th_deg[i] = q_.theta_rad[i] * kDeg;
   }
-  std::string why;
-  if (st != cfd::FlowStatus::Ok) why = std::string("flow: ") + cfd::to_string(st);
-  for (int i = 0; i < 3 && why.empty(); ++i)
-    if (std::abs(th_deg[i]) > cfg_.theta_limit_deg())
-      why = "link " + std::to_string(i + 1) + " angle beyond limit";
-  for (int i = 0; i < 2 && why.empty(); ++i)
-    if (std::abs(th_deg[i + 1] - th_deg[i]) > cfg_.fold_limit_deg()) why = "links folding";
-  if (why.empty() && std::abs(q_.y_links) > cfg_.y_limit()) why = "y beyond limit";
-  // The free-slip walls are not open water. Measured: TPPO learned to heave at 0.9 U into the bottom wall for
-  // the sideways "sail" thrust; the paper's y penalty (|y| > 5 L) lies outside this 9 L wide domain, so
-  // nothing else stops it.
-  if (why.empty() && wall_clearance(g_, q_, cfg_.thickness(), domain_) < cfg_.wall_clearance())
-    why = "body within wall_clearance of the domain boundary";
-  // The paper's reward constants (75, 1000) are in its solver's grid units: impulse and work scale with the
-  // square of the cells per length (force ~ rho U^2 length, time ~ length / U), independent of our grid.
-  const double to_reward = cfg_.reward_length_cells() * cfg_.reward_length_cells();
-  const bool pressure_only = cfg_.reward_loads() == FishConfig::PRESSURE;
-  double i_reward = (pressure_only ? impulse_x_p : impulse_x) * to_reward;
-  double w_reward = (pressure_only ? work_p : work) * to_reward;
-  // The paper clips a step's I_x and W to its ranges ("filter out invalid information from the simulator").
-  // Not an early stop: once the load integral took each sub-step's own pressure (flow.cpp), a jerky policy's
-  // added-mass impulses passed even 10x the range on 99 % of TPPO's exploring episodes (26 steps each),
-  // though the flow was sound; a flow that does fail is caught by its status (non-finite, velocity_limit).
-  i_reward = std::clamp(i_reward, -kImpulseRange, kImpulseRange);
-  w_reward = std::clamp(w_reward, -kWorkRange, kWorkRange);
-  const double y_penalty_units = q_.y_links * g_.link / cfg_.lateral_penalty_unit();
-  const RewardTerms t = step_reward(rp_, i_reward, w_reward, th_deg, ddth, y_penalty_units, !why.empty());
+  const StepReward sr = reward_.step(outcome);
+  const std::string& why = sr.early_stop;
+  const RewardTerms& t = sr.terms;
   r.reward = t.total();
   r.reward_terms = {{"thrust", float(t.thrust)}, {"work", float(t.work)},       {"posture", float(t.posture)},
                     {"accel", float(t.accel)},   {"lateral", float(t.lateral)}, {"early", float(t.early)}};

@@ -13,9 +13,6 @@ namespace fishrl::fish {
 
 inline constexpr int kSensors = 13;
 inline constexpr float kMaxDelta = 0.03f;  // action bound per control step (radians; L for y)
-// The paper's ranges of a step's thrust impulse and input work in reward units (docs/fish.md): the reward
-// clips I_x and W to them. Swimming gaits stay well inside (|I| < 25, |W| < 150 here).
-inline constexpr double kImpulseRange = 150, kWorkRange = 2000;
 
 class FishEnv final : public Env {
  public:
@@ -56,7 +53,7 @@ class FishEnv final : public Env {
   Domain domain_;
   std::unique_ptr<FishBody> fish_;
   std::unique_ptr<cfd::Flow> flow_;
-  RewardParams rp_;
+  FishReward reward_;  // after g_ and domain_, which it is built from
   State q_;
   Rates rates_;
   std::array<double, 3> last_delta_{0, 0, 0};
