@@ -20,6 +20,8 @@ struct WorkerOptions {
   std::function<void(uint64_t version)> on_weights;  // called on the I/O thread when a version is stored
 };
 
+// The loop is the ZeroMQ guide's Paranoid Pirate worker: poll, handle each message, heartbeat when due,
+// and after a silence of the learner back off and reconnect on a new socket.
 class WorkerDaemon {
  public:
   explicit WorkerDaemon(WorkerOptions opt, NetworkPolicyFactory network = {});
@@ -27,13 +29,11 @@ class WorkerDaemon {
   // Serves until Shutdown (unless persist) or stop(); returns the exit code (0).
   int run();
   void stop() { stop_.store(true); }  // async-signal-safe
-  uint64_t episodes_done() const { return episodes_done_.load(); }
 
  private:
   struct Impl;
-  std::unique_ptr<Impl> impl_;
   std::atomic<bool> stop_{false};
-  std::atomic<uint64_t> episodes_done_{0};
+  std::unique_ptr<Impl> impl_;
 };
 
 // Default worker id: "hostname:pid".
