@@ -5,7 +5,7 @@ add_subdirectory(cfd)
 add_subdirectory(fish)
 
 # Environments behind one interface: fishrl_env
-add_library(fishrl_env STATIC env.cpp pendulum.cpp env_factory.cpp acting_policy.cpp)
+add_library(fishrl_env STATIC pendulum.cpp env_factory.cpp acting_policy.cpp)
 target_include_directories(fishrl_env PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fishrl_env PUBLIC fishrl_fish fishrl_common)
 target_compile_options(fishrl_env PRIVATE ${FISHRL_WARNINGS})

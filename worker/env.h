@@ -1,4 +1,4 @@
-// Environment: what a worker runs an episode in. reset(spec, seed) -> obs; step(action) -> StepResult.
+// Environment: what a worker runs an episode in. reset(seed) -> obs; step(action) -> StepResult.
 #pragma once
 #include <cstdint>
 #include <map>

@@ -312,9 +312,8 @@ double mirror_defect(const Flow& f) {
 // round-off: a NACA0012 at zero incidence, 16 cells per chord (≤ 1 cell half-thick, so its chord line lies
 // inside the BDIM band), Re 6000, t = 1. One float ulp of U is 1.2e-7 and the round-off (FMA contraction
 // rounds mirror terms differently) grows to ≈ 1e-6 by t = 2 in the fish's channel; 1e-5 is the bound.
-// Before the fix the defect was 0.05 U (the chord line took the upper side's normal), and 1.6e-4 U with
-// that fixed but a plain red-black chequerboard (an asymmetric error of the size of the projection's
-// residual).
+// What it catches: a chord line that takes the upper side's normal (0.05 U), a plain red-black
+// chequerboard smoother (1.6e-4 U).
 TEST(Flow, SymmetricFoilOnTheCentreLineKeepsAMirrorSymmetricFlow) {
   FlowParams p;
   p.nx = 96, p.ny = 48;

@@ -1,4 +1,4 @@
-// Physics validations against known answers (tolerances from validation-data.md / issue 3).
+// Physics validations against known answers (tolerances and sources: docs/cfd.md, Validation).
 // Each prints its figures as JSON; resolutions are chosen so the label runs in CI's budget.
 #include <gtest/gtest.h>
 

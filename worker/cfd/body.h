@@ -152,7 +152,6 @@ class NacaFoil : public Shape {
 
  private:
   double chord_, t_, pivot_, m_, p_, s0_, s1_;
-  int k0_ = 0, k1_ = 0;  // polyline nodes of the section
   int nseg_ = 0;
   std::vector<Vec2> upper_, lower_;      // body-frame polylines (leading edge to trailing edge)
   std::vector<double> inv_up_, inv_lo_;  // 1/|segment|²

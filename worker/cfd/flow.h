@@ -193,7 +193,7 @@ class Flow {
   void measure(double t);
   // convection_diffusion.cpp: f_a = u0_a + dt R_a(q) − V_a over the interior faces of component a
   void conv_diff(const std::array<Field, 2>& q, double dt_g);
-  // bdim.cpp-like blend, in convection_diffusion.cpp: u = V + μ0 f + μ1·∂n f (or the corrector average)
+  // The BDIM blend, in convection_diffusion.cpp: u = V + μ0 f + μ1·∂n f (or the corrector average)
   void bdim_blend(bool corrector);
   // boundary.cpp
   void apply_bc(std::array<Field, 2>& q) const;

@@ -1,4 +1,4 @@
-# The three-link fish (issue 4): kinematics and the BDIM body; sensors, forces and the environment build on them.
+# The three-link fish: geometry, kinematics, the BDIM body, the reward and the environment.
 add_library(fishrl_fish STATIC kinematics.cpp fish_geometry.cpp fish_body.cpp fish_env.cpp spin_up_cache.cpp period.cpp
                                wall_clearance.cpp reward.cpp)
 target_include_directories(fishrl_fish PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

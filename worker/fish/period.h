@@ -1,6 +1,5 @@
 // The motion's dominant period and the evaluation window of whole periods over which the fish's
-// coefficients are averaged (issue 4: "over an evaluation window of whole periods once the flow is
-// periodic").
+// coefficients are averaged once the flow is periodic.
 #pragma once
 #include <array>
 #include <cstddef>

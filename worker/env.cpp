@@ -1,1 +1,0 @@
-// Env is an interface; see env.h.
