@@ -13,7 +13,6 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(integration)
-add_subdirectory(flow)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/physics/CMakeLists.txt)
   add_subdirectory(physics)
 endif()

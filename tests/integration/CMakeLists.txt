@@ -48,3 +48,5 @@ set_tests_properties(integration.run_dir_reuse PROPERTIES LABELS integration TIM
 add_test(NAME integration.message_size
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/message_size.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.message_size PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL ON)
+# The flow-analysis tools (tools/episode, tools/flow) run as a user runs them.
+fishrl_test(test_flow_tools SOURCES test_flow_tools.cpp LIBS fishrl_flow_analysis fishrl_ppo LABEL integration)

@@ -11,10 +11,11 @@ fishrl_test(test_policy_cache SOURCES test_policy_cache.cpp LIBS fishrl_worker_l
 fishrl_test(test_reward SOURCES test_reward.cpp LIBS fishrl_fish LABEL unit)
 fishrl_test(test_fish_kinematics SOURCES test_fish_kinematics.cpp LIBS fishrl_fish LABEL unit)
 fishrl_test(test_shipped_configs SOURCES test_shipped_configs.cpp LIBS fishrl_fish fishrl_env LABEL unit)
-fishrl_test(test_fish_env SOURCES test_fish_env.cpp LIBS fishrl_fish fishrl_env LABEL physics)
 fishrl_test(test_fish_period SOURCES test_fish_period.cpp LIBS fishrl_fish LABEL unit)
-fishrl_test(test_fish_spin_up SOURCES test_fish_spin_up.cpp LIBS fishrl_fish LABEL physics)
-fishrl_test(test_fish_thrust SOURCES test_fish_thrust.cpp LIBS fishrl_fish fishrl_env LABEL physics)
+add_subdirectory(cfd)
+# Flow-analysis tools (tools/episode, tools/flow; docs/flow-analysis.md): parsing, schedules, period
+# detection, body shape.
+fishrl_test(test_flow_units SOURCES test_flow_units.cpp LIBS fishrl_flow_analysis LABEL unit)
 fishrl_test(test_gait_sampler SOURCES test_gait_sampler.cpp LIBS fishrl_gait_search LABEL unit)
 fishrl_test(test_gait_canonical SOURCES test_gait_canonical.cpp LIBS fishrl_gait_search LABEL unit)
 fishrl_test(test_pareto SOURCES test_pareto.cpp LIBS fishrl_gait_search LABEL unit)
