@@ -66,3 +66,5 @@ add_test(NAME integration.netns_partition
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_partition.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/tests/lag_relay)
 set_tests_properties(integration.netns_partition PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL ON)
+# The flow-analysis tools (tools/episode, tools/flow) run as a user runs them.
+fishrl_test(test_flow_tools SOURCES test_flow_tools.cpp LIBS fishrl_flow_analysis fishrl_ppo LABEL integration)
