@@ -1,9 +1,11 @@
-# What both sides need, without LibTorch: config loading, logging, wire helpers, capture records, reward.
+# What both sides need, without LibTorch: config loading, logging, wire helpers, capture records, reward,
+# the environment's shape.
 add_library(fishrl_common STATIC
   crc32c.cpp
   log.cpp
   config_load.cpp
   config_check.cpp
+  env_shape.cpp
   gait_search_rules.cpp
   wire.cpp
   capture.cpp
