@@ -12,22 +12,39 @@ target_include_directories(fishrl_gait_search PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(fishrl_gait_search PUBLIC fishrl_common)
 target_compile_options(fishrl_gait_search PRIVATE ${FISHRL_WARNINGS})
 
-add_library(fishrl_learner_lib STATIC
+# The learner's service without LibTorch: the daemon (socket, worker registry, lease table, message
+# handler), the run directory's rules, and what needs no training: the rollout and gait-search jobs, the
+# episode specs and seed streams, the pipeline summary, the evaluation report.
+add_library(fishrl_service STATIC
   learner_daemon.cpp
+  learner_run.cpp
   worker_registry.cpp
   lease_table.cpp
   message_handler.cpp
-  job.cpp
-  ppo_job.cpp
-  bc_job.cpp
-  gaits_job.cpp
-  pipeline_job.cpp
-  run_summary.cpp
-  learner_run.cpp
   run_dir_guard.cpp
-  trajectory_convert.cpp)
+  episode_specs.cpp
+  rollout_job.cpp
+  gaits_job.cpp
+  run_summary.cpp
+  eval_report.cpp)
+target_include_directories(fishrl_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fishrl_service PUBLIC fishrl_gait_search fishrl_common cppzmq
+  PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(fishrl_service PRIVATE ${FISHRL_WARNINGS})
+
+# The jobs that train (PPO, BC, evaluations, the pipeline) and the job a mode names: LibTorch through
+# fishrl_ppo; the environment's shape from the config (common/env_shape.h), so no solver and no fish.
+add_library(fishrl_learner_lib STATIC
+  job_factory.cpp
+  learner_options.cpp
+  wire_weights.cpp
+  trajectory_convert.cpp
+  ppo_job.cpp
+  eval_job.cpp
+  bc_job.cpp
+  pipeline_job.cpp)
 target_include_directories(fishrl_learner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fishrl_learner_lib PUBLIC fishrl_gait_search fishrl_ppo fishrl_policy fishrl_env fishrl_common cppzmq)
+target_link_libraries(fishrl_learner_lib PUBLIC fishrl_service fishrl_ppo fishrl_policy fishrl_common)
 target_compile_options(fishrl_learner_lib PRIVATE ${FISHRL_WARNINGS})
 
 # The default config is compiled in, so `fishrl-learner` with no --config runs the main job.
@@ -39,7 +56,7 @@ target_include_directories(fishrl-learner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fishrl-learner PRIVATE fishrl_learner_lib)
 target_compile_options(fishrl-learner PRIVATE ${FISHRL_WARNINGS})
 
-# The gait search as its own command: the learner daemon with job.mode forced to GAITS.
+# The gait search as its own command: the learner daemon with job.mode forced to GAITS (no LibTorch).
 add_executable(fishrl-gaits gaits_main.cpp)
-target_link_libraries(fishrl-gaits PRIVATE fishrl_learner_lib)
+target_link_libraries(fishrl-gaits PRIVATE fishrl_service)
 target_compile_options(fishrl-gaits PRIVATE ${FISHRL_WARNINGS})

@@ -9,10 +9,10 @@
 
 #include "capture_episodes.h"
 #include "config_load.h"
-#include "env.h"
+#include "episode_specs.h"
 #include "gaits_csv.h"
+#include "learner_options.h"
 #include "policy_runtime.h"
-#include "ppo_job.h"
 #include "ppo_learner.h"
 #include "progress_csv.h"
 #include "trajectory_convert.h"
@@ -48,16 +48,9 @@ class BcJob final : public Job {
     }
     if (done_) return;
     while (queued_ < to_lease_) {
-      wire::EpisodeSpec spec;
-      spec.set_seed(cfg_.seed() * 1000003ull + 500009ull + queued_);
-      *spec.mutable_env() = cfg_.env();
-      if (cfg_.job().has_gait())
-        *spec.mutable_policy()->mutable_gait() = cfg_.job().gait();
-      else
-        *spec.mutable_policy()->mutable_fixed() = cfg_.job().fixed_policy();
-      spec.set_chunk_frames(cfg_.network().chunk_frames());
-      spec.set_tag("bc-reference");
-      table.add_episode(std::move(spec));
+      table.add_episode(episode_spec(cfg_, job_policy(cfg_.job()),
+                                     episode_seed(SeedStream::kBcReference, cfg_.seed(), queued_),
+                                     "bc-reference"));
       ++queued_;
     }
     if (received_ + abandoned_ >= to_lease_) {

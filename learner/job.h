@@ -42,11 +42,9 @@ inline std::string count_note(const std::string& name, uint64_t n) {
 }
 inline std::string abandoned_note(uint64_t n) { return count_note("abandoned", n); }
 
-// ROLLOUT: `job.episodes` episodes of the fixed policy in the config; exits when all are accepted or
-// abandoned, with exit code 1 if any was abandoned.
+// ROLLOUT (rollout_job.cpp): `job.episodes` episodes of the fixed policy (or gait) in the config; the job
+// ends when all are accepted or abandoned, and fails if any was abandoned. Here, with the interface, because
+// it is the job that needs nothing but the service: tests and benchmarks drive the daemon with it.
 std::unique_ptr<Job> make_rollout_job(const RunConfig& cfg);
-
-// Builds the job that cfg.job.mode names. Throws std::invalid_argument for modes this build lacks.
-std::unique_ptr<Job> make_job(const RunConfig& cfg, const std::string& run_dir);
 
 }  // namespace fishrl

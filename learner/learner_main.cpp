@@ -7,7 +7,9 @@
 #include "checkpoint.h"
 #include "config_load.h"
 #include "default_config.h"
+#include "eval_job.h"
 #include "job.h"
+#include "job_factory.h"
 #include "learner_run.h"
 #include "log.h"
 #include "pipeline_job.h"
@@ -61,7 +63,7 @@ int main(int argc, char** argv) {
         spdlog::info("--resume {}: no PPO checkpoint there yet; PPO starts at its first iteration", run_dir);
       job = fishrl::make_ppo_job(cfg, fishrl::PpoJobOptions{run_dir, saved, ""});
     } else if (!resume.empty() && cfg.job().mode() == fishrl::JobConfig::PIPELINE) {
-      job = fishrl::make_study_pipeline_job(cfg, run_dir, true);
+      job = fishrl::make_pipeline_job(cfg, run_dir, true);
     } else {
       job = fishrl::make_job(cfg, run_dir);  // GAITS resumes from run_dir by itself
     }

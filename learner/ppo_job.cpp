@@ -2,69 +2,33 @@
 
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <deque>
 #include <filesystem>
 #include <future>
 #include <numeric>
-#include <set>
 #include <thread>
 
-#include <google/protobuf/text_format.h>
-
 #include "config_load.h"
-#include "crc32c.h"
-#include "env.h"
+#include "episode_specs.h"
+#include "learner_options.h"
 #include "policy_runtime.h"
 #include "ppo_learner.h"
 #include "progress_csv.h"
 #include "tensorboard_writer.h"
 #include "trajectory_convert.h"
+#include "wire_weights.h"
 
 namespace fishrl {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Wire versions start at 1 (0 means "no network" on the wire); the learner's own count starts at 0.
-uint64_t wire_version(const ppo::PpoLearner& L) { return L.version() + 1; }
-
-wire::Weights make_weights(const ppo::PpoLearner& L, const PolicyConfig& pc) {
-  wire::Weights w;
-  w.set_version(wire_version(L));
-  std::string arch;
-  google::protobuf::TextFormat::PrintToString(pc, &arch);
-  w.set_architecture(arch);
-  w.set_blob(L.weights_blob());
-  w.set_crc32c(crc32c(w.blob()));
-  return w;
-}
-
 int learner_threads(const RunConfig& cfg) {
   if (cfg.learner().threads()) return int(cfg.learner().threads());
   // Leave a core for the ZeroMQ I/O and the daemon loop.
   return std::max(1, int(std::thread::hardware_concurrency()) - 1);
 }
-
-}  // namespace
-
-ppo::LearnerOptions learner_options(const RunConfig& cfg) {
-  auto env = make_env(cfg.env());
-  ppo::LearnerOptions lo;
-  lo.policy = cfg.policy();
-  lo.ppo = cfg.ppo();
-  lo.bc = cfg.bc();
-  lo.obs_dim = env->obs_dim();
-  lo.act_dim = env->act_dim();
-  lo.low = env->action_low();
-  lo.high = env->action_high();
-  lo.seed = cfg.seed();
-  lo.total_steps = cfg.job().total_steps();
-  return lo;
-}
-
-namespace {
 
 // Abandoned PPO episodes are replaced by new ones; this many in a row with none accepted between says every
 // episode of the config fails (not one seed's), and replacing them would go on forever.
@@ -169,13 +133,11 @@ class PpoJob final : public Job {
   }
 
   void queue_episode(LeaseTable& table) {
-    wire::EpisodeSpec spec;
-    spec.set_seed(cfg_.seed() * 1000003ull + next_seed_++ + 7919ull * L_->counters().iteration);
-    *spec.mutable_env() = cfg_.env();
-    spec.mutable_policy()->mutable_network()->set_weights_version(wire_version(*L_));
-    spec.set_chunk_frames(cfg_.network().chunk_frames());
-    spec.set_tag("ppo");
-    table.add_episode(std::move(spec));
+    // next_seed_ starts at 0 in every learner process: the iteration's offset starts a resumed run on other
+    // seeds than the run's first iteration had.
+    const uint64_t n = next_seed_++ + 7919ull * L_->counters().iteration;
+    table.add_episode(episode_spec(cfg_, network_policy(wire_version(*L_), false),
+                                   episode_seed(SeedStream::kTraining, cfg_.seed(), n), "ppo"));
     ++outstanding_;
   }
 
@@ -307,115 +269,10 @@ class PpoJob final : public Job {
   bool done_ = false;
 };
 
-class EvalJob final : public Job {
- public:
-  EvalJob(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes, EvalDone on_done)
-      : cfg_(cfg), total_(episodes), on_done_(std::move(on_done)) {
-    policy::set_torch_threads(1, 1);
-    ppo::PpoLearner L(learner_options(cfg));
-    L.load_checkpoint(checkpoint);
-    weights_ = make_weights(L, cfg.policy());
-    checkpoint_ = checkpoint;
-  }
-  std::string name() const override { return "eval"; }
-  void poll(LeaseTable& table, double) override {
-    while (queued_ < total_) {
-      wire::EpisodeSpec spec;
-      spec.set_seed(cfg_.seed() * 7777ull + queued_);
-      *spec.mutable_env() = cfg_.env();
-      auto* n = spec.mutable_policy()->mutable_network();
-      n->set_weights_version(weights_.version());
-      n->set_deterministic(true);
-      spec.set_chunk_frames(cfg_.network().chunk_frames());
-      spec.set_tag("eval");
-      mine_.insert(table.add_episode(std::move(spec)));
-      ++queued_;
-    }
-  }
-  // Only its own: in a pipeline, an episode of the stage before (PPO's last asynchronous ones) may end now,
-  // and taking it would shift every later evaluation's result onto the wrong checkpoint.
-  void on_episode(CompletedEpisode&& ep) override {
-    if (mine_.count(ep.spec.episode_id())) results_.push_back(ep.summary);
-  }
-  // Not replaced: an evaluation is of its episodes; one that cannot run makes the evaluation fail, said so
-  // in the JSON (or to on_done) instead of a mean over what happened to run.
-  void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override {
-    // In a pipeline, an episode of the stage before (PPO's last, asynchronous ones) may end now.
-    if (mine_.count(spec.episode_id())) abandoned_.push_back({spec.episode_id(), reason});
-  }
-  bool done() const override { return results_.size() + abandoned_.size() >= total_; }
-  // Standalone (--eval) only: with on_done the caller hears of it there and decides.
-  std::string failure() const override { return done() && !on_done_ ? failed() : ""; }
-  const wire::Weights* weights(uint64_t v) const override {
-    return v == weights_.version() ? &weights_ : nullptr;
-  }
-  uint64_t latest_weights_version() const override { return weights_.version(); }
-  std::string status(double) const override {
-    return fmt::format("eval {}/{} episodes{}", results_.size(), total_, abandoned_note(abandoned_.size()));
-  }
-  void on_shutdown() override {
-    if (on_done_) {
-      on_done_(results_, failed());
-      return;
-    }
-    double sum = 0;
-    std::string eps;
-    for (auto& s : results_) {
-      sum += s.episode_return();
-      std::string m;
-      for (auto& [k, v] : s.metrics()) m += fmt::format(",\"{}\":{}", k, v);
-      eps += fmt::format("{}{{\"episode_id\":{},\"return\":{},\"steps\":{},\"early_stop\":{}{}}}",
-                         eps.empty() ? "" : ",", s.episode_id(), s.episode_return(), s.steps(),
-                         s.early_stop().empty() ? "null" : "\"" + s.early_stop() + "\"", m);
-    }
-    std::string lost;
-    for (auto& [id, why] : abandoned_)
-      lost += fmt::format("{}{{\"episode_id\":{},\"reason\":\"{}\"}}", lost.empty() ? "" : ",", id,
-                          json_text(why));
-    const std::string f = failed(), failed_json = f.empty() ? "null" : fmt::format("\"{}\"", json_text(f));
-    std::printf(
-        "{\"checkpoint\":\"%s\",\"weights_version\":%llu,\"episodes\":%zu,\"mean_return\":%.6g,\"results\":[%"
-        "s],\"abandoned\":[%s],\"failed\":%s}\n",
-        checkpoint_.c_str(), (unsigned long long)weights_.version(), results_.size(),
-        results_.empty() ? 0.0 : sum / results_.size(), eps.c_str(), lost.c_str(), failed_json.c_str());
-    std::fflush(stdout);
-  }
-
- private:
-  // Empty when every episode ran.
-  std::string failed() const {
-    if (abandoned_.empty()) return {};
-    return fmt::format("evaluation failed: {} of {} episodes abandoned (last: {})", abandoned_.size(), total_,
-                       abandoned_.back().second);
-  }
-  static std::string json_text(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-      if (c == '"' || c == '\\') o += '\\';
-      o += (c == '\n' || c == '\r') ? ' ' : c;
-    }
-    return o;
-  }
-
-  RunConfig cfg_;
-  uint32_t total_, queued_ = 0;
-  EvalDone on_done_;
-  wire::Weights weights_;
-  std::string checkpoint_;
-  std::vector<wire::EpisodeSummary> results_;
-  std::vector<std::pair<uint64_t, std::string>> abandoned_;  // episode id, reason
-  std::set<uint64_t> mine_;                                  // the episode ids this evaluation queued
-};
-
 }  // namespace
 
 std::unique_ptr<Job> make_ppo_job(const RunConfig& cfg, const PpoJobOptions& opt) {
   return std::make_unique<PpoJob>(cfg, opt);
-}
-
-std::unique_ptr<Job> make_eval_job(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes,
-                                   EvalDone on_done) {
-  return std::make_unique<EvalJob>(cfg, checkpoint, episodes, std::move(on_done));
 }
 
 }  // namespace fishrl

@@ -1,6 +1,6 @@
-# PPO, GAE, BC, checkpoints, metrics (LibTorch inside; the daemon includes only torch-free headers:
+# PPO, GAE, BC, checkpoints, metrics (LibTorch inside; the jobs include only torch-free headers:
 # ppo_learner.h, trajectory.h, update_stats.h, gae.h, running_stats.h, checkpoint.h, tensorboard_writer.h,
-# progress_csv.h). Torch-free pieces come first so they can be built and tested on their own.
+# progress_csv.h). The pieces that use no LibTorch come first.
 add_library(fishrl_ppo STATIC
   gae.cpp
   running_stats.cpp

@@ -1,8 +1,8 @@
-// PpoLearner: the learning side of a run behind a LibTorch-free header (the learner daemon includes this).
+// PpoLearner: the learning side of a run behind a LibTorch-free header (the learner's jobs include this).
 //
 //   PpoLearner L({.policy = cfg.policy(), .ppo = cfg.ppo(), .bc = bc, .obs_dim = 20, .act_dim = 4,
-//                 .low = env->action_low(), .high = env->action_high(), .seed = cfg.seed(),
-//                 .total_steps = cfg.job().total_steps()});
+//                 .low = shape.low, .high = shape.high, .seed = cfg.seed(),     // shape:
+//                 env_shape(cfg.env()) .total_steps = cfg.job().total_steps()});
 //   if (resume) extras = L.load_checkpoint(run_dir);         // latest ckpt_* in run_dir, or a file
 //   broadcast(L.version(), L.weights_blob());                // workers: PolicyRuntime::from_blob
 //   loop: collect frames acted by L.version() into Trajectory fragments -> auto st =

@@ -9,6 +9,7 @@
 
 #include "checkpoint.h"
 #include "config_load.h"
+#include "eval_job.h"
 #include "ppo_job.h"
 
 using namespace fishrl;

@@ -1,15 +1,11 @@
-#include "job.h"
-#include "pipeline_job.h"
-
-#include "bc_job.h"
-#include "gaits_job.h"
-#include "ppo_job.h"
-
+// The ROLLOUT job (declared in job.h).
 #include <spdlog/fmt/fmt.h>
 
 #include <deque>
 #include <numeric>
-#include <stdexcept>
+
+#include "episode_specs.h"
+#include "job.h"
 
 namespace fishrl {
 namespace {
@@ -22,16 +18,8 @@ class RolloutJob final : public Job {
   void poll(LeaseTable& table, double now_s) override {
     if (start_s_ < 0) start_s_ = now_s;
     while (queued_ < total_) {
-      wire::EpisodeSpec spec;
-      spec.set_seed(cfg_.seed() * 1000003ull + queued_);
-      *spec.mutable_env() = cfg_.env();
-      if (cfg_.job().has_gait())
-        *spec.mutable_policy()->mutable_gait() = cfg_.job().gait();
-      else
-        *spec.mutable_policy()->mutable_fixed() = cfg_.job().fixed_policy();
-      spec.set_chunk_frames(cfg_.network().chunk_frames());
-      spec.set_tag("rollout");
-      table.add_episode(std::move(spec));
+      table.add_episode(episode_spec(cfg_, job_policy(cfg_.job()),
+                                     episode_seed(SeedStream::kTraining, cfg_.seed(), queued_), "rollout"));
       ++queued_;
     }
   }
@@ -79,24 +67,5 @@ class RolloutJob final : public Job {
 }  // namespace
 
 std::unique_ptr<Job> make_rollout_job(const RunConfig& cfg) { return std::make_unique<RolloutJob>(cfg); }
-
-std::unique_ptr<Job> make_job(const RunConfig& cfg, const std::string& run_dir) {
-  switch (cfg.job().mode()) {
-    case JobConfig::ROLLOUT:
-      return make_rollout_job(cfg);
-    case JobConfig::PPO:
-      return make_ppo_job(cfg, PpoJobOptions{run_dir, false, ""});
-    case JobConfig::BC:
-      return make_bc_job(cfg, run_dir);
-    case JobConfig::PIPELINE:
-      return make_study_pipeline_job(cfg, run_dir);
-    case JobConfig::GAITS:
-      return make_gaits_job(cfg, run_dir);
-    default:
-      break;
-  }
-  throw std::invalid_argument("job.mode " + JobConfig::Mode_Name(cfg.job().mode()) +
-                              " is not available in this build yet");
-}
 
 }  // namespace fishrl
