@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "config_load.h"
+#include "episode_specs.h"
 #include "gait_sampler.h"
 #include "gaits_csv.h"
 #include "pareto.h"
@@ -85,13 +86,9 @@ class GaitsJob final : public Job {
     if (start_s_ < 0) start_s_ = last_pareto_s_ = now_s;
     while (next_ < pending_.size() && table.queued() < kQueueAhead) {
       const Gait& g = gaits_[pending_[next_++]];
-      wire::EpisodeSpec spec;
-      spec.set_seed(cfg_.seed() * 1000003ull + 700001ull + g.index);
-      *spec.mutable_env() = cfg_.env();
-      *spec.mutable_policy()->mutable_gait() = g.to_proto();
-      spec.set_chunk_frames(cfg_.network().chunk_frames());
-      spec.set_tag("gait");
-      gait_of_episode_[table.add_episode(std::move(spec))] = pending_[next_ - 1];
+      const uint64_t seed = episode_seed(SeedStream::kGait, cfg_.seed(), g.index);
+      gait_of_episode_[table.add_episode(episode_spec(cfg_, gait_policy(g.to_proto()), seed, "gait"))] =
+          pending_[next_ - 1];
     }
     if (dirty_ && now_s - last_pareto_s_ >= search_.pareto_every_s()) {
       write_pareto();

@@ -10,6 +10,8 @@
 
 #include "bc_job.h"
 #include "checkpoint.h"
+#include "episode_specs.h"
+#include "eval_job.h"
 #include "gaits_csv.h"
 #include "gaits_job.h"
 #include "pareto.h"
@@ -49,13 +51,8 @@ class GaitEvalJob final : public Job {
   std::string name() const override { return "eval-gait"; }
   void poll(LeaseTable& table, double) override {
     if (queued_) return;
-    wire::EpisodeSpec spec;
-    spec.set_seed(cfg_.seed() * 7777ull);
-    *spec.mutable_env() = cfg_.env();
-    *spec.mutable_policy()->mutable_gait() = gait_;
-    spec.set_chunk_frames(cfg_.network().chunk_frames());
-    spec.set_tag("eval-gait");
-    episode_ = table.add_episode(std::move(spec));
+    episode_ = table.add_episode(
+        episode_spec(cfg_, gait_policy(gait_), episode_seed(SeedStream::kEval, cfg_.seed(), 0), "eval-gait"));
     queued_ = true;
   }
   // Only its own episode (see EvalJob::on_episode).
@@ -120,13 +117,12 @@ class EvalSequenceJob final : public Job {
   std::unique_ptr<Job> cur_;
 };
 
-class StudyPipelineJob final : public Job {
+class PipelineJob final : public Job {
  public:
   // resume: continue a run dir a killed pipeline left: the search skips finished gaits (it always does), a
   // finished BC (its checkpoint exists; it is written only at the end) is not redone, PPO continues from its
   // latest checkpoint; the evaluations (one episode each) run again.
-  StudyPipelineJob(const RunConfig& cfg, const std::string& run_dir, bool resume)
-      : cfg_(cfg), run_dir_(run_dir) {
+  PipelineJob(const RunConfig& cfg, const std::string& run_dir, bool resume) : cfg_(cfg), run_dir_(run_dir) {
     const bool bc_done = resume && !ppo::latest_checkpoint(run_dir + "/bc").empty();
     const bool ppo_started = resume && !ppo::latest_checkpoint(run_dir).empty();
     gait_dir_ = cfg.job().bc_gait_run();
@@ -405,8 +401,8 @@ class StudyPipelineJob final : public Job {
 
 }  // namespace
 
-std::unique_ptr<Job> make_study_pipeline_job(const RunConfig& cfg, const std::string& run_dir, bool resume) {
-  return std::make_unique<StudyPipelineJob>(cfg, run_dir, resume);
+std::unique_ptr<Job> make_pipeline_job(const RunConfig& cfg, const std::string& run_dir, bool resume) {
+  return std::make_unique<PipelineJob>(cfg, run_dir, resume);
 }
 
 }  // namespace fishrl

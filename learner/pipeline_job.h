@@ -10,7 +10,6 @@ namespace fishrl {
 
 // resume: continue what a killed pipeline left in run_dir (finished search gaits and BC kept, PPO from its
 // latest checkpoint, evaluations again).
-std::unique_ptr<Job> make_study_pipeline_job(const RunConfig& cfg, const std::string& run_dir,
-                                             bool resume = false);
+std::unique_ptr<Job> make_pipeline_job(const RunConfig& cfg, const std::string& run_dir, bool resume = false);
 
 }  // namespace fishrl
