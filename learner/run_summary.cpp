@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <fstream>
 #include <stdexcept>
@@ -24,15 +26,6 @@ void write_file(const std::string& path, const std::string& text) {
   std::ofstream o(path, std::ios::trunc);
   o << text;
   if (!o) throw std::runtime_error("cannot write " + path);
-}
-
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o;
 }
 
 }  // namespace
@@ -87,7 +80,7 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
     md += fmt::format("PPO final against its BC start: return {:+.2f} ({}).\n", ppo->ret - bc->ret,
                       ppo->ret > bc->ret ? "better" : "NOT better");
   if (!refined.empty()) {
-    // A result counts only where it survives refinement (DESIGN.md): the same policies on finer grids.
+    // A result counts only where it survives refinement (docs/pipeline.md): the same policies on finer grids.
     md += fmt::format(
         "\n## Refinement check\n\nThe same deterministic policies evaluated on finer grids (trained and "
         "selected at {} cells per L*).\n\n",
@@ -142,33 +135,36 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
   }
   write_file(run_dir + "/summary.md", md);
 
-  std::string js = fmt::format("{{\"name\":\"{}\",\"alpha\":{},\"beta\":{},\"results\":[",
-                               json_escape(cfg.name()), f.alpha(), f.beta());
-  auto one = [&](const EvalResult& r) {
-    std::string m;
-    for (auto& [k, v] : r.metrics) m += fmt::format(",\"{}\":{}", k, v);
-    if (!r.failed.empty())
-      return fmt::format("{{\"label\":\"{}\",\"what\":\"{}\",\"failed\":\"{}\"}}", json_escape(r.label),
-                         json_escape(r.what), json_escape(r.failed));
-    return fmt::format(
-        "{{\"label\":\"{}\",\"what\":\"{}\",\"return\":{},\"steps\":{},\"early_stop\":{}{}}}",
-        json_escape(r.label), json_escape(r.what), r.ret, r.steps,
-        r.early_stop.empty() ? std::string("null") : fmt::format("\"{}\"", json_escape(r.early_stop)), m);
+  using Json = nlohmann::ordered_json;  // members in the order written: deploy/figures.sh reads label, what
+  auto one = [](const EvalResult& r) {
+    Json o;
+    o["label"] = r.label;
+    o["what"] = r.what;
+    if (!r.failed.empty()) {
+      o["failed"] = r.failed;
+      return o;
+    }
+    o["return"] = r.ret;
+    o["steps"] = r.steps;
+    o["early_stop"] = r.early_stop.empty() ? Json(nullptr) : Json(r.early_stop);
+    for (auto& [k, v] : r.metrics) o[k] = v;
+    return o;
   };
-  for (size_t i = 0; i < results.size(); ++i) js += fmt::format("{}{}", i ? "," : "", one(results[i]));
-  js += "],\"refined\":[";
-  for (size_t i = 0; i < refined.size(); ++i)
-    js += fmt::format("{}{{\"resolution\":{},\"result\":{}}}", i ? "," : "", refined[i].resolution,
-                      one(refined[i]));
-  js += "]";
-  if (ppo) js += fmt::format(",\"final_eval\":{}", one(*ppo));
-  if (gait) js += fmt::format(",\"best_gait\":{}", one(*gait));
-  if (bc) js += fmt::format(",\"bc_start\":{}", one(*bc));
-  js += ",\"stages\":{";
-  for (size_t i = 0; i < times.size(); ++i)
-    js += fmt::format("{}\"{}\":{}", i ? "," : "", times[i].stage, times[i].wall_s);
-  js += "}}\n";
-  write_file(run_dir + "/summary.json", js);
+  Json js;
+  js["name"] = cfg.name();
+  js["alpha"] = f.alpha();
+  js["beta"] = f.beta();
+  js["results"] = Json::array();
+  for (auto& r : results) js["results"].push_back(one(r));
+  js["refined"] = Json::array();
+  for (auto& r : refined) js["refined"].push_back({{"resolution", r.resolution}, {"result", one(r)}});
+  if (ppo) js["final_eval"] = one(*ppo);
+  if (gait) js["best_gait"] = one(*gait);
+  if (bc) js["bc_start"] = one(*bc);
+  js["stages"] = Json::object();
+  for (auto& t : times) js["stages"][t.stage] = t.wall_s;
+  // Bytes that are not UTF-8 (a path, a name) become U+FFFD instead of failing the summary.
+  write_file(run_dir + "/summary.json", js.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n");
 
   auto col = [&](const EvalResult* r, const char* k) { return r ? fmt::format("{}", metric(*r, k)) : ""; };
   auto ret = [&](const EvalResult* r) { return r ? fmt::format("{}", r->ret) : ""; };

@@ -1,11 +1,14 @@
-// The pipeline's summary: both force conventions in the table, and the refinement check that says whether the
-// PPO final still beats the best trig gait on a finer grid (a result counts only where it survives).
+// The pipeline's summary: both force conventions in the table, the refinement check that says whether the
+// PPO final still beats the best trig gait on a finer grid (a result counts only where it survives), and
+// summary.json as a JSON reader sees it.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "run_summary.h"
 
@@ -79,5 +82,50 @@ TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
   EXPECT_NE(csv.find(",0.51,0.255,64,1900,0.45,0,1700,0.4,0,-,-200\n"), std::string::npos) << csv;
   const std::string js = slurp(dir + "/summary.json");
   EXPECT_NE(js.find("\"refined\":[{\"resolution\":64,"), std::string::npos) << js;
+  fs::remove_all(dir);
+}
+
+TEST(RunSummary, SummaryJsonParsesWithEveryFieldAndAnyName) {
+  const auto dir = (fs::temp_directory_path() / ("run-summary-json-" + std::to_string(getpid()))).string();
+  fs::create_directories(dir);
+  RunConfig cfg;
+  const std::string name = "a \"quoted\" name\\with a backslash\nand a newline";
+  cfg.set_name(name);
+  cfg.mutable_env()->mutable_fish()->set_resolution(32);
+  cfg.mutable_env()->mutable_fish()->set_alpha(0.25);
+  std::vector<EvalResult> rs = {result("best trig gait", 1000, 0.3, 0), result("PPO final", 1500, 0.5, 0),
+                                result("PPO final", 1700, 0.4, 64)};
+  rs[1].what = "runs/\"x\"/ckpt_000000003.fishckpt";
+  rs[1].early_stop = "flow: \"velocity\"\nlimit";
+  EvalResult failed;
+  failed.label = "BC start", failed.what = "bc\\dir", failed.failed = "evaluation failed: \"no\" episode";
+  rs.push_back(failed);
+  write_run_summary(dir, cfg, rs, {{"gait search", 12.5}, {"PPO", 30}});
+  const auto js = nlohmann::json::parse(slurp(dir + "/summary.json"));
+  EXPECT_EQ(js["name"], name);
+  EXPECT_DOUBLE_EQ(js["alpha"].get<double>(), 0.25);
+  ASSERT_EQ(js["results"].size(), 3u);
+  EXPECT_EQ(js["results"][0]["label"], "best trig gait");
+  EXPECT_DOUBLE_EQ(js["results"][0]["return"].get<double>(), 1000);
+  EXPECT_EQ(js["results"][0]["steps"], 200);
+  EXPECT_TRUE(js["results"][0]["early_stop"].is_null());
+  EXPECT_DOUBLE_EQ(js["results"][0]["ct"].get<double>(), 0.3);
+  EXPECT_EQ(js["results"][1]["what"], rs[1].what);
+  EXPECT_EQ(js["results"][1]["early_stop"], rs[1].early_stop);
+  EXPECT_EQ(js["results"][2]["failed"], failed.failed);
+  EXPECT_EQ(js["results"][2]["what"], "bc\\dir");
+  EXPECT_FALSE(js["results"][2].contains("return"));
+  ASSERT_EQ(js["refined"].size(), 1u);
+  EXPECT_EQ(js["refined"][0]["resolution"], 64);
+  EXPECT_DOUBLE_EQ(js["refined"][0]["result"]["return"].get<double>(), 1700);
+  EXPECT_EQ(js["final_eval"]["label"], "PPO final");
+  EXPECT_EQ(js["best_gait"]["label"], "best trig gait");
+  EXPECT_FALSE(js.contains("bc_start"));  // a failed evaluation has no numbers to compare
+  EXPECT_DOUBLE_EQ(js["stages"]["gait search"].get<double>(), 12.5);
+  EXPECT_DOUBLE_EQ(js["stages"]["PPO"].get<double>(), 30);
+  // deploy/figures.sh reads the final policy with a pattern: label, then what, on one line.
+  const std::string text = slurp(dir + "/summary.json");
+  EXPECT_NE(text.find("\"final_eval\":{\"label\":\"PPO final\",\"what\":"), std::string::npos) << text;
+  EXPECT_EQ(text.find('\n'), text.size() - 1) << "one line";
   fs::remove_all(dir);
 }
