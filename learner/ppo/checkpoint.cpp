@@ -94,6 +94,13 @@ std::string latest_checkpoint(const std::string& dir) {
   return all.empty() ? std::string() : all.back();
 }
 
+std::string checkpoint_file(const std::string& dir_or_file) {
+  if (!fs::is_directory(dir_or_file)) return dir_or_file;
+  std::string path = latest_checkpoint(dir_or_file);
+  if (path.empty()) throw std::runtime_error("no checkpoint (ckpt_*.fishckpt) in " + dir_or_file);
+  return path;
+}
+
 void prune_checkpoints(const std::string& dir, uint32_t keep_last) {
   auto all = list_checkpoints(dir);
   for (size_t i = 0; i + keep_last < all.size(); ++i) {
@@ -147,6 +154,25 @@ std::string read_string(torch::serialize::InputArchive& ar, const std::string& k
   return v.toStringRef();
 }
 
+// Loads a checkpoint's archive (payload already unframed) and checks its format and that it holds a policy
+// of architecture `arch`. Throws std::runtime_error, or c10::Error from LibTorch.
+void open_archive(torch::serialize::InputArchive& ar, std::string_view payload, const std::string& arch) {
+  ar.load_from(payload.data(), payload.size());
+  c10::IValue fmt;
+  ar.read("format", fmt);
+  if (fmt.toInt() != kFormat) throw std::runtime_error("checkpoint format " + std::to_string(fmt.toInt()));
+  const std::string saved = read_string(ar, "architecture");
+  if (saved != arch)
+    throw std::runtime_error("checkpoint holds another policy architecture:\n  checkpoint: " + saved +
+                             "\n  config:     " + arch);
+}
+
+uint64_t saved_version(torch::serialize::InputArchive& ar) {
+  torch::Tensor counters;
+  ar.read("counters", counters);
+  return uint64_t(counters.contiguous().data_ptr<int64_t>()[2]);
+}
+
 }  // namespace
 
 std::string encode_checkpoint(const LearnerState& s, const std::map<std::string, std::string>& extras) {
@@ -195,14 +221,7 @@ std::map<std::string, std::string> decode_checkpoint(LearnerState& s, const std:
   torch::serialize::InputArchive ar;
   std::map<std::string, std::string> extras;
   try {
-    ar.load_from(payload.data(), payload.size());
-    c10::IValue fmt;
-    ar.read("format", fmt);
-    if (fmt.toInt() != kFormat) throw std::runtime_error("checkpoint format " + std::to_string(fmt.toInt()));
-    const std::string arch = read_string(ar, "architecture");
-    if (arch != s.net->architecture())
-      throw std::runtime_error("checkpoint holds another policy architecture:\n  checkpoint: " + arch +
-                               "\n  config:     " + s.net->architecture());
+    open_archive(ar, payload, s.net->architecture());
     const std::string hash = read_string(ar, "config_hash");
     if (hash != s.config_hash)
       spdlog::warn(
@@ -250,6 +269,26 @@ std::map<std::string, std::string> decode_checkpoint(LearnerState& s, const std:
     throw std::runtime_error(std::string("checkpoint does not load: ") + e.what_without_backtrace());
   }
   return extras;
+}
+
+CheckpointPolicy load_checkpoint_policy(const std::string& dir_or_file, const PolicyConfig& policy,
+                                        const EnvShape& shape) {
+  const std::string bytes = read_file(checkpoint_file(dir_or_file));
+  std::string_view payload = policy::unframe_payload("FRC1", 0, bytes);
+  policy::ActorCritic net(policy, shape.obs_dim, shape.act_dim, shape.low, shape.high);
+  CheckpointPolicy out;
+  try {
+    torch::serialize::InputArchive ar, model;
+    open_archive(ar, payload, net->architecture());
+    ar.read("model", model);
+    net->load(model);
+    net->eval();
+    out.version = saved_version(ar);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(std::string("checkpoint does not load: ") + e.what_without_backtrace());
+  }
+  out.blob = net->to_blob();
+  return out;
 }
 
 }  // namespace fishrl::ppo

@@ -21,7 +21,7 @@ namespace fishrl::ppo {
 
 struct PpoLearner::Impl {
   LearnerState s;
-  // counters() and version() may be read from another thread while update() runs (the daemon trains on a
+  // counters() and version() may be read from another thread while update() runs (PpoJob trains on a
   // worker thread): they read this snapshot, refreshed under the lock whenever the counters change.
   mutable std::mutex m;
   Counters snapshot;
@@ -272,11 +272,7 @@ std::string PpoLearner::save_checkpoint(const std::string& dir, std::optional<do
 }
 
 std::map<std::string, std::string> PpoLearner::load_checkpoint(const std::string& dir_or_file) {
-  std::string path = dir_or_file;
-  if (std::filesystem::is_directory(dir_or_file)) {
-    path = latest_checkpoint(dir_or_file);
-    if (path.empty()) throw std::runtime_error("no checkpoint (ckpt_*.fishckpt) in " + dir_or_file);
-  }
+  const std::string path = checkpoint_file(dir_or_file);
   auto extras = decode_checkpoint(impl_->s, read_file(path));
   impl_->s.net->eval();
   impl_->publish();

@@ -8,9 +8,8 @@
 
 #include "checkpoint.h"
 #include "crc32c.h"
+#include "env_shape.h"
 #include "policy_runtime.h"
-#include "ppo_job.h"
-#include "ppo_learner.h"
 
 namespace fishrl::tools {
 
@@ -35,12 +34,11 @@ wire::Weights load_policy_weights(const std::string& path, const RunConfig& cfg)
       w.set_blob(ppo::read_file(path));
       w.set_version(1);
     } else {
-      // A checkpoint or a run directory: the learner's own loader, so anything --eval accepts works here.
+      // A checkpoint or a run directory: its policy alone, the weights --eval sends from it.
       policy::set_torch_threads(1, 1);
-      ppo::PpoLearner L(learner_options(cfg));
-      L.load_checkpoint(path);
-      w.set_blob(L.weights_blob());
-      w.set_version(L.version() + 1);  // wire versions start at 1, as the learner sends them
+      const ppo::CheckpointPolicy p = ppo::load_checkpoint_policy(path, cfg.policy(), env_shape(cfg.env()));
+      w.set_blob(p.blob);
+      w.set_version(p.version + 1);  // wire versions start at 1, as the learner sends them
     }
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": " + e.what() +

@@ -9,9 +9,9 @@
 namespace fishrl::tools {
 
 // Loads `path` for the policy and environment `cfg` describes (the architecture must match: a checkpoint from
-// another run's config is refused). Checkpoints load exactly as `fishrl-learner --eval` loads them (a
-// PpoLearner with the config's options, then its current weights). Throws std::runtime_error whose message
-// names the path and what is wrong (missing, unreadable, truncated, another architecture).
+// another run's config is refused). A checkpoint gives the same weights `fishrl-learner --eval` sends from it
+// (ppo::load_checkpoint_policy). Throws std::runtime_error whose message names the path and what is wrong
+// (missing, unreadable, truncated, another architecture).
 wire::Weights load_policy_weights(const std::string& path, const RunConfig& cfg);
 
 }  // namespace fishrl::tools

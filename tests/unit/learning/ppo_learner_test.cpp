@@ -1,4 +1,5 @@
-// PpoLearner through its torch-free API: learner <-> worker round trip, ratio = 1, checkpoints, BC.
+// PpoLearner through its torch-free API: learner <-> worker round trip, ratio = 1, checkpoints (and the
+// policy alone from one), BC.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -219,6 +220,34 @@ TEST(Checkpoint, KeepsLastKAndBestAndRefusesCorruptFiles) {
   EXPECT_THROW(C.load_checkpoint(files.front()), std::runtime_error);  // another architecture
   EXPECT_THROW(C.load_checkpoint(temp_dir("empty").string()), std::runtime_error);
   fs::remove_all(dir);
+}
+
+TEST(Checkpoint, ThePolicyAloneLoadsAsTheLearnerLoadsIt) {
+  for (auto arch : {PolicyConfig::MLP, PolicyConfig::TRANSFORMER}) {
+    SCOPED_TRACE(PolicyConfig::Arch_Name(arch));
+    auto o = options(arch);
+    o.ppo.set_norm_obs(true);  // a normaliser that is not the identity must come along
+    const auto dir = temp_dir("ckpt_policy");
+    PpoLearner A(o);
+    A.update(rollout(A, o, 256, 1));
+    A.update(rollout(A, o, 256, 2));
+    A.save_checkpoint(dir.string());
+    PpoLearner B(o);
+    B.load_checkpoint(dir.string());
+    const fishrl::EnvShape shape{o.obs_dim, o.act_dim, o.low, o.high};
+    for (const std::string& p : {dir.string(), fishrl::ppo::latest_checkpoint(dir.string())}) {
+      const auto got = fishrl::ppo::load_checkpoint_policy(p, o.policy, shape);
+      EXPECT_EQ(got.blob, B.weights_blob());
+      EXPECT_EQ(got.blob, A.weights_blob());
+      EXPECT_EQ(got.version, B.version());
+    }
+    auto other = o.policy;
+    other.set_arch(arch == PolicyConfig::MLP ? PolicyConfig::TRANSFORMER : PolicyConfig::MLP);
+    EXPECT_THROW(fishrl::ppo::load_checkpoint_policy(dir.string(), other, shape), std::runtime_error);
+    EXPECT_THROW(fishrl::ppo::load_checkpoint_policy(temp_dir("none").string(), o.policy, shape),
+                 std::runtime_error);
+    fs::remove_all(dir);
+  }
 }
 
 TEST(BehaviourCloning, FitsALinearTargetAndSetsLogStd) {
