@@ -21,6 +21,9 @@ namespace fishrl {
 
 namespace fs = std::filesystem;
 
+// The queue side of the Paranoid Pirate pattern (ZeroMQ guide): one ROUTER socket; each turn of the loop
+// polls it, hands every message to the handler, runs the timers (purge, heartbeats, work, weights:
+// MessageHandler:: tick), sends, reports, and asks whether to stop.
 struct LearnerDaemon::Impl {
   RunConfig cfg;
   std::string run_dir;
@@ -34,10 +37,27 @@ struct LearnerDaemon::Impl {
   EnvelopeWriter writer;
   uint64_t send_failures = 0;
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  // The service, built once the socket is bound and the run directory written.
+  std::unique_ptr<WorkerRegistry> registry;
+  std::unique_ptr<LeaseTable> table;
+  std::unique_ptr<MessageHandler> handler;
+  std::vector<Outgoing> out;
+  double tick_s = 0.05, next_tick = 0, next_status = 5;
 
   double now() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
 
-  void send_all(std::vector<Outgoing>& out) {
+  void bind();
+  void prepare_run_dir();
+  void open_service();
+  void poll_once();
+  void drain_messages();
+  void on_message(std::vector<zmq::message_t>& parts);
+  void tick_if_due(double now_s);
+  void status_if_due(double now_s);
+  void shut_down(const std::string& reason);
+
+  // Sends (and clears) what the handler queued in `out`.
+  void send_all() {
     for (auto& o : out) {
       const std::string payload = writer.encode(o.env);
       try {
@@ -74,6 +94,162 @@ struct LearnerDaemon::Impl {
   }
 };
 
+// Bound before anything is written: a learner that cannot bind leaves no run behind, so the same run dir can
+// be tried again on another port (the run-dir rule refuses one that holds a run).
+void LearnerDaemon::Impl::bind() {
+  const auto& net = cfg.network();
+  router.set(zmq::sockopt::router_mandatory, 1);  // sends to vanished peers fail loudly
+  router.set(zmq::sockopt::router_handover, 1);   // a restarted worker with the same id takes over
+  router.set(zmq::sockopt::linger, 2000);         // give Shutdown messages a moment on exit, never hang
+  router.set(zmq::sockopt::maxmsgsize, int64_t(net.max_message_bytes()));  // oversized -> peer dropped
+  router.set(zmq::sockopt::rcvhwm, 100000);
+  router.set(zmq::sockopt::sndhwm, 10000);
+  try {
+    router.bind(net.bind());
+  } catch (const zmq::error_t& e) {
+    throw std::runtime_error("cannot bind " + net.bind() + ": " + e.what() +
+                             " (another learner running? use --bind tcp://HOST:PORT)");
+  }
+  std::lock_guard lk(ep_mu);
+  endpoint = router.get(zmq::sockopt::last_endpoint);
+}
+
+// config.pbtxt (the resolved config), episodes.csv (appended) and, with learner.capture, capture.fishrec.
+void LearnerDaemon::Impl::prepare_run_dir() {
+  std::error_code ec;
+  fs::create_directories(run_dir, ec);
+  if (ec) throw std::runtime_error("cannot create run directory " + run_dir + ": " + ec.message());
+  {
+    std::ofstream c(run_dir + "/config.pbtxt");
+    c << config_to_text(cfg);
+    if (!c) throw std::runtime_error("cannot write " + run_dir + "/config.pbtxt");
+  }
+  const bool new_csv = !fs::exists(run_dir + "/episodes.csv");
+  episodes_csv.open(run_dir + "/episodes.csv", std::ios::app);
+  episodes_csv << std::setprecision(10);
+  if (new_csv)
+    episodes_csv << "episode_id,attempt,worker,tag,steps,return,reported_return,terminated,truncated,early_"
+                    "stop,wall_s,ct,cl,cp,eta,st\n";
+  if (cfg.learner().capture()) {
+    capture = std::make_unique<CaptureWriter>(run_dir + "/capture.fishrec");
+    if (capture->records() == 0) {
+      capture::Record h;
+      h.mutable_header()->set_format_version(1);
+      h.mutable_header()->set_run_name(cfg.name());
+      h.mutable_header()->set_config_text(config_to_text(cfg));
+      h.mutable_header()->set_created_unix_s(double(std::time(nullptr)));
+      capture->append(h);
+    }
+  }
+}
+
+// The registry, the lease table and the handler, with accepted data going to the capture, episodes.csv and
+// the job, in that order.
+void LearnerDaemon::Impl::open_service() {
+  const auto& net = cfg.network();
+  registry = std::make_unique<WorkerRegistry>(net.max_workers());
+  table = std::make_unique<LeaseTable>(cfg.learner().max_episode_attempts());
+  if (capture) table->start_ids_after(capture->max_episode_id());
+  // Microseconds of wall time: above every lease id a learner started earlier issued (it issues far fewer
+  // than one a microsecond), with no state to keep.
+  table->start_lease_ids_after(uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(
+                                            std::chrono::system_clock::now().time_since_epoch())
+                                            .count()));
+  AcceptSink sink;
+  sink.chunk = [this](const wire::FrameChunk& c) {
+    if (capture) {
+      capture::Record r;
+      *r.mutable_chunk() = c;
+      capture->append(r);
+    }
+  };
+  sink.episode = [this](CompletedEpisode&& ep) {
+    if (capture) {
+      capture::Record r;
+      *r.mutable_spec() = ep.spec;
+      capture->append(r);
+      capture::Record s;
+      *s.mutable_summary() = ep.summary;
+      capture->append(s);
+    }
+    write_episode_row(ep);
+    job->on_episode(std::move(ep));
+  };
+  handler = std::make_unique<MessageHandler>(cfg, *registry, *table, *job, sink);
+  tick_s = std::min(0.05, net.heartbeat_interval_ms() / 4000.0);
+}
+
+// Waits up to one tick for a message; a signal only cuts the wait short.
+void LearnerDaemon::Impl::poll_once() {
+  zmq::pollitem_t items[] = {{router.handle(), 0, ZMQ_POLLIN, 0}};
+  try {
+    zmq::poll(items, 1, std::chrono::milliseconds(int(tick_s * 1000) + 1));
+  } catch (const zmq::error_t& e) {
+    if (e.num() != EINTR) throw;
+  }
+}
+
+// Everything that arrived, bounded so the timers still run under a flood.
+void LearnerDaemon::Impl::drain_messages() {
+  for (int n = 0; n < 10000; ++n) {
+    std::vector<zmq::message_t> parts;
+    zmq::recv_result_t r;
+    try {
+      r = zmq::recv_multipart(router, std::back_inserter(parts), zmq::recv_flags::dontwait);
+    } catch (const zmq::error_t& e) {
+      if (e.num() == EINTR) break;
+      throw;
+    }
+    if (!r) break;
+    on_message(parts);
+  }
+}
+
+// One message: [routing id, envelope]; any other frame count is counted as an empty, bad message. Replies
+// go out in batches of 256 while a flood is drained, so they do not pile up until the end of the turn.
+void LearnerDaemon::Impl::on_message(std::vector<zmq::message_t>& parts) {
+  const std::string peer = parts[0].to_string();
+  if (parts.size() != 2) {
+    handler->handle(peer, nullptr, 0, now(), out);
+    return;
+  }
+  handler->handle(peer, parts[1].data(), parts[1].size(), now(), out);
+  if (out.size() > 256) send_all();
+}
+
+void LearnerDaemon::Impl::tick_if_due(double now_s) {
+  if (now_s < next_tick) return;
+  handler->tick(now_s, out);
+  next_tick = now_s + tick_s;
+}
+
+// Every 5 s: the job's status line and the service's counts.
+void LearnerDaemon::Impl::status_if_due(double now_s) {
+  if (now_s < next_status) return;
+  const auto& st = handler->stats();
+  spdlog::info("{} | workers {} leased {} queued {} reissued {}{} | bad msgs {}{}{}{}", job->status(now_s),
+               registry->size(), table->in_flight(), table->queued(), table->reissued(),
+               abandoned_note(table->abandoned()), st.bad_messages, count_note("lost", st.workers_lost),
+               count_note("chunks dropped", st.chunks_dropped), count_note("send failures", send_failures));
+  next_status = now_s + 5;
+}
+
+// The job saves what must survive, the capture reaches the disk, every worker hears why the run ended.
+void LearnerDaemon::Impl::shut_down(const std::string& reason) {
+  job->on_shutdown();
+  if (capture) capture->sync();
+  handler->shutdown_all(reason, out);
+  send_all();
+  const auto& st = handler->stats();
+  spdlog::info(
+      "learner done ({}): {} episodes, {} frames accepted, {} episodes abandoned, {} chunks dropped, {} bad "
+      "messages, {} workers lost, {} leases issued, {} reissued, {} weights sent, {} send failures",
+      reason, st.episodes_accepted, st.frames_accepted, st.episodes_abandoned, st.chunks_dropped,
+      st.bad_messages, st.workers_lost, st.leases_issued, table->reissued(), st.weights_sent, send_failures);
+  spdlog::info("{}", job->status(now()));
+  router.close();
+}
+
 LearnerDaemon::LearnerDaemon(RunConfig cfg, std::string run_dir, std::unique_ptr<Job> job)
     : impl_(std::make_unique<Impl>()) {
   impl_->cfg = std::move(cfg);
@@ -90,87 +266,12 @@ std::string LearnerDaemon::endpoint() const {
 
 int LearnerDaemon::run() {
   Impl& m = *impl_;
-  const auto& net = m.cfg.network();
-  // Bound before anything is written: a learner that cannot bind leaves no run behind, so the same run dir
-  // can be tried again on another port (the run-dir rule refuses one that holds a run).
-  m.router.set(zmq::sockopt::router_mandatory, 1);  // sends to vanished peers fail loudly
-  m.router.set(zmq::sockopt::router_handover, 1);   // a restarted worker with the same id takes over
-  m.router.set(zmq::sockopt::linger, 2000);         // give Shutdown messages a moment on exit, never hang
-  m.router.set(zmq::sockopt::maxmsgsize, int64_t(net.max_message_bytes()));  // oversized -> peer dropped
-  m.router.set(zmq::sockopt::rcvhwm, 100000);
-  m.router.set(zmq::sockopt::sndhwm, 10000);
-  try {
-    m.router.bind(net.bind());
-  } catch (const zmq::error_t& e) {
-    throw std::runtime_error("cannot bind " + net.bind() + ": " + e.what() +
-                             " (another learner running? use --bind tcp://HOST:PORT)");
-  }
-  {
-    std::lock_guard lk(m.ep_mu);
-    m.endpoint = m.router.get(zmq::sockopt::last_endpoint);
-  }
-  std::error_code ec;
-  fs::create_directories(m.run_dir, ec);
-  if (ec) throw std::runtime_error("cannot create run directory " + m.run_dir + ": " + ec.message());
-  {
-    std::ofstream c(m.run_dir + "/config.pbtxt");
-    c << config_to_text(m.cfg);
-    if (!c) throw std::runtime_error("cannot write " + m.run_dir + "/config.pbtxt");
-  }
-  const bool new_csv = !fs::exists(m.run_dir + "/episodes.csv");
-  m.episodes_csv.open(m.run_dir + "/episodes.csv", std::ios::app);
-  m.episodes_csv << std::setprecision(10);
-  if (new_csv)
-    m.episodes_csv << "episode_id,attempt,worker,tag,steps,return,reported_return,terminated,truncated,early_"
-                      "stop,wall_s,ct,cl,cp,eta,st\n";
-  if (m.cfg.learner().capture()) {
-    m.capture = std::make_unique<CaptureWriter>(m.run_dir + "/capture.fishrec");
-    if (m.capture->records() == 0) {
-      capture::Record h;
-      h.mutable_header()->set_format_version(1);
-      h.mutable_header()->set_run_name(m.cfg.name());
-      h.mutable_header()->set_config_text(config_to_text(m.cfg));
-      h.mutable_header()->set_created_unix_s(double(std::time(nullptr)));
-      m.capture->append(h);
-    }
-  }
-
+  m.bind();
+  m.prepare_run_dir();
   spdlog::info("learner '{}' job {} listening on {}; run dir {}", m.cfg.name(), m.job->name(), m.endpoint,
                m.run_dir);
+  m.open_service();
 
-  WorkerRegistry registry(net.max_workers());
-  LeaseTable table(m.cfg.learner().max_episode_attempts());
-  if (m.capture) table.start_ids_after(m.capture->max_episode_id());
-  // Microseconds of wall time: above every lease id a learner started earlier issued (it issues far fewer
-  // than one a microsecond), with no state to keep.
-  table.start_lease_ids_after(uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(
-                                           std::chrono::system_clock::now().time_since_epoch())
-                                           .count()));
-  AcceptSink sink;
-  sink.chunk = [&](const wire::FrameChunk& c) {
-    if (m.capture) {
-      capture::Record r;
-      *r.mutable_chunk() = c;
-      m.capture->append(r);
-    }
-  };
-  sink.episode = [&](CompletedEpisode&& ep) {
-    if (m.capture) {
-      capture::Record r;
-      *r.mutable_spec() = ep.spec;
-      m.capture->append(r);
-      capture::Record s;
-      *s.mutable_summary() = ep.summary;
-      m.capture->append(s);
-    }
-    m.write_episode_row(ep);
-    m.job->on_episode(std::move(ep));
-  };
-  MessageHandler handler(m.cfg, registry, table, *m.job, sink);
-
-  std::vector<Outgoing> out;
-  double next_tick = 0, next_status = 5;
-  const double tick_s = std::min(0.05, net.heartbeat_interval_ms() / 4000.0);
   int exit_code = 0;
   std::string stop_reason = "job done";
   while (true) {
@@ -178,46 +279,12 @@ int LearnerDaemon::run() {
       stop_reason = "stopped by signal";
       break;
     }
-    zmq::pollitem_t items[] = {{m.router.handle(), 0, ZMQ_POLLIN, 0}};
-    try {
-      zmq::poll(items, 1, std::chrono::milliseconds(int(tick_s * 1000) + 1));
-    } catch (const zmq::error_t& e) {
-      if (e.num() != EINTR) throw;
-    }
-    // Drain what arrived, bounded so timers still run under a flood.
-    for (int n = 0; n < 10000; ++n) {
-      std::vector<zmq::message_t> parts;
-      zmq::recv_result_t r;
-      try {
-        r = zmq::recv_multipart(m.router, std::back_inserter(parts), zmq::recv_flags::dontwait);
-      } catch (const zmq::error_t& e) {
-        if (e.num() == EINTR) break;
-        throw;
-      }
-      if (!r) break;
-      const std::string peer = parts[0].to_string();
-      if (parts.size() != 2) {
-        handler.handle(peer, nullptr, 0, m.now(), out);  // counted as an empty/bad message
-        continue;
-      }
-      handler.handle(peer, parts[1].data(), parts[1].size(), m.now(), out);
-      if (out.size() > 256) m.send_all(out);
-    }
+    m.poll_once();
+    m.drain_messages();
     const double now = m.now();
-    if (now >= next_tick) {
-      handler.tick(now, out);
-      next_tick = now + tick_s;
-    }
-    m.send_all(out);
-    if (now >= next_status) {
-      const auto& st = handler.stats();
-      spdlog::info("{} | workers {} leased {} queued {} reissued {}{} | bad msgs {}{}{}{}",
-                   m.job->status(now), registry.size(), table.in_flight(), table.queued(), table.reissued(),
-                   abandoned_note(table.abandoned()), st.bad_messages, count_note("lost", st.workers_lost),
-                   count_note("chunks dropped", st.chunks_dropped),
-                   count_note("send failures", m.send_failures));
-      next_status = now + 5;
-    }
+    m.tick_if_due(now);
+    m.send_all();
+    m.status_if_due(now);
     if (const std::string f = m.job->failure(); !f.empty()) {
       spdlog::error("job {} failed: {}", m.job->name(), f);
       stop_reason = "job failed: " + f;
@@ -226,18 +293,7 @@ int LearnerDaemon::run() {
     }
     if (m.job->done()) break;
   }
-  m.job->on_shutdown();
-  if (m.capture) m.capture->sync();
-  handler.shutdown_all(stop_reason, out);
-  m.send_all(out);
-  const auto& st = handler.stats();
-  spdlog::info(
-      "learner done ({}): {} episodes, {} frames accepted, {} episodes abandoned, {} chunks dropped, {} bad "
-      "messages, {} workers lost, {} leases issued, {} reissued, {} weights sent, {} send failures",
-      stop_reason, st.episodes_accepted, st.frames_accepted, st.episodes_abandoned, st.chunks_dropped,
-      st.bad_messages, st.workers_lost, st.leases_issued, table.reissued(), st.weights_sent, m.send_failures);
-  spdlog::info("{}", m.job->status(m.now()));
-  m.router.close();
+  m.shut_down(stop_reason);
   return exit_code;
 }
 

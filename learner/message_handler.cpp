@@ -117,44 +117,49 @@ void MessageHandler::handle(const std::string& peer, const void* data, size_t si
   }
   w->last_seen_s = now_s;
   switch (env.body_case()) {
-    case wire::Envelope::kHeartbeat: {
-      w->weights_version = std::max(w->weights_version, env.heartbeat().weights_version());
-      const uint64_t lid = env.heartbeat().lease_id();
-      if (lid && !table_.confirm(peer, lid)) {
-        wire::Envelope c;
-        c.mutable_cancel()->set_lease_id(lid);
-        send(out, peer, std::move(c), now_s);
-      }
-      break;
-    }
+    case wire::Envelope::kHeartbeat:
+      return on_heartbeat(*w, env.heartbeat(), now_s, out);
     case wire::Envelope::kReady:
-      // A worker only says Ready when it holds nothing: a lease we think it holds was lost on the way.
-      if (table_.lease_of(peer)) lost(peer, "it is idle but held a lease");
-      w->ready = true;
-      dispatch(peer, now_s, out);  // at once: a fast environment must not wait for the next tick
-      break;
+      return on_ready(*w, now_s, out);
     case wire::Envelope::kChunk:
-      on_chunk(peer, env.chunk(), now_s, out);
-      break;
+      return on_chunk(peer, env.chunk(), now_s, out);
     case wire::Envelope::kSummary:
-      on_summary(peer, env.summary(), now_s, out);
-      break;
+      return on_summary(peer, env.summary(), now_s, out);
     case wire::Envelope::kWeightsRequest:
-      on_weights_request(peer, env.weights_request().version(), now_s, out);
-      break;
-    case wire::Envelope::kError: {
-      const auto& e = env.error();
-      spdlog::warn("worker {} reports {}: {}", printable_peer(peer), wire::Error::Code_Name(e.code()),
-                   e.message());
-      // The worker is alive and will say Ready; only its attempt failed (its env threw, say).
-      if (e.lease_id() && table_.holds(peer, e.lease_id())) {
-        auto eps = table_.worker_error(peer, wire::Error::Code_Name(e.code()) + " " + e.message());
-        if (!eps.empty()) spdlog::warn("episode {} reissued after the worker's error", eps[0]);
-      }
-      break;
-    }
+      return on_weights_request(peer, env.weights_request().version(), now_s, out);
+    case wire::Envelope::kError:
+      return on_worker_error(peer, env.error());
     default:
       fault("unexpected message", peer, fmt::format("body {} is learner-to-worker", int(env.body_case())));
+  }
+}
+
+// A worker's heartbeat names the lease it runs: one we no longer hold for it is cancelled.
+void MessageHandler::on_heartbeat(WorkerEntry& w, const wire::Heartbeat& h, double now_s,
+                                  std::vector<Outgoing>& out) {
+  w.weights_version = std::max(w.weights_version, h.weights_version());
+  const uint64_t lid = h.lease_id();
+  if (lid && !table_.confirm(w.id, lid)) {
+    wire::Envelope c;
+    c.mutable_cancel()->set_lease_id(lid);
+    send(out, w.id, std::move(c), now_s);
+  }
+}
+
+void MessageHandler::on_ready(WorkerEntry& w, double now_s, std::vector<Outgoing>& out) {
+  // A worker only says Ready when it holds nothing: a lease we think it holds was lost on the way.
+  if (table_.lease_of(w.id)) lost(w.id, "it is idle but held a lease");
+  w.ready = true;
+  dispatch(w.id, now_s, out);  // at once: a fast environment must not wait for the next tick
+}
+
+void MessageHandler::on_worker_error(const std::string& peer, const wire::Error& e) {
+  spdlog::warn("worker {} reports {}: {}", printable_peer(peer), wire::Error::Code_Name(e.code()),
+               e.message());
+  // The worker is alive and will say Ready; only its attempt failed (its env threw, say).
+  if (e.lease_id() && table_.holds(peer, e.lease_id())) {
+    auto eps = table_.worker_error(peer, wire::Error::Code_Name(e.code()) + " " + e.message());
+    if (!eps.empty()) spdlog::warn("episode {} reissued after the worker's error", eps[0]);
   }
 }
 
@@ -164,7 +169,7 @@ void MessageHandler::on_hello(const std::string& peer, const wire::Hello& h, dou
   auto held = table_.lease_of(peer);
   if (held && (!h.lease_id() || *held != h.lease_id())) lost(peer, "it restarted");
   if (held && h.lease_id() == *held) table_.confirm(peer, *held);  // reconnected, still running ours
-  if (!registry_.hello(peer, h, now_s)) {
+  if (!registry_.hello(peer, now_s)) {
     fault("registry full", peer, fmt::format("{} workers registered", registry_.size()));
     wire::Envelope e;
     e.mutable_error()->set_code(wire::Error::NOT_REGISTERED);
@@ -183,7 +188,6 @@ void MessageHandler::on_chunk(const std::string& peer, const wire::FrameChunk& c
   const uint64_t abandoned_before = table_.abandoned();
   const ChunkVerdict v = table_.on_chunk(peer, c);
   if (v == ChunkVerdict::kAccepted) {
-    ++stats_.chunks_accepted;
     stats_.frames_accepted += c.frames_size();
     if (sink_.chunk) sink_.chunk(c);
     return;
@@ -213,7 +217,6 @@ void MessageHandler::on_summary(const std::string& peer, const wire::EpisodeSumm
     return;
   }
   ++stats_.episodes_accepted;
-  if (auto* w = registry_.find(peer)) ++w->episodes_done;
   if (sink_.episode) sink_.episode(std::move(*done));
 }
 
@@ -232,33 +235,48 @@ void MessageHandler::on_weights_request(const std::string& peer, uint64_t versio
 }
 
 void MessageHandler::tick(double now_s, std::vector<Outgoing>& out) {
-  for (auto& id : registry_.purge(now_s, dead_after_s_))
-    lost(id, "silent for more than heartbeat_liveness intervals");
-  for (auto eid : table_.expire(now_s)) spdlog::warn("lease of episode {} expired; reissued", eid);
+  purge_dead_workers(now_s);
+  expire_leases(now_s);
   report_abandoned();  // before poll, so a job that waits on an episode hears it will not come
   job_.poll(table_, now_s);
+  publish_weights_if_new(now_s, out);
+  dispatch_to_ready_workers(now_s, out);
+  heartbeat_quiet_workers(now_s, out);
+}
 
-  // New weights go to everyone at once, so a round's leases never wait on a fetch.
+void MessageHandler::purge_dead_workers(double now_s) {
+  for (auto& id : registry_.purge(now_s, dead_after_s_))
+    lost(id, "silent for more than heartbeat_liveness intervals");
+}
+
+void MessageHandler::expire_leases(double now_s) {
+  for (auto eid : table_.expire(now_s)) spdlog::warn("lease of episode {} expired; reissued", eid);
+}
+
+// New weights go to everyone at once, so a round's leases never wait on a fetch.
+void MessageHandler::publish_weights_if_new(double now_s, std::vector<Outgoing>& out) {
   const uint64_t latest = job_.latest_weights_version();
-  if (latest > broadcast_version_) {
-    if (const wire::Weights* wts = job_.weights(latest)) {
-      for (auto& [id, w] : registry_.all()) {
-        if (w.weights_version >= latest) continue;
-        wire::Envelope env;
-        *env.mutable_weights() = *wts;
-        ++stats_.weights_sent;
-        send(out, id, std::move(env), now_s);
-      }
-      broadcast_version_ = latest;
-    }
+  if (latest <= broadcast_version_) return;
+  const wire::Weights* wts = job_.weights(latest);
+  if (!wts) return;
+  for (auto& [id, w] : registry_.all()) {
+    if (w.weights_version >= latest) continue;
+    wire::Envelope env;
+    *env.mutable_weights() = *wts;
+    ++stats_.weights_sent;
+    send(out, id, std::move(env), now_s);
   }
+  broadcast_version_ = latest;
+}
 
+void MessageHandler::dispatch_to_ready_workers(double now_s, std::vector<Outgoing>& out) {
   for (auto& id : registry_.ready_workers())
     if (!dispatch(id, now_s, out)) break;
+}
 
-  for (auto& [id, w] : registry_.all()) {
+void MessageHandler::heartbeat_quiet_workers(double now_s, std::vector<Outgoing>& out) {
+  for (auto& [id, w] : registry_.all())
     if (now_s - w.last_sent_s >= heartbeat_s_) send(out, id, heartbeat(), now_s);
-  }
 }
 
 bool MessageHandler::dispatch(const std::string& id, double now_s, std::vector<Outgoing>& out) {

@@ -26,7 +26,7 @@ struct AcceptSink {
 };
 
 struct HandlerStats {
-  uint64_t messages = 0, bad_messages = 0, chunks_accepted = 0, frames_accepted = 0, chunks_dropped = 0;
+  uint64_t messages = 0, bad_messages = 0, frames_accepted = 0, chunks_dropped = 0;
   uint64_t episodes_accepted = 0, episodes_abandoned = 0, workers_lost = 0, leases_issued = 0,
            weights_sent = 0;
 };
@@ -41,8 +41,9 @@ class MessageHandler {
   void handle(const std::string& peer, const void* data, size_t size, double now_s,
               std::vector<Outgoing>& out);
 
-  // Timers: purge silent workers (their leases are reissued), expire leases, tell the job of abandoned
-  // episodes, hand out work, heartbeat workers we have not talked to for an interval, broadcast new weights.
+  // Timers, in this order: purge silent workers (their leases are reissued), expire leases, tell the job of
+  // abandoned episodes, poll the job, broadcast new weights, hand out work, heartbeat workers we have not
+  // sent to for an interval.
   void tick(double now_s, std::vector<Outgoing>& out);
 
   // Tells every registered worker the run is over.
@@ -59,12 +60,21 @@ class MessageHandler {
   void send_error(std::vector<Outgoing>& out, const std::string& to, wire::Error::Code code,
                   const std::string& msg, uint64_t lease_id, double now_s);
   void on_hello(const std::string& peer, const wire::Hello& h, double now_s, std::vector<Outgoing>& out);
+  void on_heartbeat(WorkerEntry& w, const wire::Heartbeat& h, double now_s, std::vector<Outgoing>& out);
+  void on_ready(WorkerEntry& w, double now_s, std::vector<Outgoing>& out);
+  void on_worker_error(const std::string& peer, const wire::Error& e);
   void on_chunk(const std::string& peer, const wire::FrameChunk& c, double now_s, std::vector<Outgoing>& out);
   void on_summary(const std::string& peer, const wire::EpisodeSummary& s, double now_s,
                   std::vector<Outgoing>& out);
   void on_weights_request(const std::string& peer, uint64_t version, double now_s,
                           std::vector<Outgoing>& out);
   void lost(const std::string& worker, const std::string& why);
+  // The parts of tick(), in its order.
+  void purge_dead_workers(double now_s);
+  void expire_leases(double now_s);
+  void publish_weights_if_new(double now_s, std::vector<Outgoing>& out);
+  void dispatch_to_ready_workers(double now_s, std::vector<Outgoing>& out);
+  void heartbeat_quiet_workers(double now_s, std::vector<Outgoing>& out);
   // Logs each episode the table abandoned, with what to do, and hands it to the job.
   void report_abandoned();
   // Leases the next queued episode to a ready worker; false if the queue is empty.
