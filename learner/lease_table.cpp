@@ -148,32 +148,21 @@ ChunkVerdict LeaseTable::on_chunk(const std::string& worker, const wire::FrameCh
   auto ep = episodes_.find(c.episode_id());
   auto it = leases_.find(c.lease_id());
   if (it == leases_.end()) {
-    ++dropped_chunks_;
     if (ep != episodes_.end() && (ep->second.done || c.attempt() < ep->second.attempt))
       return ep->second.done && c.attempt() == ep->second.attempt ? ChunkVerdict::kDuplicate
                                                                   : ChunkVerdict::kStaleAttempt;
     return ChunkVerdict::kUnknownLease;
   }
   auto& l = it->second;
-  if (l.worker != worker) {
-    ++dropped_chunks_;
-    return ChunkVerdict::kWrongWorker;
-  }
-  if (l.episode_id != c.episode_id() || l.attempt != c.attempt()) {
-    ++dropped_chunks_;
-    return ChunkVerdict::kStaleAttempt;
-  }
+  if (l.worker != worker) return ChunkVerdict::kWrongWorker;
+  if (l.episode_id != c.episode_id() || l.attempt != c.attempt()) return ChunkVerdict::kStaleAttempt;
   l.started = true;  // even a chunk out of order: the worker ran it
   auto& e = episodes_.at(l.episode_id);
-  if (c.chunk_index() < e.chunks.size()) {
-    ++dropped_chunks_;
-    return ChunkVerdict::kDuplicate;
-  }
+  if (c.chunk_index() < e.chunks.size()) return ChunkVerdict::kDuplicate;
   bool contiguous = c.chunk_index() == e.chunks.size();
   uint32_t step = e.next_step;
   for (const auto& f : c.frames()) contiguous = contiguous && f.step() == step++;
   if (!contiguous) {
-    ++dropped_chunks_;
     const uint32_t first = c.frames_size() ? c.frames(0).step() : 0;
     fail(it->first, AttemptFailure::kBrokenStream,
          fmt::format("chunk {} from step {} arrived where chunk {} from step {} was due", c.chunk_index(),

@@ -112,9 +112,6 @@ class LeaseTable {
   // heartbeats would confirm (and their chunks name) a new lease that happens to have the same id.
   void start_lease_ids_after(uint64_t n) { next_lease_id_ = std::max(next_lease_id_, n + 1); }
 
-  // Drops every queued (not leased) episode; used when the job no longer needs them.
-  void clear_queue() { queue_.clear(); }
-
   // The lease a worker holds, if any.
   std::optional<uint64_t> lease_of(const std::string& worker) const;
   // Whether `worker` holds `lease_id`.
@@ -128,7 +125,6 @@ class LeaseTable {
   uint64_t completed() const { return completed_; }
   uint64_t reissued() const { return reissued_; }
   uint64_t abandoned() const { return abandoned_; }
-  uint64_t dropped_chunks() const { return dropped_chunks_; }
 
  private:
   struct Episode {
@@ -158,7 +154,7 @@ class LeaseTable {
   std::map<uint64_t, LeaseEntry> leases_;
   std::map<std::string, uint64_t> by_worker_;
   std::vector<AbandonedEpisode> abandoned_list_;
-  uint64_t completed_ = 0, reissued_ = 0, abandoned_ = 0, dropped_chunks_ = 0;
+  uint64_t completed_ = 0, reissued_ = 0, abandoned_ = 0;
 };
 
 }  // namespace fishrl

@@ -7,7 +7,7 @@
 
 namespace fishrl {
 
-// weights_version is the frames' wire version minus one (wire versions start at 1; see ppo_job.cpp).
+// weights_version is the frames' wire version minus one (wire versions start at 1; wire_weights.h).
 ppo::Trajectory to_trajectory(const wire::EpisodeSpec& spec, const std::vector<wire::FrameChunk>& chunks);
 
 }  // namespace fishrl

@@ -2,7 +2,7 @@
 
 namespace fishrl {
 
-bool WorkerRegistry::hello(const std::string& id, const wire::Hello& h, double now_s) {
+bool WorkerRegistry::hello(const std::string& id, double now_s) {
   auto it = workers_.find(id);
   if (it == workers_.end()) {
     if (workers_.size() >= max_workers_) return false;
@@ -11,8 +11,6 @@ bool WorkerRegistry::hello(const std::string& id, const wire::Hello& h, double n
   auto& w = it->second;
   w = WorkerEntry{};
   w.id = id;
-  w.hello = h;
-  w.registered_s = now_s;
   w.last_seen_s = now_s;
   return true;
 }
@@ -20,10 +18,6 @@ bool WorkerRegistry::hello(const std::string& id, const wire::Hello& h, double n
 WorkerEntry* WorkerRegistry::find(const std::string& id) {
   auto it = workers_.find(id);
   return it == workers_.end() ? nullptr : &it->second;
-}
-
-void WorkerRegistry::seen(const std::string& id, double now_s) {
-  if (auto* w = find(id)) w->last_seen_s = now_s;
 }
 
 std::vector<std::string> WorkerRegistry::purge(double now_s, double timeout_s) {

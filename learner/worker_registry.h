@@ -5,31 +5,24 @@
 #include <string>
 #include <vector>
 
-#include "wire.pb.h"
-
 namespace fishrl {
 
 struct WorkerEntry {
-  std::string id;  // = the ZeroMQ routing id the worker chose
-  wire::Hello hello;
-  double registered_s = 0;
+  std::string id;          // = the ZeroMQ routing id the worker chose
   double last_seen_s = 0;  // any message counts as a heartbeat
   double last_sent_s = 0;  // when the learner last sent to it (heartbeats fill silence)
   bool ready = false;      // asked for a lease and has none
   uint64_t weights_version = 0;
-  uint64_t episodes_done = 0;
 };
 
 class WorkerRegistry {
  public:
   explicit WorkerRegistry(size_t max_workers) : max_workers_(max_workers) {}
-  // Registers (or re-registers) a worker. False if the registry is full.
-  bool hello(const std::string& id, const wire::Hello& h, double now_s);
+  // Registers (or re-registers, as new) a worker. False if the registry is full.
+  bool hello(const std::string& id, double now_s);
   WorkerEntry* find(const std::string& id);
-  void seen(const std::string& id, double now_s);
   // Workers silent for longer than timeout_s; they are removed from the registry.
   std::vector<std::string> purge(double now_s, double timeout_s);
-  void remove(const std::string& id) { workers_.erase(id); }
   std::vector<std::string> ready_workers() const;
   std::map<std::string, WorkerEntry>& all() { return workers_; }
   size_t size() const { return workers_.size(); }

@@ -1,4 +1,4 @@
-# Learning library tests (issue 5). The PPO-on-Pendulum test needs the loop in tools/ppo_pendulum; pull that
+# The learning library's tests. The PPO-on-Pendulum test needs the loop in tools/ppo_pendulum; pull that
 # directory in here if tools/ did not add it.
 if(NOT TARGET fishrl_ppo_pendulum)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tools/ppo_pendulum ${CMAKE_BINARY_DIR}/tools/ppo_pendulum)
