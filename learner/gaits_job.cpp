@@ -145,6 +145,15 @@ class GaitsJob final : public Job {
 
   bool done() const override { return resumed_ + done_now_ >= gaits_.size(); }
 
+  JobProgress progress(double now_s) const override {
+    const uint64_t done = resumed_ + done_now_, total = gaits_.size();
+    const double el = start_s_ < 0 ? 0 : now_s - start_s_;
+    return {name(), total ? double(done) / double(total) : 1.0,
+            done >= total ? 0.0
+            : done_now_   ? el / double(done_now_) * double(total - done)
+                          : -1.0};
+  }
+
   std::string status(double now_s) const override {
     const uint64_t done = resumed_ + done_now_, total = gaits_.size();
     const double el = start_s_ < 0 ? 0 : now_s - start_s_;

@@ -10,6 +10,13 @@
 
 namespace fishrl {
 
+// How far a job is: its stage (a pipeline's current stage, else the job's name), the fraction done and the
+// time left (-1: unknown).
+struct JobProgress {
+  std::string stage;
+  double fraction = -1, eta_s = -1;
+};
+
 class Job {
  public:
   virtual ~Job() = default;
@@ -32,6 +39,8 @@ class Job {
   virtual uint64_t latest_weights_version() const { return 0; }
   // One line for the terminal: iteration, episodes, frames/s, mean return, ETA.
   virtual std::string status(double now_s) const = 0;
+  // The same for RUN/status.json.
+  virtual JobProgress progress(double now_s) const { return {name(), -1, -1}; }
   // SIGTERM or done: save what must survive (checkpoints).
   virtual void on_shutdown() {}
 };

@@ -12,8 +12,11 @@
 
 #include "capture.h"
 #include "config_load.h"
+#include "curve_auth.h"
+#include "curve_socket.h"
 #include "lease_table.h"
 #include "message_handler.h"
+#include "status_file.h"
 #include "wire.h"
 #include "worker_registry.h"
 
@@ -43,6 +46,13 @@ struct LearnerDaemon::Impl {
   std::unique_ptr<MessageHandler> handler;
   std::vector<Outgoing> out;
   double tick_s = 0.05, next_tick = 0, next_status = 5;
+  // CURVE (network.curve): the ZAP handler and the handshake monitor, polled with the ROUTER.
+  std::unique_ptr<ZapHandler> zap;
+  std::unique_ptr<HandshakeMonitor> monitor;
+  // The longest turn of the loop (from one poll to the next: the time no message is read and no heartbeat
+  // sent) and what the job was doing then; a turn beyond one heartbeat interval is logged as it happens.
+  double longest_turn_s = 0, turn_start_s = 0, slow_turn_logged_s = -1e9;
+  std::string longest_turn_during;
 
   double now() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
 
@@ -54,6 +64,9 @@ struct LearnerDaemon::Impl {
   void on_message(std::vector<zmq::message_t>& parts);
   void tick_if_due(double now_s);
   void status_if_due(double now_s);
+  void end_turn();
+  void write_status(double now_s);
+  void enable_curve();
   void shut_down(const std::string& reason);
 
   // Sends (and clears) what the handler queued in `out`.
@@ -104,6 +117,7 @@ void LearnerDaemon::Impl::bind() {
   router.set(zmq::sockopt::maxmsgsize, int64_t(net.max_message_bytes()));  // oversized -> peer dropped
   router.set(zmq::sockopt::rcvhwm, 100000);
   router.set(zmq::sockopt::sndhwm, 10000);
+  if (net.has_curve()) enable_curve();
   try {
     router.bind(net.bind());
   } catch (const zmq::error_t& e) {
@@ -112,6 +126,31 @@ void LearnerDaemon::Impl::bind() {
   }
   std::lock_guard lk(ep_mu);
   endpoint = router.get(zmq::sockopt::last_endpoint);
+}
+
+// The ZAP handler is bound before the ROUTER: libzmq lets every CURVE client with the server key in while no
+// handler answers (tests/unit/test_curve_auth.cpp). Key paths become absolute, so the run's config.pbtxt
+// still finds them when --resume runs from another directory.
+void LearnerDaemon::Impl::enable_curve() {
+  auto* c = cfg.mutable_network()->mutable_curve();
+  if (c->secret_key_file().empty() || c->allowed_keys_file().empty())
+    throw ConfigError("network.curve needs secret_key_file (fishrl-keys gen) and allowed_keys_file");
+  c->set_secret_key_file(fs::absolute(c->secret_key_file()).string());
+  c->set_allowed_keys_file(fs::absolute(c->allowed_keys_file()).string());
+  CurveKeyPair key;
+  std::map<std::string, std::string> allowed;
+  try {  // a missing or bad key file is the user's to fix (exit 2, no restart loop)
+    key = load_curve_key_pair(c->secret_key_file());
+    allowed = load_allowed_curve_keys(c->allowed_keys_file());
+  } catch (const std::exception& e) {
+    throw ConfigError(std::string("network.curve: ") + e.what());
+  }
+  const size_t n = allowed.size();
+  zap = std::make_unique<ZapHandler>(ctx, std::move(allowed));
+  monitor = std::make_unique<HandshakeMonitor>(ctx, router);
+  make_curve_server(router, key);
+  spdlog::info("CURVE on: learner key {} ({}), {} allowed workers ({})", key.public_z85, c->secret_key_file(),
+               n, c->allowed_keys_file());
 }
 
 // config.pbtxt (the resolved config), episodes.csv (appended) and, with learner.capture, capture.fishrec.
@@ -181,11 +220,29 @@ void LearnerDaemon::Impl::open_service() {
 
 // Waits up to one tick for a message; a signal only cuts the wait short.
 void LearnerDaemon::Impl::poll_once() {
-  zmq::pollitem_t items[] = {{router.handle(), 0, ZMQ_POLLIN, 0}};
+  zmq::pollitem_t items[3] = {{router.handle(), 0, ZMQ_POLLIN, 0}};
+  int n = 1;
+  if (zap) items[n++] = {zap->socket().handle(), 0, ZMQ_POLLIN, 0};
+  if (monitor) items[n++] = {monitor->socket().handle(), 0, ZMQ_POLLIN, 0};
   try {
-    zmq::poll(items, 1, std::chrono::milliseconds(int(tick_s * 1000) + 1));
+    zmq::poll(items, n, std::chrono::milliseconds(int(tick_s * 1000) + 1));
   } catch (const zmq::error_t& e) {
     if (e.num() != EINTR) throw;
+  }
+  turn_start_s = now();
+  if (zap) zap->handle();
+  if (monitor) monitor->handle();
+}
+
+void LearnerDaemon::Impl::end_turn() {
+  const double t = now(), turn = t - turn_start_s;
+  if (turn > longest_turn_s) longest_turn_s = turn, longest_turn_during = job->progress(t).stage;
+  const double hb = cfg.network().heartbeat_interval_ms() / 1000.0;
+  if (turn > hb && t - slow_turn_logged_s > 60) {
+    slow_turn_logged_s = t;
+    spdlog::warn(
+        "the learner's loop was busy {:.2f} s in one turn ({}), more than a heartbeat interval ({:.2f} s)",
+        turn, job->progress(t).stage, hb);
   }
 }
 
@@ -231,7 +288,37 @@ void LearnerDaemon::Impl::status_if_due(double now_s) {
                registry->size(), table->in_flight(), table->queued(), table->reissued(),
                abandoned_note(table->abandoned()), st.bad_messages, count_note("lost", st.workers_lost),
                count_note("chunks dropped", st.chunks_dropped), count_note("send failures", send_failures));
+  write_status(now_s);
   next_status = now_s + 5;
+}
+
+void LearnerDaemon::Impl::write_status(double now_s) {
+  const auto& st = handler->stats();
+  RunStatus s;
+  s.run = cfg.name(), s.job = job->name();
+  const JobProgress p = job->progress(now_s);
+  s.stage = p.stage, s.progress = p.fraction, s.eta_s = p.eta_s;
+  s.line = job->status(now_s);
+  s.uptime_s = now_s;
+  s.frames_per_s = now_s > 0 ? double(st.frames_accepted) / now_s : 0;
+  s.episodes_accepted = st.episodes_accepted, s.frames_accepted = st.frames_accepted;
+  s.episodes_abandoned = st.episodes_abandoned;
+  s.leases_in_flight = table->in_flight(), s.leases_queued = table->queued(), s.reissued = table->reissued();
+  s.workers_lost = st.workers_lost, s.bad_messages = st.bad_messages, s.chunks_dropped = st.chunks_dropped;
+  s.send_failures = send_failures;
+  s.longest_loop_gap_s = longest_turn_s;
+  for (const auto& [id, r] : handler->worker_records()) {
+    WorkerStatus w;
+    w.id = printable_peer(id), w.host = r.host, w.pid = r.pid, w.episodes = r.episodes, w.lost = r.lost;
+    w.reissued = r.reissued;
+    const WorkerEntry* e = registry->find(id);
+    w.connected = e != nullptr;
+    w.busy = table->lease_of(id).has_value();
+    w.last_seen_s_ago = e ? now_s - e->last_seen_s : -1;
+    s.workers.push_back(std::move(w));
+  }
+  if (!write_status_file(run_dir + "/status.json", s))
+    spdlog::warn("cannot write {}/status.json (disk full? permissions?)", run_dir);
 }
 
 // The job saves what must survive, the capture reaches the disk, every worker hears why the run ended.
@@ -247,6 +334,10 @@ void LearnerDaemon::Impl::shut_down(const std::string& reason) {
       reason, st.episodes_accepted, st.frames_accepted, st.episodes_abandoned, st.chunks_dropped,
       st.bad_messages, st.workers_lost, st.leases_issued, table->reissued(), st.weights_sent, send_failures);
   spdlog::info("{}", job->status(now()));
+  spdlog::info("longest loop turn {:.3f} s (during {}); heartbeat interval {:.3f} s", longest_turn_s,
+               longest_turn_during.empty() ? "-" : longest_turn_during,
+               cfg.network().heartbeat_interval_ms() / 1000.0);
+  write_status(now());
   router.close();
 }
 
@@ -285,6 +376,7 @@ int LearnerDaemon::run() {
     m.tick_if_due(now);
     m.send_all();
     m.status_if_due(now);
+    m.end_turn();
     if (const std::string f = m.job->failure(); !f.empty()) {
       spdlog::error("job {} failed: {}", m.job->name(), f);
       stop_reason = "job failed: " + f;

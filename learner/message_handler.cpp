@@ -69,6 +69,10 @@ void MessageHandler::send_error(std::vector<Outgoing>& out, const std::string& t
 void MessageHandler::lost(const std::string& worker, const std::string& why) {
   auto eps = table_.worker_lost(worker, why);
   ++stats_.workers_lost;
+  if (auto it = records_.find(worker); it != records_.end()) {
+    it->second.connected = false, ++it->second.lost;
+    it->second.reissued += eps.size();
+  }
   spdlog::warn("worker {} lost ({}){}", printable_peer(worker), why,
                eps.empty() ? "" : fmt::format("; episode {} reissued", eps[0]));
 }
@@ -178,6 +182,14 @@ void MessageHandler::on_hello(const std::string& peer, const wire::Hello& h, dou
     return;
   }
   registry_.find(peer)->weights_version = h.weights_version();
+  if (records_.size() >= kMaxRecords && !records_.count(peer))
+    for (auto it = records_.begin(); it != records_.end(); ++it)
+      if (!it->second.connected) {
+        records_.erase(it);
+        break;
+      }
+  WorkerRecord& rec = records_[peer];
+  rec.host = h.hostname(), rec.pid = h.pid(), rec.connected = true;
   spdlog::info("worker {} {} (host {}, pid {})", printable_peer(peer), known ? "re-registered" : "registered",
                h.hostname(), h.pid());
   send(out, peer, heartbeat(), now_s);
@@ -217,6 +229,7 @@ void MessageHandler::on_summary(const std::string& peer, const wire::EpisodeSumm
     return;
   }
   ++stats_.episodes_accepted;
+  if (auto it = records_.find(peer); it != records_.end()) ++it->second.episodes;
   if (sink_.episode) sink_.episode(std::move(*done));
 }
 

@@ -2,6 +2,7 @@
 // so the fuzz test and the unit tests drive it directly.
 #pragma once
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,14 @@ struct HandlerStats {
            weights_sent = 0;
 };
 
+// What the learner knows of one worker over the whole run (status.json), kept after it is purged.
+struct WorkerRecord {
+  std::string host;
+  uint32_t pid = 0;
+  bool connected = false;
+  uint64_t episodes = 0, lost = 0, reissued = 0;
+};
+
 class MessageHandler {
  public:
   MessageHandler(const RunConfig& cfg, WorkerRegistry& registry, LeaseTable& table, Job& job,
@@ -50,6 +59,9 @@ class MessageHandler {
   void shutdown_all(const std::string& reason, std::vector<Outgoing>& out);
 
   const HandlerStats& stats() const { return stats_; }
+  // Every worker seen this run, by routing id (at most kMaxRecords; the oldest gone ones are forgotten).
+  const std::map<std::string, WorkerRecord>& worker_records() const { return records_; }
+  static constexpr size_t kMaxRecords = 10000;
   const LogRateLimiter& faults() const { return faults_; }
 
  private:
@@ -90,6 +102,7 @@ class MessageHandler {
   double heartbeat_s_, dead_after_s_;
   NetworkConfig worker_network_;  // what every heartbeat tells the workers (common/worker_network.h)
   uint64_t broadcast_version_ = 0;
+  std::map<std::string, WorkerRecord> records_;
 };
 
 // A routing id made printable for logs (hex for non-printable bytes, truncated).

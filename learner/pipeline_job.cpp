@@ -209,6 +209,14 @@ class PipelineJob final : public Job {
   }
   const wire::Weights* weights(uint64_t v) const override { return stage_ ? stage_->weights(v) : nullptr; }
   uint64_t latest_weights_version() const override { return stage_ ? stage_->latest_weights_version() : 0; }
+  // The current stage's progress, named "gait search (1/5)"; the ETA is that stage's.
+  JobProgress progress(double now_s) const override {
+    if (finished_) return {"pipeline finished", 1.0, 0.0};
+    JobProgress p = stage_ ? stage_->progress(now_s) : JobProgress{};
+    p.stage = fmt::format("{} ({}/{})", stages_[next_ - 1].name, next_, stages_.size());
+    return p;
+  }
+
   std::string status(double now_s) const override {
     if (finished_) return "pipeline finished";
     return fmt::format("[{} {}/{}] {}", stages_[next_ - 1].name, next_, stages_.size(),

@@ -194,6 +194,15 @@ class PpoJob final : public Job {
     return published_.empty() ? 0 : published_.back().version();
   }
 
+  JobProgress progress(double now_s) const override {
+    const auto c = L_->counters();
+    const double el = start_s_ < 0 ? 0 : now_s - start_s_;
+    const double sps = el > 0 ? double(c.global_step + frames_ - start_steps_) / el : 0;
+    const double total = double(cfg_.job().total_steps()), done = double(c.global_step + frames_);
+    return {name(), total > 0 ? std::min(1.0, done / total) : 1.0,
+            sps > 0 ? std::max(0.0, total - done) / sps : -1.0};
+  }
+
   std::string status(double now_s) const override {
     const auto c = L_->counters();
     const double el = start_s_ < 0 ? 0 : now_s - start_s_;

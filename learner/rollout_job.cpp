@@ -45,6 +45,13 @@ class RolloutJob final : public Job {
     return fmt::format("{} of {} episodes abandoned (last: {})", abandoned_, total_, last_reason_);
   }
 
+  JobProgress progress(double now_s) const override {
+    const double el = start_s_ < 0 ? 0 : now_s - start_s_;
+    const uint64_t ended = done_ + abandoned_;
+    return {name(), total_ ? double(ended) / double(total_) : 1.0,
+            ended ? el / ended * (total_ - ended) : -1};
+  }
+
   std::string status(double now_s) const override {
     const double el = start_s_ < 0 ? 0 : now_s - start_s_;
     const double mean =

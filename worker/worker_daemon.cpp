@@ -14,6 +14,7 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "curve_socket.h"
 #include "policy_cache.h"
 #include "wire.h"
 #include "worker_network.h"
@@ -84,6 +85,7 @@ struct WorkerDaemon::Impl {
 
   void connect() {
     sock = std::make_unique<zmq::socket_t>(ctx, zmq::socket_type::dealer);
+    if (opt.curve_key) make_curve_client(*sock, *opt.curve_key, opt.curve_server_key);
     sock->set(zmq::sockopt::routing_id, opt.id);
     sock->set(zmq::sockopt::linger, 0);  // shutdown must never hang on a dead learner
     socket_max_bytes = int64_t(net.max_message_bytes());
@@ -121,10 +123,16 @@ struct WorkerDaemon::Impl {
   // wait doubles up to reconnect_max_ms while the learner stays silent (any message resets it).
   void reconnect_if_silent(Clock::time_point now, milliseconds dead_after) {
     if (now - last_recv <= dead_after) return;
+    // Never answered: a wrong address, or a learner with network.curve that refused this worker's handshake.
+    const char* hint = link != Link::Connecting ? ""
+                       : opt.curve_key ? " (never answered: check the address, and that the learner allows "
+                                         "this worker's public key and --server-key is its key)"
+                                       : " (never answered: check the address; a learner with network.curve "
+                                         "needs --server-key and --key)";
     link = Link::BackingOff;
     auto wait = backoff + milliseconds(jitter() % (backoff.count() / 4 + 1));
-    spdlog::warn("learner silent for {} ms; reconnecting in {} ms",
-                 std::chrono::duration_cast<milliseconds>(now - last_recv).count(), wait.count());
+    spdlog::warn("learner silent for {} ms; reconnecting in {} ms{}",
+                 std::chrono::duration_cast<milliseconds>(now - last_recv).count(), wait.count(), hint);
     const auto until = Clock::now() + wait;
     while (Clock::now() < until && !stop.load()) {
       std::this_thread::sleep_for(milliseconds(20));

@@ -4,8 +4,10 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "curve_keys.h"
 #include "episode_runner.h"
 
 namespace fishrl {
@@ -18,6 +20,10 @@ struct WorkerOptions {
   bool persist = false;        // on Shutdown keep waiting for a next learner instead of exiting
   double status_every_s = 30;  // the status line, while working or when a counter moved
   std::function<void(uint64_t version)> on_weights;  // called on the I/O thread when a version is stored
+  // CURVE (the learner's network.curve): this worker's key pair and the learner's public key; unset: plain
+  // TCP.
+  std::optional<CurveKeyPair> curve_key;
+  std::string curve_server_key;
 };
 
 // The loop is the ZeroMQ guide's Paranoid Pirate worker: poll, handle each message, heartbeat when due,

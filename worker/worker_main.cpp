@@ -31,6 +31,12 @@ int main(int argc, char** argv) {
                                                "config; set them there");
                                          })
         ->group("");
+  std::string server_key, key;
+  auto* sk = app.add_option("--server-key", server_key, "CURVE: the learner's public key file (its .pub)");
+  auto* k =
+      app.add_option("--key", key, "CURVE: this worker's key pair (fishrl-keys gen), allowed by the learner");
+  sk->needs(k);
+  k->needs(sk);
   app.add_flag("--persist", opt.persist, "on Shutdown keep waiting for the next learner (systemd daemons)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error");
   std::string cache_dir;
@@ -40,6 +46,16 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (cache_opt->count()) fishrl::fish::set_spin_up_cache_dir(cache_dir);
   fishrl::init_logging("worker", level);
+  if (!key.empty()) {
+    try {
+      opt.curve_key = fishrl::load_curve_key_pair(key);
+      opt.curve_server_key = fishrl::load_curve_public_key(server_key);
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return 2;
+    }
+    spdlog::info("CURVE on: worker key {}, learner key {}", opt.curve_key->public_z85, opt.curve_server_key);
+  }
   fishrl::init_worker_threads();
   fishrl::WorkerDaemon daemon(opt, fishrl::network_policy_factory());
   g_daemon = &daemon;

@@ -68,3 +68,7 @@ add_test(NAME integration.netns_partition
 set_tests_properties(integration.netns_partition PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL ON)
 # The flow-analysis tools (tools/episode, tools/flow) run as a user runs them.
 fishrl_test(test_flow_tools SOURCES test_flow_tools.cpp LIBS fishrl_flow_analysis fishrl_ppo LABEL integration)
+# network.curve: only the allowed worker's frames; no key, an unlisted key and a wrong server key refused.
+add_test(NAME integration.curve_auth
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/curve_auth.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.curve_auth PROPERTIES LABELS integration TIMEOUT 200 RUN_SERIAL ON)
