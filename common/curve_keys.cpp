@@ -72,18 +72,19 @@ CurveKeyPair load_curve_key_pair(const std::string& path) {
   for (int n = 1; std::getline(in, line); ++n) {
     line = trim(line);
     if (line.empty() || line[0] == '#') continue;
+    // "public-key = KEY" / "secret-key = KEY"; '=' is also a Z85 character, so the name is matched first.
+    const std::string where = path + ":" + std::to_string(n);
+    std::string* slot = line.rfind("public-key", 0) == 0   ? &pair.public_z85
+                        : line.rfind("secret-key", 0) == 0 ? &pair.secret_z85
+                                                           : nullptr;
     const auto eq = line.find('=');
-    if (eq == std::string::npos)
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected 'name = key'");
-    const std::string k = trim(line.substr(0, eq)), v = trim(line.substr(eq + 1));
-    if (!is_z85_key(v))
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": not a 40-character Z85 key");
-    if (k == "public-key")
-      pair.public_z85 = v;
-    else if (k == "secret-key")
-      pair.secret_z85 = v;
-    else
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": unknown entry '" + k + "'");
+    if (!slot || eq == std::string::npos || !trim(line.substr(10, eq - 10)).empty())
+      throw std::runtime_error(where +
+                               ": expected 'public-key = KEY' or 'secret-key = KEY' (a .pub file is not a "
+                               "key pair)");
+    const std::string v = trim(line.substr(eq + 1));
+    if (!is_z85_key(v)) throw std::runtime_error(where + ": not a 40-character Z85 key");
+    *slot = v;
   }
   if (pair.secret_z85.empty() || pair.public_z85.empty())
     throw std::runtime_error("key file " + path +

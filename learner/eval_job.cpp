@@ -2,7 +2,9 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include <chrono>
 #include <cstdio>
+#include <future>
 #include <set>
 
 #include "episode_specs.h"
@@ -18,15 +20,27 @@ namespace {
 class EvalJob final : public Job {
  public:
   EvalJob(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes, EvalDone on_done)
-      : cfg_(cfg), total_(episodes), on_done_(std::move(on_done)) {
+      : cfg_(cfg), total_(episodes), on_done_(std::move(on_done)), checkpoint_(checkpoint) {
     policy::set_torch_threads(1, 1);
-    ppo::PpoLearner L(learner_options(cfg));
-    L.load_checkpoint(checkpoint);
-    weights_ = make_weights(L, cfg.policy());
-    checkpoint_ = checkpoint;
+    // Loading builds the model and reads the file: off the event loop, which must keep heartbeating.
+    loading_ = std::async(std::launch::async, [cfg, checkpoint] {
+      ppo::PpoLearner L(learner_options(cfg));
+      L.load_checkpoint(checkpoint);
+      return make_weights(L, cfg.policy());
+    });
   }
   std::string name() const override { return "eval"; }
   void poll(LeaseTable& table, double) override {
+    if (loading_.valid()) {
+      if (loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+      try {
+        weights_ = loading_.get();
+      } catch (const std::exception& e) {
+        load_error_ = checkpoint_ + ": " + e.what();
+        return;
+      }
+    }
+    if (!load_error_.empty()) return;
     while (queued_ < total_) {
       mine_.insert(
           table.add_episode(episode_spec(cfg_, network_policy(weights_.version(), true),
@@ -44,14 +58,15 @@ class EvalJob final : public Job {
   void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override {
     if (mine_.count(spec.episode_id())) abandoned_.push_back({spec.episode_id(), reason});
   }
-  bool done() const override { return results_.size() + abandoned_.size() >= total_; }
+  bool done() const override { return !load_error_.empty() || results_.size() + abandoned_.size() >= total_; }
   // Standalone (--eval) only: with on_done the caller hears of it there and decides.
   std::string failure() const override { return done() && !on_done_ ? failed() : ""; }
   const wire::Weights* weights(uint64_t v) const override {
-    return v == weights_.version() ? &weights_ : nullptr;
+    return !loading_.valid() && v == weights_.version() ? &weights_ : nullptr;
   }
-  uint64_t latest_weights_version() const override { return weights_.version(); }
+  uint64_t latest_weights_version() const override { return loading_.valid() ? 0 : weights_.version(); }
   std::string status(double) const override {
+    if (loading_.valid()) return "eval: loading " + checkpoint_;
     return fmt::format("eval {}/{} episodes{}", results_.size(), total_, abandoned_note(abandoned_.size()));
   }
   void on_shutdown() override {
@@ -68,6 +83,7 @@ class EvalJob final : public Job {
  private:
   // Empty when every episode ran.
   std::string failed() const {
+    if (!load_error_.empty()) return "evaluation failed: cannot load " + load_error_;
     if (abandoned_.empty()) return {};
     return fmt::format("evaluation failed: {} of {} episodes abandoned (last: {})", abandoned_.size(), total_,
                        abandoned_.back().second);
@@ -78,6 +94,8 @@ class EvalJob final : public Job {
   EvalDone on_done_;
   wire::Weights weights_;
   std::string checkpoint_;
+  std::future<wire::Weights> loading_;  // valid until the weights are taken
+  std::string load_error_;
   std::vector<wire::EpisodeSummary> results_;
   std::vector<std::pair<uint64_t, std::string>> abandoned_;  // episode id, reason
   std::set<uint64_t> mine_;                                  // the episode ids this evaluation queued

@@ -117,7 +117,8 @@ void LearnerDaemon::Impl::bind() {
   router.set(zmq::sockopt::maxmsgsize, int64_t(net.max_message_bytes()));  // oversized -> peer dropped
   router.set(zmq::sockopt::rcvhwm, 100000);
   router.set(zmq::sockopt::sndhwm, 10000);
-  if (net.has_curve()) enable_curve();
+  // The resolved config.pbtxt writes an empty curve {} for a run without it: off unless a file is named.
+  if (!net.curve().secret_key_file().empty() || !net.curve().allowed_keys_file().empty()) enable_curve();
   try {
     router.bind(net.bind());
   } catch (const zmq::error_t& e) {

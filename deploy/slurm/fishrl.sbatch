@@ -12,6 +12,7 @@
 #
 # --bin: the fishrl executables (default: FISHRL_BIN, else where `fishrl-learner` is on PATH, else
 # SUBMIT_DIR/build/bin). --port: the learner's TCP port (default: from the job id, 20000-31999).
+# --server-key LEARNER.pub --key WORKERS.key: the workers' CURVE keys, for a config with network.curve.
 #SBATCH --job-name=fishrl
 #SBATCH --requeue
 #SBATCH --open-mode=append
@@ -19,7 +20,7 @@
 set -uo pipefail
 
 die() { echo "fishrl.sbatch: $*" >&2; exit 2; }
-CONFIG="" RUN_DIR="" STUDY_OUT="" SEEDS=1 BIN=${FISHRL_BIN:-} PORT=""
+CONFIG="" RUN_DIR="" STUDY_OUT="" SEEDS=1 BIN=${FISHRL_BIN:-} PORT="" CURVE=()
 CONFIGS=()
 while (($#)); do
   case "$1" in
@@ -29,6 +30,7 @@ while (($#)); do
     --seeds) SEEDS=$2; shift 2 ;;
     --bin) BIN=$2; shift 2 ;;
     --port) PORT=$2; shift 2 ;;
+    --server-key|--key) CURVE+=("$1" "$2"); shift 2 ;;
     -h|--help) sed -n 2,16p "$0"; exit 0 ;;
     -*) die "unknown option '$1' (see --help)" ;;
     *) CONFIGS+=("$1"); shift ;;
@@ -104,8 +106,8 @@ fi
 # Workers: one task per allocated CPU, named host-job-task; they leave on the learner's Shutdown.
 srun --ntasks="${SLURM_NTASKS:-1}" --cpus-per-task=1 --kill-on-bad-exit=0 \
   --output="$RUN_DIR/logs/worker-$tag-%t.log" \
-  bash -c 'exec "$0" --connect "$1" --id "$(hostname)-$2-$SLURM_PROCID"' \
-  "$BIN/fishrl-worker" "tcp://$HOST:$PORT" "$tag" &
+  bash -c 'w=$0 ep=$1 t=$2; shift 3; exec "$w" --connect "$ep" --id "$(hostname)-$t-$SLURM_PROCID" "$@"' \
+  "$BIN/fishrl-worker" "tcp://$HOST:$PORT" "$tag" "${CURVE[@]}" &
 WORKERS=$!
 wait "$LEARNER"; rc=$?
 echo "[fishrl.sbatch] learner exited with code $rc ($(grep -c . "$RUN_DIR/episodes.csv" 2>/dev/null || echo 0) lines in episodes.csv)" >&2

@@ -2,6 +2,9 @@
 // abandoned and fails only when they all are; an evaluation ends and says it failed; PPO's update cadence
 // (rounds of frames, or an update after every N episodes as in the paper).
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
 #include <unistd.h>
 
 #include <filesystem>
@@ -111,6 +114,16 @@ TEST(JobAbandon, PpoReplacesAbandonedEpisodesAndFailsOnlyWhenEveryOneIs) {
   fs::remove_all(dir);
 }
 
+// An evaluation loads its checkpoint off the event loop and queues its episodes once it has the weights.
+static void poll_until_queued(Job& eval, LeaseTable& t) {
+  const auto before = t.queued();
+  for (int i = 0; i < 1000 && t.queued() == before; ++i) {
+    eval.poll(t, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_GT(t.queued(), before) << "the evaluation never queued its episodes";
+}
+
 TEST(JobAbandon, AnEvaluationWithAnAbandonedEpisodeEndsAndSaysItFailed) {
   const auto cfg = parse_config_text(kConfig, "ppo.pbtxt");
   const uint32_t cap = cfg.learner().max_episode_attempts();
@@ -126,7 +139,7 @@ TEST(JobAbandon, AnEvaluationWithAnAbandonedEpisodeEndsAndSaysItFailed) {
     heard = failure;
   });
   LeaseTable t(cap);
-  eval->poll(t, 0);
+  poll_until_queued(*eval, t);
   abandon_next(t, *eval, cap);
   EXPECT_FALSE(eval->done());  // the other episode may still come
   auto ep = complete_next(t);
@@ -142,7 +155,7 @@ TEST(JobAbandon, AnEvaluationWithAnAbandonedEpisodeEndsAndSaysItFailed) {
   // Standalone (--eval): the job fails, so the learner exits 1 after printing the JSON.
   auto alone = make_eval_job(cfg, ck, 1);
   LeaseTable t2(cap);
-  alone->poll(t2, 0);
+  poll_until_queued(*alone, t2);
   EXPECT_EQ(alone->failure(), "");
   abandon_next(t2, *alone, cap);
   EXPECT_TRUE(alone->done());
@@ -206,7 +219,7 @@ TEST(JobCadence, AnEvaluationIgnoresEpisodesItDidNotQueue) {
   ASSERT_FALSE(ck.empty());
   size_t ran = 0;
   auto eval = make_eval_job(cfg, ck, 1, [&](auto& eps, auto&) { ran = eps.size(); });
-  eval->poll(t, 0);
+  poll_until_queued(*eval, t);
   auto foreign = complete_next(t);  // the first queued: PPO's
   ASSERT_TRUE(foreign);
   eval->on_episode(std::move(*foreign));

@@ -1,5 +1,6 @@
 // fishrl-bench ingest: frames per second one learner accepts (decode, lease checks, capture append),
-// fed by 1, 2 and 4 `fishrl-replay --to` processes over loopback with 20-float observations.
+// fed by 1, 2 and 4 `fishrl-replay --to` processes over loopback with 20-float observations; each with plain
+// TCP and with CURVE (network.curve: encryption and the ZAP check), the cost as a ratio of the two.
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include "bench.h"
 #include "capture.h"
 #include "config_load.h"
+#include "curve_keys.h"
 #include "job.h"
 #include "learner_daemon.h"
 
@@ -70,43 +72,65 @@ FISHRL_BENCH(ingest, "learner ingest: frames/s accepted from 1, 2, 4 replay proc
   make_capture(cap, 200, steps, chunk);
   std::printf("learner ingest, %d-step episodes in chunks of %d frames, 20-float obs, capture on\n", steps,
               chunk);
-  std::printf("%-10s %12s %10s %14s %16s\n", "replayers", "frames", "wall_s", "frames/s", "learner cpu_s");
+  // CURVE keys for the learner and the replayers (one pair for all of them: ZAP checks it every connection).
+  const std::string keys = (dir / "keys").string();
+  write_curve_key_files(keys, "learner", generate_curve_key_pair());
+  write_curve_key_files(keys, "replay", generate_curve_key_pair());
+  std::printf("%-10s %-6s %12s %10s %14s %16s %12s\n", "replayers", "curve", "frames", "wall_s", "frames/s",
+              "learner cpu_s", "cpu ratio");
   for (int n : {1, 2, 4}) {
-    RunConfig cfg = parse_config_text(
-        "name: \"bench\" network { heartbeat_interval_ms: 1000 chunk_frames: " + std::to_string(chunk) +
-            " } env { pendulum {} max_steps: 200 } job { episodes: " + std::to_string(episodes_per_run) +
-            " }",
-        "bench");
-    const std::string ep = "tcp://127.0.0.1:" + std::to_string(41000 + n);
-    cfg.mutable_network()->set_bind(ep);
-    LearnerDaemon daemon(cfg, (dir / ("run" + std::to_string(n))).string(), make_rollout_job(cfg));
-    timespec c0{}, c1{};
-    std::thread lt([&] {
-      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
-      daemon.run();
-      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
-    });
-    while (daemon.endpoint().empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    const auto t0 = std::chrono::steady_clock::now();
-    std::vector<pid_t> kids;
-    for (int i = 0; i < n; ++i) {
-      pid_t p = fork();
-      if (p == 0) {
-        const std::string exe = self_dir() + "/fishrl-replay";
-        execl(exe.c_str(), exe.c_str(), cap.c_str(), "--to", ep.c_str(), "--workers", "1", "--loop", nullptr);
-        _exit(127);
+    double cpu_plain = 0;
+    for (bool curve : {false, true}) {
+      RunConfig cfg = parse_config_text(
+          "name: \"bench\" network { heartbeat_interval_ms: 1000 chunk_frames: " + std::to_string(chunk) +
+              " } env { pendulum {} max_steps: 200 } job { episodes: " + std::to_string(episodes_per_run) +
+              " }",
+          "bench");
+      const std::string ep = "tcp://127.0.0.1:" + std::to_string(41000 + 10 * n + curve);
+      cfg.mutable_network()->set_bind(ep);
+      if (curve) {
+        cfg.mutable_network()->mutable_curve()->set_secret_key_file(keys + "/learner.key");
+        cfg.mutable_network()->mutable_curve()->set_allowed_keys_file(keys + "/replay.pub");
       }
-      kids.push_back(p);
+      LearnerDaemon daemon(cfg, (dir / ("run" + std::to_string(n) + (curve ? "c" : ""))).string(),
+                           make_rollout_job(cfg));
+      timespec c0{}, c1{};
+      std::thread lt([&] {
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
+        daemon.run();
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+      });
+      while (daemon.endpoint().empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      const auto t0 = std::chrono::steady_clock::now();
+      std::vector<pid_t> kids;
+      for (int i = 0; i < n; ++i) {
+        pid_t p = fork();
+        if (p == 0) {
+          const std::string exe = self_dir() + "/fishrl-replay", sk = keys + "/learner.pub",
+                            k = keys + "/replay.key";
+          if (curve)
+            execl(exe.c_str(), exe.c_str(), cap.c_str(), "--to", ep.c_str(), "--workers", "1", "--loop",
+                  "--server-key", sk.c_str(), "--key", k.c_str(), nullptr);
+          else
+            execl(exe.c_str(), exe.c_str(), cap.c_str(), "--to", ep.c_str(), "--workers", "1", "--loop",
+                  nullptr);
+          _exit(127);
+        }
+        kids.push_back(p);
+      }
+      lt.join();
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      for (pid_t p : kids) {
+        kill(p, SIGTERM);
+        waitpid(p, nullptr, 0);
+      }
+      const double cpu = (c1.tv_sec - c0.tv_sec) + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
+      const double frames = double(episodes_per_run) * steps;
+      if (!curve) cpu_plain = cpu;
+      std::printf("%-10d %-6s %12.0f %10.2f %14.0f %16.2f %12s\n", n, curve ? "on" : "off", frames, wall,
+                  frames / wall, cpu,
+                  curve && cpu_plain > 0 ? fmt::format("{:.2f}", cpu / cpu_plain).c_str() : "");
     }
-    lt.join();
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (pid_t p : kids) {
-      kill(p, SIGTERM);
-      waitpid(p, nullptr, 0);
-    }
-    const double cpu = (c1.tv_sec - c0.tv_sec) + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
-    const double frames = double(episodes_per_run) * steps;
-    std::printf("%-10d %12.0f %10.2f %14.0f %16.2f\n", n, frames, wall, frames / wall, cpu);
   }
   std::printf("frames/s per learner core = frames / learner cpu_s (the replayers share the same 2 cores)\n");
   fs::remove_all(dir);
