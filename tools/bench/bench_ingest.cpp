@@ -76,8 +76,8 @@ FISHRL_BENCH(ingest, "learner ingest: frames/s accepted from 1, 2, 4 replay proc
   const std::string keys = (dir / "keys").string();
   write_curve_key_files(keys, "learner", generate_curve_key_pair());
   write_curve_key_files(keys, "replay", generate_curve_key_pair());
-  std::printf("%-10s %-6s %12s %10s %14s %16s %12s\n", "replayers", "curve", "frames", "wall_s", "frames/s",
-              "learner cpu_s", "cpu ratio");
+  std::printf("%-10s %-6s %12s %10s %14s %16s %14s %12s\n", "replayers", "curve", "frames", "wall_s",
+              "frames/s", "loop cpu_s", "process cpu_s", "cpu ratio");
   for (int n : {1, 2, 4}) {
     double cpu_plain = 0;
     for (bool curve : {false, true}) {
@@ -94,7 +94,8 @@ FISHRL_BENCH(ingest, "learner ingest: frames/s accepted from 1, 2, 4 replay proc
       }
       LearnerDaemon daemon(cfg, (dir / ("run" + std::to_string(n) + (curve ? "c" : ""))).string(),
                            make_rollout_job(cfg));
-      timespec c0{}, c1{};
+      timespec c0{}, c1{}, p0{}, p1{};
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &p0);  // + ZeroMQ's I/O thread, where CURVE's crypto runs
       std::thread lt([&] {
         clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
         daemon.run();
@@ -119,20 +120,24 @@ FISHRL_BENCH(ingest, "learner ingest: frames/s accepted from 1, 2, 4 replay proc
         kids.push_back(p);
       }
       lt.join();
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &p1);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       for (pid_t p : kids) {
         kill(p, SIGTERM);
         waitpid(p, nullptr, 0);
       }
       const double cpu = (c1.tv_sec - c0.tv_sec) + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
+      const double pcpu = (p1.tv_sec - p0.tv_sec) + 1e-9 * (p1.tv_nsec - p0.tv_nsec);
       const double frames = double(episodes_per_run) * steps;
-      if (!curve) cpu_plain = cpu;
-      std::printf("%-10d %-6s %12.0f %10.2f %14.0f %16.2f %12s\n", n, curve ? "on" : "off", frames, wall,
-                  frames / wall, cpu,
-                  curve && cpu_plain > 0 ? fmt::format("{:.2f}", cpu / cpu_plain).c_str() : "");
+      if (!curve) cpu_plain = pcpu;
+      std::printf("%-10d %-6s %12.0f %10.2f %14.0f %16.2f %14.2f %12s\n", n, curve ? "on" : "off", frames,
+                  wall, frames / wall, cpu, pcpu,
+                  curve && cpu_plain > 0 ? fmt::format("{:.2f}", pcpu / cpu_plain).c_str() : "");
     }
   }
-  std::printf("frames/s per learner core = frames / learner cpu_s (the replayers share the same 2 cores)\n");
+  std::printf(
+      "loop cpu_s: the learner's event loop; process cpu_s: + ZeroMQ's I/O thread (CURVE's encryption); cpu "
+      "ratio: process CPU with CURVE / without. The replayers share the same 2 cores.\n");
   fs::remove_all(dir);
   return 0;
 }
