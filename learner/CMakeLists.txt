@@ -30,7 +30,7 @@ add_library(fishrl_service STATIC
   curve_auth.cpp
   status_file.cpp)
 target_include_directories(fishrl_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fishrl_service PUBLIC fishrl_gait_search fishrl_common cppzmq
+target_link_libraries(fishrl_service PUBLIC fishrl_gait_search fishrl_fish_shape fishrl_common cppzmq
   PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(fishrl_service PRIVATE ${FISHRL_WARNINGS})
 

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
       c.mutable_job()->set_mode(fishrl::JobConfig::GAITS);
       if (!bind.empty()) c.mutable_network()->set_bind(bind);
     });
+    fishrl::check_env_config(cfg);
     fishrl::check_run_dir(run_dir, cfg, fishrl::RunStart::kNew);  // a gait search's own dir continues
     return fishrl::serve_job(cfg, run_dir, fishrl::make_gaits_job(cfg, run_dir));
   });

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
         config_path.empty() ? fishrl::parse_config_text(fishrl::kDefaultConfigText, "<embedded quick.pbtxt>")
                             : fishrl::load_config_file(config_path);
     if (!bind.empty()) cfg.mutable_network()->set_bind(bind);
+    fishrl::check_env_config(cfg);
     // Before any job is made: jobs open their files in the run dir as they are built.
     fishrl::check_run_dir(run_dir, cfg,
                           !eval.empty()    ? fishrl::RunStart::kEval

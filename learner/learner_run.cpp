@@ -5,6 +5,7 @@
 #include <atomic>
 
 #include "config_load.h"
+#include "fish_config_check.h"
 #include "learner_daemon.h"
 #include "run_dir_guard.h"
 #include "stop_signals.h"
@@ -24,6 +25,15 @@ int serve_job(const RunConfig& cfg, const std::string& run_dir, std::unique_ptr<
   const int rc = daemon.run();
   g_daemon = nullptr;
   return rc;
+}
+
+void check_env_config(const RunConfig& cfg) {
+  if (!cfg.env().has_fish()) return;
+  try {
+    fish::check_fish_config(cfg.env().fish());
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
 }
 
 int guarded_main(const std::function<int()>& body) {

@@ -4,18 +4,20 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <thread>
 
 namespace fishrl {
 
 Pendulum::Pendulum(const PendulumConfig& cfg, uint32_t max_steps)
-    : g_(cfg.g()), step_cost_s_(cfg.step_cost_s()), max_steps_(max_steps) {}
+    : g_(cfg.g()), step_cost_s_(cfg.step_cost_s()), fail_reset_(cfg.fail_reset()), max_steps_(max_steps) {}
 
 std::vector<float> Pendulum::observation() const {
   return {float(std::cos(th_)), float(std::sin(th_)), float(thdot_)};
 }
 
 std::vector<float> Pendulum::reset(uint64_t seed) {
+  if (fail_reset_) throw std::runtime_error("env.pendulum.fail_reset is set: reset fails on purpose");
   // Gymnasium draws (theta, theta_dot) uniformly from [-pi, pi] x [-1, 1]; our RNG differs, the law does not.
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> th(-std::numbers::pi, std::numbers::pi), thd(-1.0, 1.0);

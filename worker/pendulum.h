@@ -30,6 +30,7 @@ class Pendulum final : public Env {
  private:
   double g_;
   double step_cost_s_;
+  bool fail_reset_;
   uint32_t max_steps_;
   double th_ = 0, thdot_ = 0;
   uint32_t t_ = 0;

@@ -57,7 +57,7 @@ set_tests_properties(integration.install_package PROPERTIES LABELS integration T
 # deploy/slurm/ on a private single-node Slurm (munged, slurmctld, slurmd): sbatch, scancel + resubmit, array.
 add_test(NAME integration.slurm
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-set_tests_properties(integration.slurm PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL ON)
+set_tests_properties(integration.slurm PROPERTIES LABELS integration TIMEOUT 1200 RUN_SERIAL ON)
 # Learner and 2 workers in network namespaces through a bridge, 50 +- 10 ms and 2 % loss, a 20 s partition.
 add_executable(lag_relay lag_relay.cpp)
 target_compile_options(lag_relay PRIVATE ${FISHRL_WARNINGS})

@@ -44,6 +44,15 @@ for w in nokey stranger wrongserver; do
   grep -q "never answered" "$WORK/$w.log" || fail "refused worker $w does not say why it hears nothing"
 done
 ! grep -E "worker (nokey|stranger|wrongserver) (re-)?registered" "$WORK/learner.log" || fail "a refused worker registered"
+# status.json, as the last write left it, and fishrl-status's table of it: the one worker, all 20 episodes.
+python3 -c 'import json, sys
+s = json.load(open(sys.argv[1]))
+w = {x["id"]: x for x in s["workers"]}
+assert set(w) == {"good"}, w
+assert w["good"]["episodes"] == 20 and s["episodes_accepted"] == 20 and s["progress"] == 1.0, s' \
+  "$WORK/run/status.json" || fail "status.json: $(head -c 600 "$WORK/run/status.json")"
+"$BIN/fishrl-status" "$WORK/run" >"$WORK/status.txt" || fail "fishrl-status failed"
+grep -qE "^good +[^ ]+ +[0-9]+ +(idle|gone) +20 " "$WORK/status.txt" || fail "fishrl-status: $(cat "$WORK/status.txt")"
 grep -E "refused" "$WORK/learner.log" | sed 's/.*warning //' | sort | uniq -c | sed 's/^/  /' | head -4
 echo "allowed worker: $rows episodes; 3 refused workers: no frames"
 echo "1 passed, 0 failed"

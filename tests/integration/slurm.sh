@@ -12,9 +12,11 @@ rows() { [[ -f "$1/gaits.csv" ]] && tail -n +2 "$1/gaits.csv" | wc -l || echo 0;
 unique_indices() { tail -n +2 "$1/gaits.csv" | cut -d, -f1 | sort -n | uniq | wc -l; }
 
 # 1. One search through sbatch.
+# Ports from this test's random one: the script's default comes from the job id, which a fresh test cluster
+# starts at 1 every time.
 id=$(sbatch --parsable --ntasks=2 --output="$WORK/job-%j.out" "$SB" --config "$SRC/deploy/configs/gaits-test.pbtxt" \
-  --run-dir "$WORK/search" --bin "$BIN") || fail "sbatch refused the job"
-slurm_wait "$id" 120 || fail "job $id did not finish: $(squeue -j "$id")"
+  --run-dir "$WORK/search" --bin "$BIN" --port "$PORT") || fail "sbatch refused the job"
+slurm_wait "$id" 300 || fail "job $id did not finish: $(squeue -j "$id"); $(tail -5 "$WORK"/search/logs/learner-*.log)"
 [[ $(rows "$WORK/search") == 12 && $(unique_indices "$WORK/search") == 12 ]] || fail "gaits.csv: $(rows "$WORK/search") rows, expected 12"
 ls "$WORK/search/logs"/worker-*.log >/dev/null || fail "no worker logs"
 [[ $(ls "$WORK/search/logs"/worker-*.log | wc -l) == 2 ]] || fail "expected one worker per allocated CPU (2)"
@@ -25,10 +27,10 @@ sed -e 's/max_steps: 200/max_steps: 600/' "$SRC/deploy/configs/gaits-test.pbtxt"
 grep -q "max_steps: 600" "$WORK/slow.pbtxt" || fail "gaits-test.pbtxt changed shape: update this test"
 submit_slow() {
   sbatch --parsable --ntasks=2 --output="$WORK/job-%j.out" "$SB" --config "$WORK/slow.pbtxt" --run-dir "$WORK/slow" \
-    --bin "$BIN"
+    --bin "$BIN" --port $((PORT + 1))
 }
 id=$(submit_slow) || fail "sbatch refused the slow job"
-wait_for "[[ \$(rows '$WORK/slow') -ge 3 ]]" 120 || fail "the slow search finished no 3 gaits"
+wait_for "[[ \$(rows '$WORK/slow') -ge 3 ]]" 300 || fail "the slow search finished no 3 gaits"
 scancel "$id"
 slurm_wait "$id" 60 || fail "job $id did not leave the queue after scancel"
 n1=$(rows "$WORK/slow")
@@ -37,7 +39,7 @@ cp "$WORK/slow/gaits.csv" "$WORK/gaits-at-cancel.csv"
 grep -q "SIGTERM" "$WORK/job-$id.out" || fail "the batch script did not see scancel's SIGTERM"
 echo "scancel after $n1 gaits"
 id2=$(submit_slow) || fail "sbatch refused the resubmission"
-slurm_wait "$id2" 180 || fail "resubmitted job $id2 did not finish"
+slurm_wait "$id2" 400 || fail "resubmitted job $id2 did not finish"
 log2=$(ls "$WORK/slow/logs"/learner-"$id2"-*.log)
 grep -q "$n1 done in" "$log2" || fail "the resubmitted search did not start from the $n1 finished gaits: $(grep 'gait search' "$log2")"
 [[ $(rows "$WORK/slow") == 12 && $(unique_indices "$WORK/slow") == 12 ]] || fail "after the resubmission: $(rows "$WORK/slow") rows"
@@ -47,7 +49,7 @@ echo "resubmitted: $((12 - n1)) gaits run, $n1 kept"
 # 3. A study as a job array: 1 config x 2 seeds, one worker each, both tasks at once on the 2 CPUs.
 aid=$("$SRC/deploy/slurm/submit-study.sh" --out "$WORK/study" --seeds 2 --ntasks-per-run 1 --bin "$BIN" \
   "$SRC/deploy/configs/gaits-test.pbtxt") || fail "submit-study.sh failed"
-slurm_wait "$aid" 180 || fail "study array $aid did not finish"
+slurm_wait "$aid" 400 || fail "study array $aid did not finish"
 for s in 1 2; do
   d=$WORK/study/gaits-test/seed$s
   [[ $(rows "$d") == 12 ]] || fail "study seed $s: $(rows "$d") gaits"

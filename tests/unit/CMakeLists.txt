@@ -34,3 +34,4 @@ fishrl_test(test_worker_status SOURCES test_worker_status.cpp LIBS fishrl_worker
 fishrl_test(test_run_dir_guard SOURCES test_run_dir_guard.cpp LIBS fishrl_service LABEL unit)
 fishrl_test(test_curve_keys SOURCES test_curve_keys.cpp LIBS fishrl_common LABEL unit)
 fishrl_test(test_curve_auth SOURCES test_curve_auth.cpp LIBS fishrl_service LABEL unit)
+fishrl_test(test_env_config_check SOURCES test_env_config_check.cpp LIBS fishrl_service LABEL unit)

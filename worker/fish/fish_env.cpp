@@ -6,24 +6,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "fish_config_check.h"
 #include "fish_geometry.h"
 #include "period.h"
 #include "spin_up_cache.h"
 #include "wall_clearance.h"
 
 namespace fishrl::fish {
-namespace {
-
-int cells(double length, uint32_t resolution, const char* what) {
-  const double n = length * resolution;
-  const int ni = int(std::lround(n));
-  if (std::abs(n - ni) > 1e-9 || ni % 8 != 0)
-    throw std::invalid_argument(std::string("env.fish: ") + what + " x resolution = " + std::to_string(n) +
-                                " cells must be a whole multiple of 8 (multigrid needs 4 levels)");
-  return ni;
-}
-
-}  // namespace
 
 FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps)
     : cfg_(cfg),
@@ -31,23 +20,7 @@ FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps)
       g_(fish_geometry(cfg)),
       domain_{cfg.domain_length(), cfg.domain_width()},
       reward_(cfg, g_, domain_) {
-  if (cfg.joint0_x() - g_.link < 0.1 || cfg.joint0_x() + 2 * g_.link > cfg.domain_length() - 0.1)
-    throw std::invalid_argument("env.fish.joint0_x: the fish must lie inside the domain");
-  if (const double c = wall_clearance(g_, State{}, cfg.thickness(), domain_); c < cfg.wall_clearance())
-    throw std::invalid_argument(
-        "env.fish.wall_clearance " + std::to_string(cfg.wall_clearance()) +
-        " L*: the straight fish is only " + std::to_string(c) +
-        " L* from a domain boundary; enlarge env.fish.domain_width / domain_length, move "
-        "joint0_x, or lower wall_clearance");
-  // A sensor inside the BDIM band (eps cells each side of the surface, one more for the bilinear stencil)
-  // reads the blended, not the fluid's, pressure.
-  if (cfg.pressure_sensors() && cfg.sensor_offset() * cfg.resolution() < cfg.eps() + 1 - 1e-9)
-    throw std::invalid_argument("env.fish.sensor_offset " + std::to_string(cfg.sensor_offset()) + " L* is " +
-                                std::to_string(cfg.sensor_offset() * cfg.resolution()) +
-                                " cells at resolution " + std::to_string(cfg.resolution()) +
-                                ", inside the BDIM band (eps + 1 = " + std::to_string(cfg.eps() + 1) +
-                                " cells): raise sensor_offset to at least " +
-                                std::to_string((cfg.eps() + 1) / cfg.resolution()) + " or the resolution");
+  check_fish_config(cfg);
   // 13 sensors evenly spaced along the straight body's perimeter by arc length (upper side from the head tip
   // to the tail, then the lower side back), each attached to the link it sits on.
   const int n = 2000;
@@ -111,8 +84,8 @@ std::vector<float> FishEnv::reset(uint64_t) {
   motion_.clear();
   fish_ = std::make_unique<FishBody>(g_, cfg_.thickness());
   cfd::FlowParams fp;
-  fp.nx = cells(cfg_.domain_length(), cfg_.resolution(), "domain_length");
-  fp.ny = cells(cfg_.domain_width(), cfg_.resolution(), "domain_width");
+  fp.nx = fish_grid_cells(cfg_.domain_length(), cfg_.resolution(), "domain_length");
+  fp.ny = fish_grid_cells(cfg_.domain_width(), cfg_.resolution(), "domain_width");
   fp.cells_per_length = cfg_.resolution();
   fp.nu = cfd::FlowParams::nu_from_re(cfg_.reynolds());
   fp.cfl = cfg_.cfl();
