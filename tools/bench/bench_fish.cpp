@@ -72,8 +72,9 @@ FISHRL_BENCH(fish,
       "fishrl-bench fish: one thread, %d control steps (dt 0.01) of a 1.5 Hz thrust gait after a spin-up "
       "to t = 1; CPU seconds of this thread\n",
       steps);
-  std::printf("%-6s %-10s %8s %10s %10s %10s %10s %10s %12s\n", "cells", "grid", "spinup s", "step ms",
-              "CFD ms", "sens+frc ms", "policy ms", "substeps", "200-step ep s");
+  std::printf("%-6s %-10s %8s %10s %10s %10s %10s %10s %12s | %s\n", "cells", "grid", "spinup s", "step ms",
+              "CFD ms", "sens+frc ms", "policy ms", "substeps", "200-step ep s",
+              "CFD ns/cell-substep: measure momentum projection rest, V-cycles/substep");
   for (int r : res) {
     fish::FishEnv env(fish_at(r), uint32_t(steps));
     double t0 = cpu_s();
@@ -81,6 +82,7 @@ FISHRL_BENCH(fish,
     const double spin = cpu_s() - t0;
     auto gait = make_trig_gait(thrust_gait(), 4, low, high);
     const auto& tm0 = env.flow().timers();
+    const cfd::StepTimers t0m = tm0;
     const double cfd0 = tm0.measure_ns + tm0.momentum_ns + tm0.projection_ns + tm0.rest_ns;
     const long sub0 = tm0.steps;
     double step_s = 0, pol_s = 0;
@@ -102,9 +104,13 @@ FISHRL_BENCH(fish,
     const int nx = env.flow().params().nx, ny = env.flow().params().ny;
     char grid[32];
     std::snprintf(grid, sizeof grid, "%dx%d", nx, ny);
-    std::printf("%-6d %-10s %8.2f %10.3f %10.3f %10.3f %10.3f %10.2f %12.2f\n", r, grid, spin, step_s * per,
-                cfd_s * per, (step_s - cfd_s) * per, pol_s * per, double(tm.steps - sub0) / steps,
-                200 * (step_s + pol_s) / steps);
+    const double cs = double(tm.steps - sub0) * nx * ny;  // cell-substeps
+    std::printf("%-6d %-10s %8.2f %10.3f %10.3f %10.3f %10.3f %10.2f %12.2f | %.1f %.1f %.1f %.1f, %.2f\n", r, grid,
+                spin, step_s * per, cfd_s * per, (step_s - cfd_s) * per, pol_s * per,
+                double(tm.steps - sub0) / steps, 200 * (step_s + pol_s) / steps,
+                (tm.measure_ns - t0m.measure_ns) / cs, (tm.momentum_ns - t0m.momentum_ns) / cs,
+                (tm.projection_ns - t0m.projection_ns) / cs, (tm.rest_ns - t0m.rest_ns) / cs,
+                double(tm.vcycles - t0m.vcycles) / double(tm.steps - sub0));
   }
   std::printf(
       "\nC_T and eta of the same gait over the last whole periods (%d periods after 1 transient) per "
