@@ -45,7 +45,8 @@ struct FlowParams {
   BoundaryX bx = BoundaryX::InflowOutflow;
   BoundaryY by = BoundaryY::FreeSlip;
   double velocity_limit = 20.0;  ///< a run whose |u| exceeds this (in U) stops with VelocityLimit
-  double poisson_tol = 1e-4;     ///< rms divergence residual per cell (U), max < 10 tol
+  double poisson_tol = 1e-4;       ///< rms divergence residual per cell (U)
+  double poisson_max_ratio = 100;  ///< and max |residual| < this · poisson_tol (a guard against local errors)
   int poisson_max_cycles = 32;   ///< V-cycles per projection at most
   int poisson_min_cycles = 1;    ///< V-cycles per projection at least (0 lets p lag a step: noisy forces)
   Vec2 origin{0, 0};             ///< position of the lower-left domain corner

@@ -315,7 +315,8 @@ void MultiLevelPoissonT<T>::vcycle(int l) {
 }
 
 template <class T>
-PoissonResult MultiLevelPoissonT<T>::solve(double tol, int max_cycles, double scale, int min_cycles) {
+PoissonResult MultiLevelPoissonT<T>::solve(double tol, int max_cycles, double scale, int min_cycles,
+                                            double max_ratio) {
   Level& l0 = levels_[0];
   const Layout& L = l0.lay;
   // Remove the mean source over active cells: the all-Neumann problem needs Σ b = 0.
@@ -332,7 +333,7 @@ PoissonResult MultiLevelPoissonT<T>::solve(double tol, int max_cycles, double sc
   residual(l0, &rms, &rmax);
   res.r0_rms = rms * scale;
   history_[0] = res.r0_rms;
-  auto done = [&] { return rms * scale < tol && rmax * scale < 10 * tol; };
+  auto done = [&] { return rms * scale < tol && rmax * scale < max_ratio * tol; };
   while ((res.cycles < min_cycles || !done()) && res.cycles < max_cycles && levels_.size() > 1) {
     if (pre_smooth_fine > 0) {
       smooth(l0, pre_smooth_fine);

@@ -8,7 +8,7 @@
 // Levels halve both directions while they stay even and ≥ 4; coarse coefficients are the
 // sum of the two fine faces over 2 (rediscretisation), residuals restrict by the sum of the four
 // children, corrections prolong piecewise-constant. V(1,2) cycles with red–black Gauss–Seidel;
-// conjugate gradients solve the coarsest level. Convergence: rms(r)·s < tol and max|r|·s < 10 tol
+// conjugate gradients solve the coarsest level. Convergence: rms(r)·s < tol and max|r|·s < max_ratio·tol
 // over active cells, s a caller scale (grid-independent: no sum over cells).
 #pragma once
 #include <array>
@@ -41,11 +41,11 @@ class MultiLevelPoissonT {
   /// update(): recompute every level's diagonal and the coarse coefficients from level-0 L.
   void update();
 
-  /// solve(tol, max_cycles, scale, min_cycles): at least min_cycles, then V-cycles on A x = b from the
-  /// current x (warm start) until rms(r)·scale < tol and max|r|·scale < 10 tol. The mean of b over active
+  /// solve(tol, max_cycles, scale, min_cycles, max_ratio): at least min_cycles, then V-cycles on A x = b from
+  /// the current x (warm start) until rms(r)·scale < tol and max|r|·scale < max_ratio·tol. The mean of b over active
   /// cells is removed first (all-Neumann problem). Writes rms(r)·scale after each cycle to history() (up to
   /// 64 cycles).
-  Result solve(double tol, int max_cycles, double scale = 1.0, int min_cycles = 0);
+  Result solve(double tol, int max_cycles, double scale = 1.0, int min_cycles = 0, double max_ratio = 10);
 
   /// history()[c] = rms residual after cycle c (c = 0: before the first), times scale.
   const std::array<double, 65>& history() const { return history_; }

@@ -17,7 +17,8 @@ int Flow::project(double dt_g) {
       for (int k = k0; k < k0 + lay_.nx; ++k) s[k] = ((u[k + 1] - u[k]) + (v[k + sx] - v[k])) * idt;
     }
   }
-  last_pois_ = pois_->solve(prm_.poisson_tol, prm_.poisson_max_cycles, dt_g, prm_.poisson_min_cycles);
+  last_pois_ = pois_->solve(prm_.poisson_tol, prm_.poisson_max_cycles, dt_g, prm_.poisson_min_cycles,
+                            prm_.poisson_max_ratio);
   const float dt = float(dt_g);
   const float* __restrict p = p_.data();
   for (int a = 0; a < 2; ++a) {
