@@ -81,6 +81,9 @@ std::vector<Case> make_cases() {
       body->add(std::make_shared<NacaFoil>(1.0, 0.12, i / 3.0, 0.0, 0.4, i / 3.0, (i + 1) / 3.0), m);
     }
     cases.push_back({"moving 3-part foil 576x288", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
+    // The same with the convergence bound before issue 12 (max |r| < 10 tol): the baseline in the same run.
+    p.poisson_max_ratio = 10;
+    cases.push_back({"moving, max|r| < 10 tol", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
   }
   return cases;
 }
@@ -127,6 +130,6 @@ FISHRL_BENCH(cfd,
                 double(flow.bytes()) / cells);
   }
   std::printf(
-      "target: <= 40 ns/cell-step for the moving body on one core (WaterLily.jl serial CPU: 150-270, 3D)\n");
+      "target: <= 20 ns/cell-step for the moving body on one core (WaterLily.jl serial CPU: 150-270, 3D)\n");
   return 0;
 }
