@@ -20,8 +20,46 @@ void orthogonal_init(torch::nn::Linear& l, double gain) {
 
 }  // namespace
 
+BandedLayerImpl::BandedLayerImpl(int d, int heads, int feedforward, int band) : heads_(heads), band_(band) {
+  qkv = register_module("qkv", torch::nn::Linear(d, 3 * d));
+  out = register_module("out", torch::nn::Linear(d, d));
+  ff1 = register_module("ff1", torch::nn::Linear(d, feedforward));
+  ff2 = register_module("ff2", torch::nn::Linear(feedforward, d));
+  ln1 = register_module("ln1", torch::nn::LayerNorm(torch::nn::LayerNormOptions({int64_t(d)})));
+  ln2 = register_module("ln2", torch::nn::LayerNorm(torch::nn::LayerNormOptions({int64_t(d)})));
+  // ALiBi's slopes (2^(-8 h / H)) as the initial bias, so each head starts with its own recency preference.
+  auto slopes = torch::pow(2.0, -8.0 * torch::arange(1, heads + 1, torch::kFloat) / double(heads));
+  rel_bias = register_parameter("rel_bias", -slopes.unsqueeze(1) * torch::arange(band, torch::kFloat));
+  torch::NoGradGuard g;
+  torch::nn::init::xavier_uniform_(qkv->weight);  // as LibTorch's MultiheadAttention
+  torch::nn::init::constant_(qkv->bias, 0.0);
+  torch::nn::init::constant_(out->bias, 0.0);
+}
+
+torch::Tensor BandedLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& past_k,
+                                       const torch::Tensor& past_v, torch::Tensor* k_all,
+                                       torch::Tensor* v_all) {
+  const int64_t N = x.size(0), T = x.size(1), d = x.size(2), dh = d / heads_;
+  auto qkv_ = qkv->forward(x).view({N, T, 3, heads_, dh}).permute({2, 0, 3, 1, 4});  // [3, N, H, T, dh]
+  auto q = qkv_[0], k = qkv_[1], v = qkv_[2];
+  if (past_k.defined() && past_k.size(2) > 0) k = torch::cat({past_k, k}, 2), v = torch::cat({past_v, v}, 2);
+  const int64_t C = k.size(2) - T;
+  // offset of key j from query i = (C + i) - j; inside the band 0..K-1 it indexes rel_bias, else -inf.
+  auto offset = (torch::arange(T, torch::kLong).unsqueeze(1) + C) - torch::arange(C + T, torch::kLong);
+  auto in_band = (offset >= 0) & (offset < band_);
+  auto table = torch::cat({rel_bias, torch::full({heads_, 1}, -std::numeric_limits<float>::infinity())}, 1);
+  auto bias = table.index_select(1, torch::where(in_band, offset, int64_t(band_)).flatten())
+                  .view({heads_, T, C + T});
+  auto att = torch::softmax(torch::matmul(q, k.transpose(2, 3)) / std::sqrt(double(dh)) + bias, -1);
+  auto o = torch::matmul(att, v).transpose(1, 2).reshape({N, T, d});
+  if (k_all) *k_all = k;
+  if (v_all) *v_all = v;
+  auto h = ln1->forward(x + out->forward(o));
+  return ln2->forward(h + ff2->forward(torch::relu(ff1->forward(h))));
+}
+
 TrunkImpl::TrunkImpl(const PolicyConfig& cfg, int obs_dim)
-    : transformer_(cfg.arch() == PolicyConfig::TRANSFORMER), context_(context_length(cfg)) {
+    : transformer_(cfg.arch() == PolicyConfig::TRANSFORMER), band_(context_length(cfg)) {
   if (!transformer_) {
     mlp_ = torch::nn::Sequential();
     int in = obs_dim;
@@ -41,44 +79,53 @@ TrunkImpl::TrunkImpl(const PolicyConfig& cfg, int obs_dim)
     throw std::invalid_argument("policy.d_model (" + std::to_string(d) +
                                 ") must be a multiple of policy.heads (" + std::to_string(cfg.heads()) + ")");
   embed_ = register_module("embed", torch::nn::Linear(obs_dim, d));
-  age_ = register_module("age", torch::nn::Embedding(context_, d));
-  {
-    torch::NoGradGuard g;
-    age_->weight.normal_(0.0, 0.02);
-  }
-  auto layer = torch::nn::TransformerEncoderLayerOptions(d, int(cfg.heads()))
-                   .dim_feedforward(int(cfg.feedforward()))
-                   .dropout(0.0);  // dropout must be 0: worker and learner log-probs have to agree
-  encoder_ = register_module("encoder", torch::nn::TransformerEncoder(
-                                            torch::nn::TransformerEncoderOptions(layer, int(cfg.layers()))));
-  causal_ = torch::full({context_, context_}, -std::numeric_limits<float>::infinity()).triu(1);
+  for (uint32_t l = 0; l < cfg.layers(); ++l)
+    layers_.push_back(register_module("layer" + std::to_string(l),
+                                      BandedLayer(d, int(cfg.heads()), int(cfg.feedforward()), band_)));
   features_ = d;
 }
 
-torch::Tensor TrunkImpl::encode_all(const torch::Tensor& x_n, const torch::Tensor& lengths) {
-  const auto N = x_n.size(0), K = x_n.size(1);
-  if (K != context_)
-    throw std::invalid_argument("transformer trunk: window length differs from policy.history");
-  // age of position i = len - 1 - i (0 = current); padded positions get age 0 (they are never looked at).
-  auto pos = torch::arange(K, torch::kLong).unsqueeze(0).expand({N, K});
-  auto age = (lengths.unsqueeze(1) - 1 - pos).clamp_min(0);
-  auto h = embed_->forward(x_n) + age_->forward(age);        // [N, K, d]
-  auto out = encoder_->forward(h.transpose(0, 1), causal_);  // [K, N, d] (LibTorch 1.13: no batch_first)
-  return out.transpose(0, 1);                                // [N, K, d]
+// Runs the layers over new tokens h [N, T, d] after the cached ones (`in`, may be null); with `out`, each
+// layer's keys/values of the last K-1 tokens are stored there (out may equal in).
+torch::Tensor TrunkImpl::run(torch::Tensor h, KvCache* in, KvCache* out) {
+  const bool cached = in && !in->empty();
+  KvCache next;
+  for (size_t l = 0; l < layers_.size(); ++l) {
+    torch::Tensor k, v;
+    h = layers_[l]->forward(h, cached ? in->k[l] : torch::Tensor(), cached ? in->v[l] : torch::Tensor(),
+                            out ? &k : nullptr, out ? &v : nullptr);
+    if (out) {
+      const int64_t keep = std::min<int64_t>(band_ - 1, k.size(2));
+      next.k.push_back(k.narrow(2, k.size(2) - keep, keep).contiguous());
+      next.v.push_back(v.narrow(2, v.size(2) - keep, keep).contiguous());
+    }
+  }
+  if (out) *out = std::move(next);
+  return h;
+}
+
+torch::Tensor TrunkImpl::forward_sequence(const torch::Tensor& x_n, KvCache* cache) {
+  if (!transformer_) throw std::logic_error("forward_sequence: MLP trunk");
+  return run(embed_->forward(x_n), nullptr, cache);
+}
+
+torch::Tensor TrunkImpl::step(const torch::Tensor& x_n, KvCache& cache) {
+  if (!transformer_) throw std::logic_error("step: MLP trunk");
+  return run(embed_->forward(x_n), &cache, &cache).select(1, 0);
 }
 
 torch::Tensor TrunkImpl::forward(const torch::Tensor& x_n, const torch::Tensor& lengths) {
   const auto N = x_n.size(0);
   auto rows = torch::arange(N, torch::kLong);
   if (!transformer_) return mlp_->forward(x_n.index({rows, lengths - 1}));  // current observation only
-  return encode_all(x_n, lengths).index({rows, lengths - 1});
+  return forward_sequence(x_n).index({rows, lengths - 1});
 }
 
 ActorCriticImpl::ActorCriticImpl(const PolicyConfig& cfg, int obs_dim, int act_dim, std::vector<float> low,
                                  std::vector<float> high)
     : obs_dim_(obs_dim),
       act_dim_(act_dim),
-      context_(context_length(cfg)),
+      context_(receptive_field(cfg)),
       tanh_(cfg.squash() == PolicyConfig::TANH),
       obs_clip_(cfg.obs_clip()),
       obs_std_min_(cfg.obs_std_min()),
@@ -115,13 +162,36 @@ torch::Tensor ActorCriticImpl::normalize(const torch::Tensor& obs_seq, const tor
 }
 
 PolicyOut ActorCriticImpl::forward(const torch::Tensor& obs_seq, const torch::Tensor& lengths) {
-  if (obs_seq.dim() != 3 || obs_seq.size(1) != context_ || obs_seq.size(2) != obs_dim_)
-    throw std::invalid_argument("policy forward: obs_seq must be [N, " + std::to_string(context_) + ", " +
-                                std::to_string(obs_dim_) + "]");
+  if (obs_seq.dim() != 3 || obs_seq.size(2) != obs_dim_ || (!transformer() && obs_seq.size(1) != 1))
+    throw std::invalid_argument("policy forward: obs_seq must be [N, " +
+                                std::string(transformer() ? "S" : "1") + ", " + std::to_string(obs_dim_) + "]");
   auto x = normalize(obs_seq, lengths);
   auto fa = actor->forward(x, lengths);
   auto fc = critic ? critic->forward(x, lengths) : fa;
   return {actor_head->forward(fa), critic_head->forward(fc).squeeze(1)};
+}
+
+PolicyOut ActorCriticImpl::forward_sequence(const torch::Tensor& obs_seq, const torch::Tensor& lengths) {
+  if (obs_seq.dim() != 3 || obs_seq.size(2) != obs_dim_)
+    throw std::invalid_argument("policy forward_sequence: obs_seq must be [N, S, " + std::to_string(obs_dim_) +
+                                "]");
+  auto x = normalize(obs_seq, lengths);
+  auto fa = actor->forward_sequence(x);
+  auto fc = critic ? critic->forward_sequence(x) : fa;
+  return {actor_head->forward(fa), critic_head->forward(fc).squeeze(2)};
+}
+
+PolicyOut ActorCriticImpl::step(const torch::Tensor& obs, KvCache& actor_cache, KvCache& critic_cache) {
+  auto x = normalize(obs.view({1, 1, obs_dim_}), torch::ones({1}, torch::kLong));
+  auto fa = actor->step(x, actor_cache);
+  auto fc = critic ? critic->step(x, critic_cache) : fa;
+  return {actor_head->forward(fa), critic_head->forward(fc).squeeze(1)};
+}
+
+void ActorCriticImpl::prime(const torch::Tensor& obs_seq, KvCache& actor_cache, KvCache& critic_cache) {
+  auto x = normalize(obs_seq, torch::full({1}, obs_seq.size(1), torch::kLong));
+  actor->forward_sequence(x, &actor_cache);
+  if (critic) critic->forward_sequence(x, &critic_cache);
 }
 
 torch::Tensor ActorCriticImpl::log_prob(const torch::Tensor& mean, const torch::Tensor& raw) const {

@@ -14,8 +14,12 @@ namespace fishrl::policy {
 struct PolicyRuntime::Impl {
   ActorCritic net;
   int K, D, A;
-  std::vector<float> ring;  // last K observations, oldest first, left-aligned: rows 0..len-1
+  // Last K observations (K = context(): the receptive field), oldest first, left-aligned: rows 0..len-1.
+  // The MLP reads the newest; the transformer acts from its key/value caches and keeps the ring to rebuild
+  // them when new weights arrive mid-episode.
+  std::vector<float> ring;
   int64_t len = 0;
+  KvCache actor_cache, critic_cache;
   std::mt19937_64 rng{0};
   std::normal_distribution<float> normal{0.f, 1.f};
   Impl(ActorCritic n)
@@ -42,10 +46,19 @@ std::unique_ptr<PolicyRuntime> PolicyRuntime::from_blob(const PolicyConfig& cfg,
   return rt;
 }
 
-void PolicyRuntime::load(const std::string& blob) { impl_->net->load_blob(blob); }
+void PolicyRuntime::load(const std::string& blob) {
+  auto& m = *impl_;
+  m.net->load_blob(blob);
+  if (!m.net->transformer() || m.len == 0) return;
+  // The caches hold the old weights' keys and values: recompute them from the observations seen so far,
+  // which cover everything the next outputs depend on.
+  c10::InferenceMode guard;
+  m.net->prime(torch::from_blob(m.ring.data(), {1, m.len, m.D}, torch::kFloat), m.actor_cache, m.critic_cache);
+}
 
 void PolicyRuntime::reset_episode(uint64_t seed) {
   impl_->len = 0;
+  impl_->actor_cache = {}, impl_->critic_cache = {};
   std::fill(impl_->ring.begin(), impl_->ring.end(), 0.f);
   impl_->rng.seed(seed);
   impl_->normal.reset();
@@ -67,9 +80,14 @@ PolicyRuntime::Act PolicyRuntime::act(std::span<const float> obs, bool determini
   ++m.len;
 
   c10::InferenceMode guard;
-  auto x = torch::from_blob(m.ring.data(), {1, m.K, m.D}, torch::kFloat);
-  auto lengths = torch::full({1}, m.len, torch::kLong);
-  auto out = m.net->forward(x, lengths);
+  PolicyOut out;
+  if (m.net->transformer()) {
+    out = m.net->step(torch::from_blob(const_cast<float*>(obs.data()), {m.D}, torch::kFloat), m.actor_cache,
+                      m.critic_cache);
+  } else {
+    auto x = torch::from_blob(m.ring.data(), {1, m.K, m.D}, torch::kFloat);
+    out = m.net->forward(x, torch::full({1}, m.len, torch::kLong));
+  }
   auto mean = out.mean.contiguous();
   auto sigma = m.net->std().contiguous();
   Act a;

@@ -36,12 +36,15 @@ class PolicyRuntime {
   PolicyRuntime(const PolicyRuntime&) = delete;
   PolicyRuntime& operator=(const PolicyRuntime&) = delete;
 
-  // Replaces the weights (same architecture); keeps the history. Throws std::runtime_error on a bad blob.
+  // Replaces the weights (same architecture); keeps the history (the transformer's key/value caches are
+  // recomputed from it, so the next steps are what the new weights give on the whole episode). Throws std::runtime_error on a bad blob.
   void load(const std::string& blob);
   void reset_episode(uint64_t seed);
   Act act(std::span<const float> obs, bool deterministic);
 
-  int context() const;                      // K (1 for the MLP)
+  // Observations an action depends on: layers (K-1) + 1 for the transformer (1 for the MLP); a fragment cut
+  // mid-episode carries context() - 1 of them as its history. Acting costs O(K) per step (key/value caches).
+  int context() const;
   const std::string& architecture() const;  // see weights_blob.h
 
  private:

@@ -31,12 +31,16 @@ int context_length(const PolicyConfig& cfg) {
   return cfg.arch() == PolicyConfig::TRANSFORMER ? int(cfg.history()) : 1;
 }
 
+int receptive_field(const PolicyConfig& cfg) {
+  return cfg.arch() == PolicyConfig::TRANSFORMER ? int(cfg.layers()) * (int(cfg.history()) - 1) + 1 : 1;
+}
+
 std::string architecture_string(const PolicyConfig& cfg, int obs_dim, int act_dim,
                                 const std::vector<float>& low, const std::vector<float>& high) {
   std::ostringstream s;
   s.precision(9);
   if (cfg.arch() == PolicyConfig::TRANSFORMER)
-    s << "transformer K=" << cfg.history() << " d_model=" << cfg.d_model() << " heads=" << cfg.heads()
+    s << "banded-transformer K=" << cfg.history() << " d_model=" << cfg.d_model() << " heads=" << cfg.heads()
       << " layers=" << cfg.layers() << " ff=" << cfg.feedforward();
   else
     s << "mlp hidden=" << cfg.hidden() << " layers=" << cfg.mlp_layers();

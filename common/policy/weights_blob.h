@@ -18,8 +18,10 @@ namespace fishrl::policy {
 std::string architecture_string(const PolicyConfig& cfg, int obs_dim, int act_dim,
                                 const std::vector<float>& low, const std::vector<float>& high);
 
-// Context length K the module reads: cfg.history() for the transformer, 1 for the MLP.
+// Attention band K: cfg.history() for the transformer (each layer sees the last K tokens), 1 for the MLP.
 int context_length(const PolicyConfig& cfg);
+// Observations one output depends on: layers (K-1) + 1 for the transformer (bands stack), 1 for the MLP.
+int receptive_field(const PolicyConfig& cfg);
 
 // Wraps a payload with the header above (magic selects the kind: "FRW1" weights, "FRC1" checkpoints).
 std::string frame_payload(std::string_view magic4, uint32_t arch_hash, std::string_view payload);

@@ -58,7 +58,71 @@ void append_windows(const Trajectory& t, int K, int D, bool with_next, Windows& 
 }
 
 void append_row_windows(const Trajectory& t, int K, int D, Windows& w) { append_windows(t, K, D, false, w); }
+
+// Transformer: a fragment's frames cut into segments of at most kSegmentFrames (near-equal lengths), each a
+// sequence of up to R-1 observations of context (history or earlier frames) followed by its frames; one
+// pass over a sequence gives all its frames' outputs. Longer segments share more context per frame;
+// shorter ones give more units to draw minibatches from.
+constexpr int kSegmentFrames = 128;
+
+struct Segments {
+  std::vector<std::vector<float>> rows;  // per segment [len x D]
+  std::vector<int64_t> first, count, offset;
+  int64_t frames = 0;
+};
+
+void append_segments(const Trajectory& t, int R, int D, Segments& s) {
+  const int T = int(t.obs.size()) / D;
+  const int H = std::min<int>(int(t.history.size()) / D, R - 1);
+  std::vector<float> rows;
+  rows.reserve(size_t(H + T) * D);
+  rows.insert(rows.end(), t.history.end() - ptrdiff_t(H) * D, t.history.end());
+  rows.insert(rows.end(), t.obs.begin(), t.obs.end());
+  const int n = (T + kSegmentFrames - 1) / kSegmentFrames;
+  for (int k = 0, f0 = 0; k < n; ++k) {
+    const int len = (T - f0) / (n - k);  // near-equal pieces
+    const int p = std::min(R - 1, H + f0);  // context before the piece's first frame
+    const auto from = rows.begin() + ptrdiff_t(H + f0 - p) * D, to = rows.begin() + ptrdiff_t(H + f0 + len) * D;
+    s.rows.emplace_back(from, to);
+    s.first.push_back(p), s.count.push_back(len), s.offset.push_back(s.frames);
+    s.frames += len, f0 += len;
+  }
+}
+
+// Right-padded [N, S, D] sequences and their lengths.
+std::pair<torch::Tensor, torch::Tensor> pad_sequences(const std::vector<std::vector<float>>& seqs, int D) {
+  size_t S = 1;
+  for (auto& r : seqs) S = std::max(S, r.size() / size_t(D));
+  auto out = torch::zeros({int64_t(seqs.size()), int64_t(S), D});
+  std::vector<int64_t> len;
+  float* p = out.data_ptr<float>();
+  for (size_t i = 0; i < seqs.size(); ++i) {
+    std::copy(seqs[i].begin(), seqs[i].end(), p + i * S * size_t(D));
+    len.push_back(int64_t(seqs[i].size()) / D);
+  }
+  return {out, torch::tensor(len, torch::kLong)};
+}
 void append_next_window(const Trajectory& t, int K, int D, Windows& w) { append_windows(t, K, D, true, w); }
+
+// The update's inputs for a batch of fragments: per-frame windows (MLP) or segments (transformer), in the
+// order of the frames.
+void set_inputs(const std::vector<Trajectory>& batch, const policy::ActorCritic& net, int D, PpoBatch& pb) {
+  const int K = net->context();
+  if (net->transformer()) {
+    Segments segs;
+    for (const auto& t : batch) append_segments(t, K, D, segs);
+    std::tie(pb.obs_seq, pb.lengths) = pad_sequences(segs.rows, D);
+    pb.first = torch::tensor(segs.first, torch::kLong);
+    pb.count = torch::tensor(segs.count, torch::kLong);
+    pb.offset = torch::tensor(segs.offset, torch::kLong);
+    return;
+  }
+  Windows rows;
+  for (const auto& t : batch) append_row_windows(t, K, D, rows);
+  const int64_t B = int64_t(rows.len.size());
+  pb.obs_seq = torch::from_blob(rows.obs.data(), {B, K, D}, torch::kFloat).clone();
+  pb.lengths = torch::tensor(rows.len, torch::kLong);
+}
 
 torch::Tensor tensor_of(std::vector<float>& v, std::vector<int64_t> shape) {
   return torch::from_blob(v.data(), shape, torch::kFloat).clone();
@@ -129,15 +193,14 @@ UpdateStats PpoLearner::update(std::vector<Trajectory>&& batch) {
   UpdateStats none;
   if (batch.empty()) return none;
 
-  // Windows the workers acted on, and the bootstrap windows (ending at next_obs).
-  Windows rows, next;
+  // The bootstrap windows (ending at next_obs).
+  Windows next;
   std::vector<int> next_index(batch.size(), -1);
   std::vector<float> raw, logp, val;
   double lag_sum = 0, lag_max = 0;
   size_t B = 0;
   for (size_t i = 0; i < batch.size(); ++i) {
     const auto& t = batch[i];
-    append_row_windows(t, K, D, rows);
     if (!t.terminated) next_index[i] = int(next.len.size()), append_next_window(t, K, D, next);
     raw.insert(raw.end(), t.raw_action.begin(), t.raw_action.end());
     logp.insert(logp.end(), t.log_prob.begin(), t.log_prob.end());
@@ -172,8 +235,7 @@ UpdateStats PpoLearner::update(std::vector<Trajectory>&& batch) {
 
   PpoBatch pb;
   const int64_t b = int64_t(B);
-  pb.obs_seq = tensor_of(rows.obs, {b, K, D});
-  pb.lengths = torch::tensor(rows.len, torch::kLong);
+  set_inputs(batch, s.net, D, pb);  // the windows the workers acted on (transformer: segments)
   pb.raw_action = tensor_of(raw, {b, A});
   pb.log_prob = tensor_of(logp, {b});
   pb.value = tensor_of(val, {b});
@@ -284,6 +346,24 @@ std::map<std::string, std::string> PpoLearner::load_checkpoint(const std::string
 PpoLearner::Counters PpoLearner::counters() const {
   std::lock_guard<std::mutex> g(impl_->m);
   return impl_->snapshot;
+}
+
+std::vector<float> PpoLearner::log_probs(const std::vector<Trajectory>& batch) const {
+  auto& s = impl_->s;
+  for (size_t i = 0; i < batch.size(); ++i) check_fragment(batch[i], s.obs_dim, s.act_dim, true, false, i);
+  PpoBatch pb;
+  set_inputs(batch, s.net, s.obs_dim, pb);
+  std::vector<float> raw;
+  for (const auto& t : batch) raw.insert(raw.end(), t.raw_action.begin(), t.raw_action.end());
+  torch::NoGradGuard ng;
+  auto mb = minibatch_forward(s.net, pb.obs_seq, pb.lengths, pb.first, pb.count, pb.offset,
+                              torch::arange(pb.obs_seq.size(0), torch::kLong));
+  auto u = torch::from_blob(raw.data(), {int64_t(raw.size()) / s.act_dim, s.act_dim}, torch::kFloat);
+  auto lp = s.net->log_prob(mb.out.mean, u.index_select(0, mb.frames)).contiguous();
+  std::vector<float> out(size_t(lp.numel()));
+  auto fr = mb.frames.contiguous();
+  for (int64_t i = 0; i < lp.numel(); ++i) out[size_t(fr.data_ptr<int64_t>()[i])] = lp.data_ptr<float>()[i];
+  return out;
 }
 
 void PpoLearner::evaluate(const Trajectory& t, std::vector<float>* mean_actions,

@@ -80,6 +80,9 @@ class PpoLearner {
 
   // Learner-side evaluation of one fragment (rows in order, history as context): the deterministic actions
   // (squash(mean), in the box) and values. For tests and evaluation; uses the current weights.
+  // The log-prob of every frame's raw_action under the current weights, computed as the update computes it
+  // (windows or segments); in frame order. For tests: with the acting weights it equals the stored log_prob.
+  std::vector<float> log_probs(const std::vector<Trajectory>& batch) const;
   void evaluate(const Trajectory& t, std::vector<float>* mean_actions, std::vector<float>* values) const;
   // All parameters and buffers, flattened in a fixed order (for tests).
   std::vector<float> flat_state() const;

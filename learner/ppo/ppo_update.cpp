@@ -5,10 +5,30 @@
 
 namespace fishrl::ppo {
 
+MinibatchOut minibatch_forward(policy::ActorCritic& net, const torch::Tensor& obs_seq,
+                               const torch::Tensor& lengths, const torch::Tensor& first,
+                               const torch::Tensor& count, const torch::Tensor& offset, const torch::Tensor& idx) {
+  if (!first.defined()) return {net->forward(obs_seq.index_select(0, idx), lengths.index_select(0, idx)), idx};
+  auto len = lengths.index_select(0, idx);
+  const int64_t n = idx.size(0), S = len.max().item<int64_t>();  // right padding beyond S is not needed
+  auto out = net->forward_sequence(obs_seq.index_select(0, idx).narrow(1, 0, S), len);
+  const int64_t A = out.mean.size(2);
+  std::vector<int64_t> pos, frames;
+  auto ix = idx.accessor<int64_t, 1>();
+  auto fi = first.accessor<int64_t, 1>(), ct = count.accessor<int64_t, 1>(), of = offset.accessor<int64_t, 1>();
+  for (int64_t r = 0; r < n; ++r) {
+    const int64_t u = ix[r];
+    for (int64_t k = 0; k < ct[u]; ++k) pos.push_back(r * S + fi[u] + k), frames.push_back(of[u] + k);
+  }
+  auto p = torch::tensor(pos, torch::kLong);
+  return {{out.mean.reshape({n * S, A}).index_select(0, p), out.value.reshape({n * S}).index_select(0, p)},
+          torch::tensor(frames, torch::kLong)};
+}
+
 UpdateStats ppo_update(policy::ActorCritic& net, torch::optim::Adam& opt, const PpoBatch& b,
                        const PpoConfig& cfg, double lr, at::Generator& gen) {
   UpdateStats st;
-  const int64_t B = b.obs_seq.size(0);
+  const int64_t B = b.log_prob.size(0), U = b.obs_seq.size(0);  // frames, units
   st.frames = uint64_t(B);
   st.learning_rate = lr;
   if (B == 0) return st;
@@ -16,20 +36,22 @@ UpdateStats ppo_update(policy::ActorCritic& net, torch::optim::Adam& opt, const 
   // Learning rate for this iteration (the caller anneals it).
   for (auto& group : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
 
-  const int64_t n_mb = std::min<int64_t>(cfg.num_minibatches(), B);
-  const int64_t mb_size = (B + n_mb - 1) / n_mb;
+  const int64_t n_mb = std::min<int64_t>(cfg.num_minibatches(), U);
+  const int64_t mb_size = (U + n_mb - 1) / n_mb;
   const double clip = cfg.clip_coef();
   net->train();
 
   bool first = true;
   for (uint32_t epoch = 0; epoch < cfg.update_epochs(); ++epoch) {
-    auto perm = torch::randperm(B, gen, torch::TensorOptions().dtype(torch::kLong));
+    auto perm = torch::randperm(U, gen, torch::TensorOptions().dtype(torch::kLong));
     double sum_pg = 0, sum_v = 0, sum_ent = 0, sum_okl = 0, sum_kl = 0, sum_cf = 0, sum_gn = 0;
     int count = 0;
     double last_kl = 0;
-    for (int64_t start = 0; start < B; start += mb_size) {
-      auto idx = perm.slice(0, start, std::min(start + mb_size, B));
-      auto out = net->forward(b.obs_seq.index_select(0, idx), b.lengths.index_select(0, idx));
+    for (int64_t start = 0; start < U; start += mb_size) {
+      auto mb = minibatch_forward(net, b.obs_seq, b.lengths, b.first, b.count, b.offset,
+                                  perm.slice(0, start, std::min(start + mb_size, U)));
+      const auto& out = mb.out;
+      const auto& idx = mb.frames;
       auto new_logp = net->log_prob(out.mean, b.raw_action.index_select(0, idx));
       auto entropy = net->entropy(out.mean);
       auto logratio = new_logp - b.log_prob.index_select(0, idx);

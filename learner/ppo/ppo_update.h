@@ -8,16 +8,32 @@
 
 namespace fishrl::ppo {
 
-// Everything the update needs, one row per frame.
+// Everything the update needs. Minibatches are drawn over UNITS: for the MLP a unit is one frame (its window
+// of one observation); for the transformer a unit is a segment of an episode fragment, one sequence whose
+// tokens first..first+count-1 are its frames, preceded by up to R-1 tokens of context (CleanRL's recurrent
+// PPO: minibatches of sequences, advantages and returns per frame). Per-frame tensors are in unit order.
 struct PpoBatch {
-  torch::Tensor obs_seq;     // [B, K, D] raw observation windows (see actor_critic.h)
-  torch::Tensor lengths;     // [B] int64
+  torch::Tensor obs_seq;     // [U, S, D] raw observations (windows, or right-padded segment sequences)
+  torch::Tensor lengths;     // [U] int64 tokens in each row
+  torch::Tensor first;       // [U] int64 segments: token of the unit's first frame (undefined: one frame/unit)
+  torch::Tensor count;       // [U] int64 segments: frames in the unit
+  torch::Tensor offset;      // [U] int64 segments: index of the unit's first frame in the per-frame tensors
   torch::Tensor raw_action;  // [B, A] pre-squash samples u
   torch::Tensor log_prob;    // [B] log-prob when acting
   torch::Tensor value;       // [B] value when acting
   torch::Tensor advantage;   // [B] GAE advantages
   torch::Tensor ret;         // [B] advantages + values
 };
+
+// The policy's outputs for the frames of the units `idx`: {mean [F, A], value [F]} and the frames' indices
+// [F] into the per-frame tensors. One forward pass per unit (a whole segment at once for the transformer).
+struct MinibatchOut {
+  policy::PolicyOut out;
+  torch::Tensor frames;
+};
+MinibatchOut minibatch_forward(policy::ActorCritic& net, const torch::Tensor& obs_seq,
+                               const torch::Tensor& lengths, const torch::Tensor& first,
+                               const torch::Tensor& count, const torch::Tensor& offset, const torch::Tensor& idx);
 
 // update_epochs passes over the batch in num_minibatches minibatches (a fresh permutation each epoch):
 //   ratio = exp(logp_new - logp_old); approx_kl = mean((ratio - 1) - log ratio); clipfrac = mean(|ratio-1| >

@@ -12,7 +12,7 @@ fishrl_test(learning_math_test
 
 # The actor-critic, PPO update, BC and checkpoints.
 fishrl_test(learning_policy_test
-  SOURCES test_setup.cpp policy_test.cpp ppo_learner_test.cpp
+  SOURCES test_setup.cpp policy_test.cpp ppo_learner_test.cpp acting_logprob_test.cpp
   LIBS fishrl_ppo fishrl_policy fishrl_ppo_pendulum fishrl_env
   LABEL unit)
 

@@ -117,12 +117,11 @@ TEST(ActorCritic, CausalMaskKeepsLaterInputsFromEarlierPositions) {
   fishrl::policy::Trunk trunk(cfg, 4);
   torch::NoGradGuard g;
   auto x = torch::randn({2, 6, 4});
-  auto len = torch::tensor({6L, 6L});
-  auto h = trunk->encode_all(x, len);
+  auto h = trunk->forward_sequence(x);
   auto y = x.clone();
   y.index_put_({torch::indexing::Slice(), 3},
                torch::randn({2, 4}) * 10);  // change position 3 ("the future" of 0..2)
-  auto h2 = trunk->encode_all(y, len);
+  auto h2 = trunk->forward_sequence(y);
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(torch::equal(h.select(1, i), h2.select(1, i))) << "position " << i;
   for (int i = 3; i < 6; ++i)
     EXPECT_FALSE(torch::allclose(h.select(1, i), h2.select(1, i))) << "position " << i;
