@@ -114,7 +114,9 @@ void prune_checkpoints(const std::string& dir, uint32_t keep_last) {
 
 namespace {
 
-constexpr int64_t kFormat = 1;
+// Format 2: the transformer is the banded one (relative-position bias, key/value caches). Format 1 held the
+// per-window transformer (absolute age embedding); its MLP policies are the same module and still load.
+constexpr int64_t kFormat = 2;
 
 torch::Tensor doubles(const std::vector<double>& v) { return torch::tensor(v, torch::kDouble); }
 
@@ -160,8 +162,15 @@ void open_archive(torch::serialize::InputArchive& ar, std::string_view payload, 
   ar.load_from(payload.data(), payload.size());
   c10::IValue fmt;
   ar.read("format", fmt);
-  if (fmt.toInt() != kFormat) throw std::runtime_error("checkpoint format " + std::to_string(fmt.toInt()));
   const std::string saved = read_string(ar, "architecture");
+  const bool mlp = saved.rfind("mlp ", 0) == 0;
+  if (fmt.toInt() != kFormat && !(fmt.toInt() == 1 && mlp))
+    throw std::runtime_error("checkpoint format " + std::to_string(fmt.toInt()) + " (" + saved +
+                             ") cannot be read by this build, which reads format " + std::to_string(kFormat) +
+                             (fmt.toInt() == 1 ? " (format 1's per-window transformer was replaced by the banded "
+                                                 "transformer; retrain, or resume with a format-1 build)"
+                                               : "") +
+                             " and format-1 MLP checkpoints");
   if (saved != arch)
     throw std::runtime_error("checkpoint holds another policy architecture:\n  checkpoint: " + saved +
                              "\n  config:     " + arch);

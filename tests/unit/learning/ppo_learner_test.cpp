@@ -1,16 +1,19 @@
 // PpoLearner through its torch-free API: learner <-> worker round trip, ratio = 1, checkpoints (and the
 // policy alone from one), BC.
 #include <gtest/gtest.h>
+#include <torch/torch.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <sstream>
 
 #include "checkpoint.h"
 #include "pendulum.h"
 #include "policy_runtime.h"
 #include "ppo_learner.h"
+#include "weights_blob.h"
 
 namespace fs = std::filesystem;
 using fishrl::PolicyConfig;
@@ -288,4 +291,27 @@ TEST(BehaviourCloning, FitsALinearTargetAndSetsLogStd) {
     for (size_t i = 0; i < a.size(); ++i) se += (a[i] - ref[0].action[i]) * (a[i] - ref[0].action[i]);
     EXPECT_LT(se / double(a.size()), 0.02);
   }
+}
+
+TEST(Checkpoint, RefusesAFormatOneTransformerNamingTheVersion) {
+  // A format-1 checkpoint's header as the per-window transformer wrote it (the rest does not matter: the
+  // format is checked first).
+  torch::serialize::OutputArchive ar;
+  ar.write("format", c10::IValue(int64_t(1)));
+  ar.write("architecture", c10::IValue(std::string("transformer K=8 d_model=16 heads=2 layers=1 ff=32 shared=0")));
+  std::ostringstream os;
+  ar.save_to(os);
+  const auto dir = temp_dir("ckpt_v1");
+  fs::create_directories(dir);
+  const std::string path = (dir / "ckpt_000000001.fishckpt").string();
+  fishrl::ppo::write_file_atomic(path, fishrl::policy::frame_payload("FRC1", 1, os.str()));
+  PpoLearner L(options(PolicyConfig::TRANSFORMER));
+  try {
+    L.load_checkpoint(path);
+    ADD_FAILURE() << "a format-1 transformer checkpoint loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint format 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("reads format 2"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
 }
