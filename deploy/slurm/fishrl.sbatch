@@ -106,7 +106,7 @@ fi
 # Workers: one task per allocated CPU, named host-job-task; they leave on the learner's Shutdown.
 srun --ntasks="${SLURM_NTASKS:-1}" --cpus-per-task=1 --kill-on-bad-exit=0 \
   --output="$RUN_DIR/logs/worker-$tag-%t.log" \
-  bash -c 'w=$0 ep=$1 t=$2; shift 3; exec "$w" --connect "$ep" --id "$(hostname)-$t-$SLURM_PROCID" "$@"' \
+  bash -c 'w=$0 ep=$1 t=$2; shift 2; exec "$w" --connect "$ep" --id "$(hostname)-$t-$SLURM_PROCID" "$@"' \
   "$BIN/fishrl-worker" "tcp://$HOST:$PORT" "$tag" "${CURVE[@]}" &
 WORKERS=$!
 wait "$LEARNER"; rc=$?
