@@ -14,8 +14,8 @@ namespace fishrl {
 // code. Setup errors propagate (see guarded_main).
 int serve_job(const RunConfig& cfg, const std::string& run_dir, std::unique_ptr<Job> job);
 
-// The environment's own checks that need no solver (a fish config's grid, placement and sensors): a config the
-// workers' environment would refuse is refused here, as a ConfigError, before any episode is leased.
+// The environment's own checks that need no solver (a fish config's grid, placement and sensors): a config
+// the workers' environment would refuse is refused here, as a ConfigError, before any episode is leased.
 void check_env_config(const RunConfig& cfg);
 
 // Runs `body`, logging what it throws: exit code 2 for a bad config (ConfigError) or a run dir refused

@@ -48,8 +48,8 @@ torch::Tensor BandedLayerImpl::forward(const torch::Tensor& x, const torch::Tens
   auto offset = (torch::arange(T, torch::kLong).unsqueeze(1) + C) - torch::arange(C + T, torch::kLong);
   auto in_band = (offset >= 0) & (offset < band_);
   auto table = torch::cat({rel_bias, torch::full({heads_, 1}, -std::numeric_limits<float>::infinity())}, 1);
-  auto bias = table.index_select(1, torch::where(in_band, offset, int64_t(band_)).flatten())
-                  .view({heads_, T, C + T});
+  auto bias =
+      table.index_select(1, torch::where(in_band, offset, int64_t(band_)).flatten()).view({heads_, T, C + T});
   auto att = torch::softmax(torch::matmul(q, k.transpose(2, 3)) / std::sqrt(double(dh)) + bias, -1);
   auto o = torch::matmul(att, v).transpose(1, 2).reshape({N, T, d});
   if (k_all) *k_all = k;
@@ -164,7 +164,8 @@ torch::Tensor ActorCriticImpl::normalize(const torch::Tensor& obs_seq, const tor
 PolicyOut ActorCriticImpl::forward(const torch::Tensor& obs_seq, const torch::Tensor& lengths) {
   if (obs_seq.dim() != 3 || obs_seq.size(2) != obs_dim_ || (!transformer() && obs_seq.size(1) != 1))
     throw std::invalid_argument("policy forward: obs_seq must be [N, " +
-                                std::string(transformer() ? "S" : "1") + ", " + std::to_string(obs_dim_) + "]");
+                                std::string(transformer() ? "S" : "1") + ", " + std::to_string(obs_dim_) +
+                                "]");
   auto x = normalize(obs_seq, lengths);
   auto fa = actor->forward(x, lengths);
   auto fc = critic ? critic->forward(x, lengths) : fa;
@@ -173,8 +174,8 @@ PolicyOut ActorCriticImpl::forward(const torch::Tensor& obs_seq, const torch::Te
 
 PolicyOut ActorCriticImpl::forward_sequence(const torch::Tensor& obs_seq, const torch::Tensor& lengths) {
   if (obs_seq.dim() != 3 || obs_seq.size(2) != obs_dim_)
-    throw std::invalid_argument("policy forward_sequence: obs_seq must be [N, S, " + std::to_string(obs_dim_) +
-                                "]");
+    throw std::invalid_argument("policy forward_sequence: obs_seq must be [N, S, " +
+                                std::to_string(obs_dim_) + "]");
   auto x = normalize(obs_seq, lengths);
   auto fa = actor->forward_sequence(x);
   auto fc = critic ? critic->forward_sequence(x) : fa;

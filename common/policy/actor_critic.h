@@ -9,14 +9,14 @@
 // the weights: o_n = clamp((o - mean) / sqrt(var + 1e-8), -obs_clip, obs_clip). The learner sets the buffers.
 //
 // Transformer ("banded"): o_n -> Linear(D, d_model) -> `layers` x post-LN self-attention layers (ReLU
-// feed-forward, dropout 0) whose attention is causal and BANDED: token t attends to tokens t-K+1..t only, with
-// a learned bias b[layer][head][t - s] added to the score of key s (relative positions, ALiBi-initialised; no
-// absolute position input). The function is translation-invariant in time, so ONE pass over a sequence of
-// observations gives every token's output, and a worker acting step by step keeps, per layer, the keys and
-// values of the last K-1 tokens (KvCache): O(K) per step. Stacking L layers widens what an output depends on
-// to the last R = L (K-1) + 1 observations (receptive_field): a sequence must start at the episode start or
-// R-1 tokens before the first output that is used. Right padding needs no mask: padded tokens come after
-// every real one.
+// feed-forward, dropout 0) whose attention is causal and BANDED: token t attends to tokens t-K+1..t only,
+// with a learned bias b[layer][head][t - s] added to the score of key s (relative positions,
+// ALiBi-initialised; no absolute position input). The function is translation-invariant in time, so ONE pass
+// over a sequence of observations gives every token's output, and a worker acting step by step keeps, per
+// layer, the keys and values of the last K-1 tokens (KvCache): O(K) per step. Stacking L layers widens what
+// an output depends on to the last R = L (K-1) + 1 observations (receptive_field): a sequence must start at
+// the episode start or R-1 tokens before the first output that is used. Right padding needs no mask: padded
+// tokens come after every real one.
 //
 // Policy: Gaussian over a pre-squash variable u with state-independent log-std; the applied action is
 //   a = mid + half * tanh(u)          (TANH, log-prob includes -sum log(half * (1 - tanh(u)^2)))
@@ -38,7 +38,8 @@ struct PolicyOut {
   torch::Tensor value;  // [N]
 };
 
-// Per layer, the keys and values [N, heads, C, d_model/heads] of the last C <= K-1 tokens before the next one.
+// Per layer, the keys and values [N, heads, C, d_model/heads] of the last C <= K-1 tokens before the next
+// one.
 struct KvCache {
   std::vector<torch::Tensor> k, v;
   bool empty() const { return k.empty(); }
@@ -107,8 +108,8 @@ class ActorCriticImpl : public torch::nn::Module {
   PolicyOut forward_sequence(const torch::Tensor& obs_seq, const torch::Tensor& lengths);
   // Transformer, acting: one raw observation [D] after the ones seen through `actor_cache`/`critic_cache`.
   PolicyOut step(const torch::Tensor& obs, KvCache& actor_cache, KvCache& critic_cache);
-  // Transformer: rebuilds both caches from the raw observations obs_seq [1, S, D] (S <= context(); the episode's
-  // last S), as if they had been stepped through with the current weights.
+  // Transformer: rebuilds both caches from the raw observations obs_seq [1, S, D] (S <= context(); the
+  // episode's last S), as if they had been stepped through with the current weights.
   void prime(const torch::Tensor& obs_seq, KvCache& actor_cache, KvCache& critic_cache);
 
   torch::Tensor normalize(const torch::Tensor& obs_seq, const torch::Tensor& lengths) const;  // [N, K, D]

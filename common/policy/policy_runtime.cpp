@@ -53,7 +53,8 @@ void PolicyRuntime::load(const std::string& blob) {
   // The caches hold the old weights' keys and values: recompute them from the observations seen so far,
   // which cover everything the next outputs depend on.
   c10::InferenceMode guard;
-  m.net->prime(torch::from_blob(m.ring.data(), {1, m.len, m.D}, torch::kFloat), m.actor_cache, m.critic_cache);
+  m.net->prime(torch::from_blob(m.ring.data(), {1, m.len, m.D}, torch::kFloat), m.actor_cache,
+               m.critic_cache);
 }
 
 void PolicyRuntime::reset_episode(uint64_t seed) {

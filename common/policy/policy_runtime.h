@@ -37,7 +37,8 @@ class PolicyRuntime {
   PolicyRuntime& operator=(const PolicyRuntime&) = delete;
 
   // Replaces the weights (same architecture); keeps the history (the transformer's key/value caches are
-  // recomputed from it, so the next steps are what the new weights give on the whole episode). Throws std::runtime_error on a bad blob.
+  // recomputed from it, so the next steps are what the new weights give on the whole episode). Throws
+  // std::runtime_error on a bad blob.
   void load(const std::string& blob);
   void reset_episode(uint64_t seed);
   Act act(std::span<const float> obs, bool deterministic);

@@ -167,9 +167,10 @@ void open_archive(torch::serialize::InputArchive& ar, std::string_view payload, 
   if (fmt.toInt() != kFormat && !(fmt.toInt() == 1 && mlp))
     throw std::runtime_error("checkpoint format " + std::to_string(fmt.toInt()) + " (" + saved +
                              ") cannot be read by this build, which reads format " + std::to_string(kFormat) +
-                             (fmt.toInt() == 1 ? " (format 1's per-window transformer was replaced by the banded "
-                                                 "transformer; retrain, or resume with a format-1 build)"
-                                               : "") +
+                             (fmt.toInt() == 1
+                                  ? " (format 1's per-window transformer was replaced by the banded "
+                                    "transformer; retrain, or resume with a format-1 build)"
+                                  : "") +
                              " and format-1 MLP checkpoints");
   if (saved != arch)
     throw std::runtime_error("checkpoint holds another policy architecture:\n  checkpoint: " + saved +

@@ -80,9 +80,10 @@ void append_segments(const Trajectory& t, int R, int D, Segments& s) {
   rows.insert(rows.end(), t.obs.begin(), t.obs.end());
   const int n = (T + kSegmentFrames - 1) / kSegmentFrames;
   for (int k = 0, f0 = 0; k < n; ++k) {
-    const int len = (T - f0) / (n - k);  // near-equal pieces
+    const int len = (T - f0) / (n - k);     // near-equal pieces
     const int p = std::min(R - 1, H + f0);  // context before the piece's first frame
-    const auto from = rows.begin() + ptrdiff_t(H + f0 - p) * D, to = rows.begin() + ptrdiff_t(H + f0 + len) * D;
+    const auto from = rows.begin() + ptrdiff_t(H + f0 - p) * D,
+               to = rows.begin() + ptrdiff_t(H + f0 + len) * D;
     s.rows.emplace_back(from, to);
     s.first.push_back(p), s.count.push_back(len), s.offset.push_back(s.frames);
     s.frames += len, f0 += len;

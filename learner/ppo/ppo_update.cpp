@@ -7,15 +7,18 @@ namespace fishrl::ppo {
 
 MinibatchOut minibatch_forward(policy::ActorCritic& net, const torch::Tensor& obs_seq,
                                const torch::Tensor& lengths, const torch::Tensor& first,
-                               const torch::Tensor& count, const torch::Tensor& offset, const torch::Tensor& idx) {
-  if (!first.defined()) return {net->forward(obs_seq.index_select(0, idx), lengths.index_select(0, idx)), idx};
+                               const torch::Tensor& count, const torch::Tensor& offset,
+                               const torch::Tensor& idx) {
+  if (!first.defined())
+    return {net->forward(obs_seq.index_select(0, idx), lengths.index_select(0, idx)), idx};
   auto len = lengths.index_select(0, idx);
   const int64_t n = idx.size(0), S = len.max().item<int64_t>();  // right padding beyond S is not needed
   auto out = net->forward_sequence(obs_seq.index_select(0, idx).narrow(1, 0, S), len);
   const int64_t A = out.mean.size(2);
   std::vector<int64_t> pos, frames;
   auto ix = idx.accessor<int64_t, 1>();
-  auto fi = first.accessor<int64_t, 1>(), ct = count.accessor<int64_t, 1>(), of = offset.accessor<int64_t, 1>();
+  auto fi = first.accessor<int64_t, 1>(), ct = count.accessor<int64_t, 1>(),
+       of = offset.accessor<int64_t, 1>();
   for (int64_t r = 0; r < n; ++r) {
     const int64_t u = ix[r];
     for (int64_t k = 0; k < ct[u]; ++k) pos.push_back(r * S + fi[u] + k), frames.push_back(of[u] + k);
