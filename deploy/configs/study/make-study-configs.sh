@@ -40,3 +40,17 @@ variant tppo-20-ep1 "TPPO-20 with the paper's cadence: one PPO update after ever
   -e 's/^  freeze_obs_norm: true/  freeze_obs_norm: false/' -e "$cadence" \
   -e 's/^learner { checkpoint_every: 5 /learner { max_policy_lag: 1 checkpoint_every: 50 /' -e 's/^  eval_episodes: 1/  eval_episodes: 1\n  pipeline_bc: false/'
 echo "make-study-configs: wrote $(ls "$HERE"/*.pbtxt | wc -l) configs in $HERE"
+# The resolved study (issue 11): the four ablations and the two other preferences at 48 cells per L*, checked
+# at 96 (refine_factors 2); everything else as above. PTPPO-20 is the balanced preference, so pref-balanced is
+# not written twice.
+R48=$HERE/../study-48
+mkdir -p "$R48"
+for name in ptppo-20 tppo-20 ptppo-7 pmppo pref-thrust pref-efficiency; do
+  {
+    echo "# 48 cells per L* (the resolved study; refinement check at 96): $(sed -n 1s/^#\ //p "$HERE/$name.pbtxt")"
+    echo "# Written by deploy/configs/study/make-study-configs.sh from ../study/$name.pbtxt; run with deploy/run-study.sh."
+    sed -e '/^#/d' -e 's/resolution: 32 /resolution: 48 /' "$HERE/$name.pbtxt"
+  } >"$R48/$name.pbtxt"
+  grep -q 'resolution: 48 ' "$R48/$name.pbtxt" || { echo "make-study-configs: $name (48): edit failed" >&2; exit 1; }
+done
+echo "make-study-configs: wrote $(ls "$R48"/*.pbtxt | wc -l) configs in $R48"
