@@ -16,6 +16,9 @@ void add_episode_options(CLI::App& app, EpisodeOptions& o) {
   app.add_option("--config", o.config, "RunConfig with env { fish { ... } }")->required();
   app.add_option("--resolution", o.resolution, "cells per fish length (overrides env.fish.resolution)")
       ->check(CLI::Range(8u, 512u));
+  app.add_option("--cfl", o.cfl,
+                 "sub-step CFL number (overrides env.fish.cfl; C_T is first order in it, docs/cfd.md)")
+      ->check(CLI::Range(0.05, 2.0));
   auto* gait = app.add_option(
       "--gait", o.gait, "trig gait A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 (radians per step, L per step, rad/time)");
   auto* ckpt =
@@ -52,6 +55,7 @@ EpisodeSource make_episode_source(const EpisodeOptions& o) {
   s.cfg = load_config_file(o.config);
   if (!s.cfg.env().has_fish()) throw std::invalid_argument("--config " + o.config + ": env.fish is not set");
   if (o.resolution) s.cfg.mutable_env()->mutable_fish()->set_resolution(o.resolution);
+  if (o.cfl > 0) s.cfg.mutable_env()->mutable_fish()->set_cfl(o.cfl);
   try {
     s.env = make_env(s.cfg.env());
   } catch (const std::invalid_argument& e) {

@@ -16,17 +16,18 @@ namespace fishrl::tools {
 struct EpisodeOptions {
   std::string config;
   uint32_t resolution = 0;  // 0: keep env.fish.resolution
+  double cfl = 0;           // 0: keep env.fish.cfl (a time-step refinement check halves it)
   std::string gait;         // A1,A2,A3,A4,OMEGA,P1,P2,P3,P4
   std::string checkpoint;   // checkpoint file, run directory or weights blob
   std::string actions;      // an action file (action_file.h)
 };
 
-// Adds --config, --resolution, --gait, --checkpoint and --actions (one of the last three is required:
+// Adds --config, --resolution, --cfl, --gait, --checkpoint and --actions (one of the last three is required:
 // checked by make_episode_source, so the message can say which).
 void add_episode_options(CLI::App& app, EpisodeOptions& o);
 
 struct EpisodeSource {
-  RunConfig cfg;  // as loaded, with the resolution override applied
+  RunConfig cfg;  // as loaded, with the resolution and cfl overrides applied
   std::unique_ptr<Env> env;
   std::unique_ptr<ActingPolicy> policy;
   std::optional<TrigGait> gait;  // set when a trig gait drives the episode (its omega fixes the period)

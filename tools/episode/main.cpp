@@ -1,6 +1,7 @@
 // fishrl-episode: one fish episode run locally from a config and a trig gait or a trained policy; prints one
 // JSON object.
-//   fishrl-episode --config FILE [--resolution N] (--gait A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 | --checkpoint FILE |
+//   fishrl-episode --config FILE [--resolution N] [--cfl C] (--gait A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 |
+//   --checkpoint FILE |
 //                  --actions FILE)
 //                  [--csv FILE] [--snapshots T1,T2,... [--out-dir DIR]]
 #include <CLI/CLI.hpp>
@@ -151,6 +152,7 @@ int main(int argc, char** argv) {
         {"early_stop", early.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(early)},
         {"wall_s", std::round(wall * 1000) / 1000},
         {"resolution", src.cfg.env().fish().resolution()},
+        {"cfl", src.cfg.env().fish().cfl()},
         {"metrics", m},
         {"reward_terms", terms_json(terms)}};
     if (!snapshots_text.empty()) line["snapshots"] = written;
