@@ -112,7 +112,16 @@ void MessageHandler::handle(const std::string& peer, const void* data, size_t si
   }
   if (env.has_hello()) return on_hello(peer, env.hello(), now_s, out);
   if (!w) {
-    fault("unregistered peer", peer, "message before Hello");
+    // A chunk from a peer we do not know is usually a late one: sent before its worker was purged (a link
+    // that stalled one way) and reissued since. Counted with the dropped chunks, like any stale attempt.
+    if (env.has_chunk()) {
+      ++stats_.chunks_dropped;
+      fault("chunk from unregistered peer", peer,
+            fmt::format("episode {} attempt {} chunk {} (a late chunk of a purged worker?)",
+                        env.chunk().episode_id(), env.chunk().attempt(), env.chunk().chunk_index()));
+    } else {
+      fault("unregistered peer", peer, "message before Hello");
+    }
     wire::Envelope e;
     e.mutable_error()->set_code(wire::Error::NOT_REGISTERED);
     e.mutable_error()->set_message("send Hello first");

@@ -1,6 +1,9 @@
 // lag_relay: a TCP relay that delays every byte by DELAY +- JITTER ms (uniform), keeping order per direction;
 // for the multi-host fault test where the kernel lacks tc's netem (the delay half of netem, in user space).
-//   lag_relay LISTEN_IP:PORT UPSTREAM_IP:PORT DELAY_MS JITTER_MS [SEED]
+// With HOLD_PEER_IP, SIGUSR1 toggles a hold on what that client sends: its bytes are read and kept, in order,
+// and forwarded when the hold ends, so the learner hears nothing from it for a while and then receives it all
+// late on the same connection (a link that stalls one way, as a congested or re-routed one does).
+//   lag_relay LISTEN_IP:PORT UPSTREAM_IP:PORT DELAY_MS JITTER_MS [SEED [HOLD_PEER_IP]]
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -56,13 +59,19 @@ struct Pipe {
 struct Link {
   Pipe up, down;  // client -> upstream, upstream -> client
   bool dead = false;
+  bool holdable = false;  // the client is HOLD_PEER_IP
 };
+
+volatile sig_atomic_t g_hold = 0;
+void toggle_hold(int) { g_hold = !g_hold; }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 5) {
-    std::fprintf(stderr, "usage: lag_relay LISTEN_IP:PORT UPSTREAM_IP:PORT DELAY_MS JITTER_MS [SEED]\n");
+    std::fprintf(
+        stderr,
+        "usage: lag_relay LISTEN_IP:PORT UPSTREAM_IP:PORT DELAY_MS JITTER_MS [SEED [HOLD_PEER_IP]]\n");
     return 2;
   }
   signal(SIGPIPE, SIG_IGN);
@@ -70,11 +79,20 @@ int main(int argc, char** argv) {
   const double delay_ms = std::atof(argv[3]), jitter_ms = std::atof(argv[4]);
   std::mt19937_64 rng(argc > 5 ? std::strtoull(argv[5], nullptr, 10) : 1);
   std::uniform_real_distribution<double> jitter(-jitter_ms, jitter_ms);
+  in_addr hold_peer{};
+  const bool can_hold = argc > 6;
+  if (can_hold && inet_pton(AF_INET, argv[6], &hold_peer) != 1) {
+    std::fprintf(stderr, "lag_relay: HOLD_PEER_IP '%s' is not an IPv4 address\n", argv[6]);
+    return 2;
+  }
+  signal(SIGUSR1, toggle_hold);
+  bool held = false;
 
   const int lfd = socket(AF_INET, SOCK_STREAM, 0);
   const int one = 1;
   setsockopt(lfd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  if (bind(lfd, reinterpret_cast<const sockaddr*>(&listen_at), sizeof listen_at) != 0 || listen(lfd, 16) != 0) {
+  if (bind(lfd, reinterpret_cast<const sockaddr*>(&listen_at), sizeof listen_at) != 0 ||
+      listen(lfd, 16) != 0) {
     std::fprintf(stderr, "lag_relay: cannot listen on %s: %s\n", argv[1], std::strerror(errno));
     return 1;
   }
@@ -84,11 +102,17 @@ int main(int argc, char** argv) {
   std::vector<std::unique_ptr<Link>> links;
   for (;;) {
     const auto now = Clock::now();
+    if (bool(g_hold) != held) {
+      held = g_hold;
+      std::fprintf(stderr, "lag_relay: %s %s\n", held ? "holding" : "released",
+                   can_hold ? argv[6] : "(no peer)");
+    }
     // Send what is due; find the next due time for poll's timeout.
     int timeout_ms = 1000;
     for (auto& l : links)
       for (Pipe* p : {&l->up, &l->down}) {
-        while (!p->queue.empty() && p->queue.front().due <= now) {
+        const bool hold = held && l->holdable && p == &l->up;
+        while (!hold && !p->queue.empty() && p->queue.front().due <= now) {
           Piece& q = p->queue.front();
           const ssize_t n = send(p->to, q.bytes.data() + q.sent, q.bytes.size() - q.sent, MSG_NOSIGNAL);
           if (n < 0) {
@@ -100,7 +124,7 @@ int main(int argc, char** argv) {
           p->queue.pop_front();
         }
         if (p->eof && p->queue.empty()) l->dead = true;
-        if (!p->queue.empty()) {
+        if (!hold && !p->queue.empty()) {
           const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(p->queue.front().due - now);
           timeout_ms = std::min<int>(timeout_ms, std::max<int>(1, int(wait.count())));
         }
@@ -116,7 +140,9 @@ int main(int argc, char** argv) {
     if (poll(fds.data(), fds.size(), timeout_ms) < 0 && errno != EINTR) return 1;
 
     if (fds[0].revents & POLLIN) {
-      const int c = accept(lfd, nullptr, nullptr);
+      sockaddr_in peer{};
+      socklen_t peer_len = sizeof peer;
+      const int c = accept(lfd, reinterpret_cast<sockaddr*>(&peer), &peer_len);
       if (c >= 0) {
         const int u = socket(AF_INET, SOCK_STREAM, 0);
         if (connect(u, reinterpret_cast<const sockaddr*>(&upstream), sizeof upstream) != 0) {
@@ -125,6 +151,7 @@ int main(int argc, char** argv) {
           for (int fd : {c, u}) nonblocking(fd), setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
           auto l = std::make_unique<Link>();
           l->up.from = c, l->up.to = u, l->down.from = u, l->down.to = c;
+          l->holdable = can_hold && peer.sin_addr.s_addr == hold_peer.s_addr;
           links.push_back(std::move(l));
         }
       }

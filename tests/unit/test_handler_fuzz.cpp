@@ -186,6 +186,41 @@ TEST(HandlerFuzz, SilentWorkerLosesItsLeaseToAnother) {
   EXPECT_EQ(h.handler->stats().workers_lost, 1u);
 }
 
+// The stalled link of integration.netns_partition: "a" is purged while its sends are held up, and its chunk
+// of the old attempt arrives afterwards. It is dropped (and counted), never accepted, and "a" is told to say
+// Hello.
+TEST(HandlerFuzz, ALateChunkFromAPurgedWorkerIsDroppedAndCounted) {
+  Harness h(1);
+  wire::Envelope ready;
+  ready.mutable_ready();
+  h.deliver("a", enc(hello("a")), 0);
+  h.deliver("a", enc(ready), 0);
+  h.handler->tick(0, h.out);
+  const auto lease = h.table.lease_of("a");
+  ASSERT_TRUE(lease);
+  wire::Envelope hb;
+  hb.mutable_heartbeat();
+  h.deliver("b", enc(hello("b")), 0.5);
+  h.deliver("b", enc(ready), 0.5);
+  for (double t = 1; t < 7; t += 0.5) h.deliver("b", enc(hb), t), h.handler->tick(t, h.out);
+  ASSERT_EQ(h.handler->stats().workers_lost, 1u);
+  h.out.clear();
+  wire::Envelope chunk;
+  auto* c = chunk.mutable_chunk();
+  c->set_lease_id(*lease);
+  c->set_episode_id(1);
+  c->set_attempt(1);
+  c->set_chunk_index(0);
+  c->add_frames();
+  h.deliver("a", enc(chunk), 7.2);
+  EXPECT_EQ(h.chunks, 0u);
+  EXPECT_EQ(h.handler->stats().chunks_dropped, 1u);
+  EXPECT_EQ(h.handler->stats().frames_accepted, 0u);
+  ASSERT_EQ(h.out.size(), 1u);
+  EXPECT_EQ(h.out[0].to, "a");
+  EXPECT_EQ(h.out[0].env.error().code(), wire::Error::NOT_REGISTERED);
+}
+
 // A worker whose env throws on every attempt of the one episode: after learner.max_episode_attempts the
 // episode is abandoned, the job hears of it, and the rollout ends (failed) instead of reissuing it forever.
 // A busy worker that refuses the lease (as after a learner restart) costs the episode nothing.
