@@ -7,11 +7,11 @@
 #include <future>
 #include <set>
 
+#include "checkpoint.h"
+#include "env_shape.h"
 #include "episode_specs.h"
 #include "eval_report.h"
-#include "learner_options.h"
 #include "policy_runtime.h"
-#include "ppo_learner.h"
 #include "wire_weights.h"
 
 namespace fishrl {
@@ -22,11 +22,11 @@ class EvalJob final : public Job {
   EvalJob(const RunConfig& cfg, const std::string& checkpoint, uint32_t episodes, EvalDone on_done)
       : cfg_(cfg), total_(episodes), on_done_(std::move(on_done)), checkpoint_(checkpoint) {
     policy::set_torch_threads(1, 1);
-    // Loading builds the model and reads the file: off the event loop, which must keep heartbeating.
+    // Reading the file and checking it against the architecture is off the event loop, which must keep
+    // heartbeating; the policy alone is read (no learner, no optimizer state).
     loading_ = std::async(std::launch::async, [cfg, checkpoint] {
-      ppo::PpoLearner L(learner_options(cfg));
-      L.load_checkpoint(checkpoint);
-      return make_weights(L, cfg.policy());
+      auto p = ppo::load_checkpoint_policy(checkpoint, cfg.policy(), env_shape(cfg.env()));
+      return make_weights(p.version, std::move(p.blob), cfg.policy());
     });
   }
   std::string name() const override { return "eval"; }

@@ -2,6 +2,7 @@
 // blob and its checksum.
 #pragma once
 #include <cstdint>
+#include <string>
 
 #include "config.pb.h"
 #include "ppo_learner.h"
@@ -13,5 +14,8 @@ namespace fishrl {
 uint64_t wire_version(const ppo::PpoLearner& L);
 
 wire::Weights make_weights(const ppo::PpoLearner& L, const PolicyConfig& pc);
+// The same from a policy read straight off a checkpoint (ppo::load_checkpoint_policy): its learner count and
+// blob.
+wire::Weights make_weights(uint64_t learner_version, std::string blob, const PolicyConfig& pc);
 
 }  // namespace fishrl
