@@ -1,6 +1,8 @@
 // Validation cases (see cases.h). Reference values are in ../shared/reference/validation-data.md.
 #include "cases.h"
 
+#include "control_volume.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -179,7 +181,11 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
     return Vec2{1.0, 0.3 * std::exp(-r2)};
   });
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<double> ts, cd, cl, cdp;
+  std::vector<double> ts, cd, cl, cdp, cv_out, cv_mom;
+  // The control volume: o.cv_box D around the centre (x from -cv_box to +2 cv_box: the near wake), the check
+  // on the surface integral (control_volume.h).
+  const ControlVolume box =
+      control_volume_around(flow, {c.x - o.cv_box, c.y - o.cv_box}, {c.x + 2 * o.cv_box, c.y + o.cv_box});
   FlowStatus s = FlowStatus::Ok;
   const double sample_dt = 0.05;
   FILE* series = o.series.empty() ? nullptr : std::fopen(o.series.c_str(), "w");
@@ -197,6 +203,8 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
       cd.push_back(2 * l.force().x);
       cdp.push_back(2 * l.pressure_force.x);
       cl.push_back(2 * l.force().y);
+      cv_out.push_back(cv_outflux(flow, box).x);
+      cv_mom.push_back(cv_momentum(flow, box).x);
     }
   }
   if (series) std::fclose(series);
@@ -219,6 +227,12 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
   const std::size_t first = cd.size() - nwin;
   for (std::size_t i = first; i < cd.size(); ++i) m += cd[i], mp += cdp[i], ms += cl[i] * cl[i];
   res.cd_mean = nwin ? m / nwin : NAN;
+  if (nwin >= 2) {
+    double out = 0;
+    for (std::size_t i = first; i < cd.size(); ++i) out += cv_out[i];
+    const double dmdt = (cv_mom.back() - cv_mom[first]) / (ts.back() - ts[first]);
+    res.cd_cv = 2 * (-out / double(nwin) - dmdt);
+  }
   res.cd_pressure = nwin ? mp / nwin : NAN;
   res.cl_rms = nwin ? std::sqrt(ms / nwin) : NAN;
   res.cl_amp = 0.5 * (hi - lo);
@@ -233,6 +247,8 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
       .add("domain_y", o.domain_y)
       .add("cd_mean", res.cd_mean)
       .add("cd_pressure", res.cd_pressure)
+      .add("cd_control_volume", res.cd_cv)
+      .add("cv_box", o.cv_box)
       .add("cl_amp", res.cl_amp)
       .add("cl_rms", res.cl_rms)
       .add("st", res.st)

@@ -48,11 +48,13 @@ struct CylinderOptions {
   double t_end = 150, t_stats = 80;     ///< statistics over [t_stats, t_end] in D/U
   double cfl = 0.8;
   double eps = 1.0;
-  std::string series;  ///< if set, write "t cd cl cycles" lines to this file
-  std::string output;  ///< if set, write OUTPUT.vti and OUTPUT.png (vorticity) at the end
+  double cv_box = 2.0;  ///< control volume: [-b, 2b] x [-b, b] D about the centre (control_volume.h)
+  std::string series;   ///< if set, write "t cd cl cycles" lines to this file
+  std::string output;   ///< if set, write OUTPUT.vti and OUTPUT.png (vorticity) at the end
 };
 struct CylinderResult {
   double cd_mean = 0, cl_amp = 0, cl_rms = 0, st = 0, cd_pressure = 0;
+  double cd_cv = NAN;  ///< mean C_D from the control volume's momentum balance
   long cells = 0, steps = 0;
   double t_sim = 0, wall_s = 0;
   std::string status;

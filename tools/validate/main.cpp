@@ -44,6 +44,11 @@ int main(int argc, char** argv) {
                  "convergence table / taylor-green resolutions, comma-separated");
   app.add_option("--srs", srs, "zero-thrust table: Sr values, comma-separated");
   app.add_option("--series", series, "cylinder: write the force time series to this file");
+  double cv_box = 0;
+  app.add_option(
+         "--cv-box", cv_box,
+         "cylinder: control volume [-B, 2B] x [-B, B] D about the centre for the momentum-balance C_D")
+      ->check(CLI::Range(0.6, 100.0));
   std::string output;
   app.add_option("--output", output, "cylinder, pitching-foil: write OUTPUT.vti and OUTPUT.png at the end");
   app.add_flag("--convergence", convergence, "pitching-foil: C_T and eta over --resolutions");
@@ -79,6 +84,7 @@ int main(int argc, char** argv) {
       if (domain_y > 0) o.domain_y = domain_y;
       if (cfl > 0) o.cfl = cfl;
       if (eps > 0) o.eps = eps;
+      if (cv_box > 0) o.cv_box = cv_box;
       o.series = series;
       o.output = output;
       out = run_cylinder(o).json;
