@@ -181,7 +181,7 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
     return Vec2{1.0, 0.3 * std::exp(-r2)};
   });
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<double> ts, cd, cl, cdp, cv_out, cv_mom;
+  std::vector<double> ts, cd, cl, cdp, cv_out, cv_mom, cdv_ws1, cdv_ws2;
   // The control volume: o.cv_box D around the centre (x from -cv_box to +2 cv_box: the near wake), the check
   // on the surface integral (control_volume.h).
   const ControlVolume box =
@@ -205,6 +205,8 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
       cl.push_back(2 * l.force().y);
       cv_out.push_back(cv_outflux(flow, box).x);
       cv_mom.push_back(cv_momentum(flow, box).x);
+      cdv_ws1.push_back(2 * wall_shear_viscous_force(flow, 0, 2.0, 0).x);
+      cdv_ws2.push_back(2 * wall_shear_viscous_force(flow, 0, 1.5, 2.5).x);
     }
   }
   if (series) std::fclose(series);
@@ -232,6 +234,10 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
     for (std::size_t i = first; i < cd.size(); ++i) out += cv_out[i];
     const double dmdt = (cv_mom.back() - cv_mom[first]) / (ts.back() - ts[first]);
     res.cd_cv = 2 * (-out / double(nwin) - dmdt);
+    double a = 0, b = 0;
+    for (std::size_t i = first; i < cd.size(); ++i) a += cdv_ws1[i], b += cdv_ws2[i];
+    res.cd_viscous_ws_linear = a / double(nwin);
+    res.cd_viscous_ws_quadratic = b / double(nwin);
   }
   res.cd_pressure = nwin ? mp / nwin : NAN;
   res.cl_rms = nwin ? std::sqrt(ms / nwin) : NAN;
@@ -248,6 +254,8 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
       .add("cd_mean", res.cd_mean)
       .add("cd_pressure", res.cd_pressure)
       .add("cd_control_volume", res.cd_cv)
+      .add("cd_viscous_wall_shear_linear", res.cd_viscous_ws_linear)
+      .add("cd_viscous_wall_shear_quadratic", res.cd_viscous_ws_quadratic)
       .add("cv_box", o.cv_box)
       .add("cl_amp", res.cl_amp)
       .add("cl_rms", res.cl_rms)

@@ -55,6 +55,9 @@ struct CylinderOptions {
 struct CylinderResult {
   double cd_mean = 0, cl_amp = 0, cl_rms = 0, st = 0, cd_pressure = 0;
   double cd_cv = NAN;  ///< mean C_D from the control volume's momentum balance
+  /// viscous part of C_D from the reconstructed wall shear (control_volume.h): line through 2 cells out,
+  /// parabola through 1.5 and 2.5 cells out
+  double cd_viscous_ws_linear = NAN, cd_viscous_ws_quadratic = NAN;
   long cells = 0, steps = 0;
   double t_sim = 0, wall_s = 0;
   std::string status;

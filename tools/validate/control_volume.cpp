@@ -1,5 +1,8 @@
 #include "control_volume.h"
 
+#include "cfd/kernel.h"
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -75,6 +78,43 @@ Vec2 cv_outflux(const cfd::Flow& flow, const ControlVolume& b) {
       const double dvdx = (double(v[k + 1]) - v[k - 1]) / (2 * h);
       fx += sgn * (vf * uf - nu * (dudy + dvdx)) * h;
       fy += sgn * (vf * vf + pf - 2 * nu * dvdy) * h;
+    }
+  return {fx, fy};
+}
+
+}  // namespace fishrl::validate
+
+namespace fishrl::validate {
+
+Vec2 wall_shear_viscous_force(const cfd::Flow& flow, int part, double d1, double d2) {
+  const cfd::Body* body = flow.body();
+  if (!body || part < 0 || part >= body->num_parts()) return {0, 0};
+  const auto& prm = flow.params();
+  const double h = flow.h(), t = flow.time();
+  const cfd::Box bx = body->bounds_part(part, t);
+  const double m = 2 * h;
+  const int i0 = std::max(0, int(std::floor((bx.lo.x - m - prm.origin.x) / h)));
+  const int i1 = std::min(prm.nx - 1, int(std::floor((bx.hi.x + m - prm.origin.x) / h)));
+  const int j0 = std::max(0, int(std::floor((bx.lo.y - m - prm.origin.y) / h)));
+  const int j1 = std::min(prm.ny - 1, int(std::floor((bx.hi.y + m - prm.origin.y) / h)));
+  double fx = 0, fy = 0;
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const Vec2 x = flow.cell_centre(i, j);
+      const cfd::BodySample s = body->sample_part(part, x, t);
+      const double dg = s.d / h;
+      const double w = cfd::kern(dg);
+      if (w <= 0) continue;
+      const Vec2 xs{x.x - s.d * s.n.x, x.y - s.d * s.n.y};  // the nearest surface point
+      const Vec2 tan{-s.n.y, s.n.x};
+      auto ut = [&](double dc) {
+        const Vec2 q = flow.velocity_at({xs.x + dc * h * s.n.x, xs.y + dc * h * s.n.y});
+        return (q.x - s.V.x) * tan.x + (q.y - s.V.y) * tan.y;
+      };
+      const double u1 = ut(d1);
+      const double a = d2 > 0 ? (u1 * d2 * d2 - ut(d2) * d1 * d1) / (d1 * d2 * (d2 - d1)) : u1 / d1;
+      const double tau = prm.nu * a / h;  // ∂u_t/∂n at the wall, times ν
+      fx += tau * tan.x * w * h, fy += tau * tan.y * w * h;
     }
   return {fx, fy};
 }

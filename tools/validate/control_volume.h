@@ -22,3 +22,14 @@ cfd::Vec2 cv_momentum(const cfd::Flow& flow, const ControlVolume& box);
 cfd::Vec2 cv_outflux(const cfd::Flow& flow, const ControlVolume& box);
 
 }  // namespace fishrl::validate
+
+namespace fishrl::validate {
+
+/// wall_shear_viscous_force(flow, part, d1, d2) = the viscous force on one part from the wall shear
+/// reconstructed outside the BDIM band: at each cell within a cell of the surface (weighted by the two-sided
+/// surface delta, as the pressure force), the tangential velocity relative to the body at d1 and d2 cells out
+/// along the normal, fitted by u_t = a d + b d² (no slip at d = 0), gives τ_w = ν a / h. d2 <= 0 fits the
+/// line through d1 alone. An experiment beside forces.cpp's one-cell delta at the band's outer edge.
+cfd::Vec2 wall_shear_viscous_force(const cfd::Flow& flow, int part, double d1, double d2);
+
+}  // namespace fishrl::validate
