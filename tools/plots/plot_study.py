@@ -115,14 +115,17 @@ def training_curves(runs, out, window):
 def episodes_to_positive_ct(runs, out, window):
     """Per run: the first PPO episode at which the moving mean of C_T over `window` episodes is > 0 (the paper:
     TPPO needs about 200 episodes). Writes episodes_to_positive_ct.csv; returns its path."""
-    lines = ["config,run,episodes_to_positive_ct"]
+    lines = ["config,run,episodes_to_positive_ct,stays_positive_after"]
     for name, dirs in runs.items():
         for d in dirs:
             rows = [r for r in read_csv(os.path.join(d, "episodes.csv")) if r.get("tag") == "ppo"]
             rows.sort(key=lambda r: int(r["episode_id"]))
             ct = smooth([num(r, "ct") for r in rows], window)
             first = next((i + 1 for i, c in enumerate(ct) if i + 1 >= window and c > 0), None)
-            lines.append(f"{name},{os.path.relpath(d, out)},{first if first else 'never'}")
+            # The episode after which the moving mean never again falls to 0 or below (0: positive throughout).
+            last_bad = max((i + 1 for i, c in enumerate(ct) if i + 1 >= window and not c > 0), default=0)
+            stays = "never" if ct and not ct[-1] > 0 else str(last_bad)
+            lines.append(f"{name},{os.path.relpath(d, out)},{first if first else 'never'},{stays}")
     path = os.path.join(out, "episodes_to_positive_ct.csv")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
