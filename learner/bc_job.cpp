@@ -27,20 +27,32 @@ class BcJob final : public Job {
   BcJob(const RunConfig& cfg, const std::string& run_dir) : cfg_(cfg), run_dir_(run_dir) {
     policy::set_torch_threads(std::max(1, int(std::thread::hardware_concurrency()) - 1), 1);
     L_ = std::make_unique<ppo::PpoLearner>(learner_options(cfg));
-    for (const auto& path : cfg.job().bc_captures()) {
-      auto st = read_captured_episodes(
-          path, [&](CapturedEpisode&& e) { reference_.push_back(to_trajectory(e.spec, e.chunks)); });
-      spdlog::info(
-          "BC reference: {} episodes ({} frames) from {}{}", st.episodes, st.frames, path,
-          st.corruptions.empty() ? "" : fmt::format(" ({} corrupt regions skipped)", st.corruptions.size()));
-    }
-    if (!cfg.job().bc_gait_run().empty()) load_best_gaits(cfg.job().bc_gait_run());
     to_lease_ = cfg.job().bc_captures_size() || !cfg.job().bc_gait_run().empty() ? 0 : cfg.job().episodes();
+    // Reading captured episodes is off the event loop (a study's capture holds every PPO episode too: tens
+    // of MB), which must keep heartbeating; poll takes the episodes when they are read.
+    if (!to_lease_)
+      loading_ = std::async(std::launch::async, [cfg] {
+        std::vector<ppo::Trajectory> ref;
+        for (const auto& path : cfg.job().bc_captures()) {
+          auto st = read_captured_episodes(
+              path, [&](CapturedEpisode&& e) { ref.push_back(to_trajectory(e.spec, e.chunks)); });
+          spdlog::info("BC reference: {} episodes ({} frames) from {}{}", st.episodes, st.frames, path,
+                       st.corruptions.empty()
+                           ? ""
+                           : fmt::format(" ({} corrupt regions skipped)", st.corruptions.size()));
+        }
+        if (!cfg.job().bc_gait_run().empty()) load_best_gaits(cfg, cfg.job().bc_gait_run(), ref);
+        return ref;
+      });
   }
 
   std::string name() const override { return "bc"; }
 
   void poll(LeaseTable& table, double) override {
+    if (loading_.valid()) {
+      if (loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+      reference_ = loading_.get();  // a read error is thrown here, as from the constructor before
+    }
     if (fit_.valid()) {
       if (fit_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
       finish(fit_.get());
@@ -84,6 +96,7 @@ class BcJob final : public Job {
                        last_abandoned_);
   }
   std::string status(double) const override {
+    if (loading_.valid()) return "BC reading its reference episodes";
     return fit_.valid() ? "BC fitting"
                         : fmt::format("BC reference episodes {}/{}{}", received_, to_lease_,
                                       abandoned_note(abandoned_));
@@ -91,19 +104,20 @@ class BcJob final : public Job {
 
  private:
   // The captured episodes of a gait search's best gaits (job.bc_gait_run; docs/gait-search.md).
-  void load_best_gaits(const std::string& dir) {
-    const auto& gs = cfg_.job().gait_search();
+  static void load_best_gaits(const RunConfig& cfg, const std::string& dir,
+                              std::vector<ppo::Trajectory>& ref) {
+    const auto& gs = cfg.job().gait_search();
     const GaitRank by = gait_rank(gs.rank_by());
     const auto ids = best_gait_episode_ids(dir + "/gaits.csv", by, gs.keep_best());
     if (ids.empty())
       throw std::runtime_error(dir + "/gaits.csv has no gait that ran to its time limit" +
                                std::string(by == GaitRank::kEta ? " with C_T > 0" : "") +
                                ": finish or widen that search, or set job.gait_search.rank_by");
-    if (by == GaitRank::kReturn) warn_if_other_preference(dir);
+    if (by == GaitRank::kReturn) warn_if_other_preference(cfg, dir);
     const std::set<uint64_t> want(ids.begin(), ids.end());
     const auto st = read_captured_episodes(
         dir + "/capture.fishrec",
-        [&](CapturedEpisode&& e) { reference_.push_back(to_trajectory(e.spec, e.chunks)); }, &want);
+        [&](CapturedEpisode&& e) { ref.push_back(to_trajectory(e.spec, e.chunks)); }, &want);
     if (st.episodes < want.size())
       spdlog::warn(
           "BC: {} of the best {} gaits' episodes are missing from {}/capture.fishrec (learner.capture off, "
@@ -114,10 +128,10 @@ class BcJob final : public Job {
   }
 
   // Returns in gaits.csv carry the alpha, beta of the search's env; ranking by them serves that preference.
-  void warn_if_other_preference(const std::string& dir) const {
+  static void warn_if_other_preference(const RunConfig& cfg, const std::string& dir) {
     try {
       const RunConfig search = load_config_file(dir + "/config.pbtxt");
-      const auto &a = search.env().fish(), &b = cfg_.env().fish();
+      const auto &a = search.env().fish(), &b = cfg.env().fish();
       if (a.alpha() != b.alpha() || a.beta() != b.beta())
         spdlog::warn(
             "BC: the gaits of {} were ranked by returns with alpha {} beta {}, this run has alpha {} beta "
@@ -149,6 +163,7 @@ class BcJob final : public Job {
   std::string run_dir_;
   std::unique_ptr<ppo::PpoLearner> L_;
   std::vector<ppo::Trajectory> reference_;
+  std::future<std::vector<ppo::Trajectory>> loading_;
   std::future<ppo::BcStats> fit_;
   uint64_t to_lease_ = 0, queued_ = 0, received_ = 0, abandoned_ = 0;
   std::string last_abandoned_;
