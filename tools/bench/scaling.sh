@@ -26,7 +26,9 @@ for v in "$RES" "$EPW" "$WMAX"; do
 done
 [[ -x "$BIN/fishrl-learner" && -x "$BIN/fishrl-worker" ]] || { echo "scaling.sh: no fishrl-learner/worker in $BIN" >&2; exit 2; }
 WORK=$(mktemp -d /tmp/fishrl-scaling.XXXXXX)
-trap 'rm -rf "$WORK"' EXIT
+# Every process started is listed, so an error anywhere (inside run's subshells too) leaves none running.
+trap 'xargs -r kill 2>/dev/null <"$WORK/pids" || true; rm -rf "$WORK"' EXIT
+: >"$WORK/pids"
 export FISHRL_CACHE_DIR=$WORK/cache OPENBLAS_NUM_THREADS=1
 config() {  # config EPISODES
   cat <<CFG
@@ -54,10 +56,12 @@ run() {
   "$BIN/fishrl-learner" --config "$WORK/c.pbtxt" --run-dir "$dir" --bind "tcp://127.0.0.1:$port" \
     >"$WORK/learner.log" 2>&1 &
   local lpid=$!
+  echo "$lpid" >>"$WORK/pids"
   local pids=()
   for k in $(seq "$w"); do
     "$BIN/fishrl-worker" --connect "tcp://127.0.0.1:$port" --id "s$k" >"$WORK/w$k.log" 2>&1 &
     pids+=($!)
+    echo "$!" >>"$WORK/pids"
   done
   local rows=0 last=0 t1="" c1=0 cpu1=0 t2=0 cpu2=0 now c
   while kill -0 "$lpid" 2>/dev/null; do
