@@ -20,6 +20,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(FISHRL_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 
 find_package(Threads REQUIRED)
+# OpenMP (GCC's libgomp) for the flow solver's row loops only (worker/cfd; FlowParams::threads).
+find_package(OpenMP REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(cppzmq REQUIRED)
 find_package(spdlog REQUIRED)

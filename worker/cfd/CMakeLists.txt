@@ -18,7 +18,9 @@ add_library(fishrl_cfd STATIC
   colormap.cpp)
 # Headers are included as "cfd/flow.h".
 target_include_directories(fishrl_cfd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(fishrl_cfd PUBLIC Threads::Threads PRIVATE PNG::PNG spdlog::spdlog)
+# OpenMP compiles this library's row loops only (-fopenmp stays private; consumers just link libgomp, which
+# LibTorch links anyway). One thread by default: parallel.h runs a loop outside OpenMP then.
+target_link_libraries(fishrl_cfd PUBLIC Threads::Threads PRIVATE PNG::PNG spdlog::spdlog OpenMP::OpenMP_CXX)
 # -O3 vectorises the stencil loops. -fno-trapping-math lets GCC if-convert the selects (upwind,
 # solid mask) into vector blends and -fno-math-errno inlines sqrt; neither changes a result (no
 # -ffast-math, no reassociation). GCC does contract a*b+c into FMA here (C++ defaults to

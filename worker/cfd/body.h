@@ -32,10 +32,15 @@ struct Box {
 };
 
 /// Abstract body: anything that answers sample(x, t). Implementations must not allocate in
-/// sample/sample_part/bounds (they are called inside the time step).
+/// sample/sample_part/bounds (they are called inside the time step). A flow with several threads calls
+/// prepare(t) once, then sample_part(k, x, t) and bounds_part(k, t) from all its threads at once.
 class Body {
  public:
   virtual ~Body() = default;
+  /// prepare(t): make sample_part(k, x, t) and bounds_part(k, t) safe to call from several threads at once
+  /// for this t (until the next prepare, or until a part's motion changes); a body without caches has
+  /// nothing to do.
+  virtual void prepare(double t) const {}
   /// num_parts() = number of parts whose loads are reported separately (≥ 1).
   virtual int num_parts() const { return 1; }
   /// sample_part(k, x, t) = (d, n, V) of part k alone.
@@ -170,8 +175,9 @@ struct RigidPart {
 /// A body of rigid parts, each with its own shape and motion (circle, foil, fish links, ...).
 /// sample_part(k) maps x to the part's frame, ξ = R(−angle)(x − origin), and returns
 /// d = shape.distance(ξ), n = R(angle) n_ξ, V = velocity + omega ẑ × (x − origin).
-/// The pose of each part is cached per (t, motion revision), so one RigidBody must not be sampled
-/// from two threads at once (one flow per thread owns its bodies).
+/// The pose of each part is cached per (t, motion revision): prepare(t) fills the caches, after which
+/// sampling at t only reads them and may run on several threads; without it, one RigidBody must not be
+/// sampled from two threads at once.
 class RigidBody : public Body {
  public:
   RigidBody() = default;
@@ -182,6 +188,8 @@ class RigidBody : public Body {
   int num_parts() const override { return int(parts_.size()); }
   BodySample sample_part(int k, Vec2 x, double t) const override;
   Box bounds_part(int k, double t) const override;
+  /// prepare(t): every part's pose at t into its cache.
+  void prepare(double t) const override;
   /// part(k) = shape and motion of part k.
   const RigidPart& part(int k) const { return parts_[k]; }
 
@@ -207,6 +215,8 @@ class BodyUnion : public Body {
   int num_parts() const override { return int(part_of_.size()); }
   BodySample sample_part(int k, Vec2 x, double t) const override;
   Box bounds_part(int k, double t) const override;
+  /// prepare(t): every member's.
+  void prepare(double t) const override;
 
  private:
   std::vector<std::shared_ptr<const Body>> members_;

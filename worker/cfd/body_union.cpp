@@ -32,6 +32,10 @@ const RigidBody::PoseCache& RigidBody::pose_of(int k, double t) const {
   return pc;
 }
 
+void RigidBody::prepare(double t) const {
+  for (int k = 0; k < num_parts(); ++k) pose_of(k, t);
+}
+
 BodySample RigidBody::sample_part(int k, Vec2 x, double t) const {
   const RigidPart& part = parts_[k];
   const PoseCache& pc = pose_of(k, t);
@@ -72,6 +76,10 @@ int BodyUnion::add(std::shared_ptr<const Body> body) {
 BodySample BodyUnion::sample_part(int k, Vec2 x, double t) const {
   const auto [m, j] = part_of_[k];
   return members_[m]->sample_part(j, x, t);
+}
+
+void BodyUnion::prepare(double t) const {
+  for (const auto& m : members_) m->prepare(t);
 }
 
 Box BodyUnion::bounds_part(int k, double t) const {

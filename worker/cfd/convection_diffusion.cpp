@@ -2,8 +2,11 @@
 //
 // For component a:  R_a = −∇·(u_a u) + ν∇²u_a  =  Σ_d (Φ_d(k) − Φ_d(k + δ_d)),  Φ from stencil.h.
 // Each face flux is computed once: x-fluxes of a row into a row buffer, y-fluxes of the row's upper
-// faces reused as the next row's lower faces.
+// faces reused as the next row's lower faces (within a thread's block of rows, see parallel.h).
+#include <algorithm>
+
 #include "cfd/flow.h"
+#include "cfd/parallel.h"
 #include "cfd/stencil.h"
 
 namespace fishrl::cfd {
@@ -31,55 +34,64 @@ void rhs_component(const float* __restrict q, const float* __restrict wx, const 
 }  // namespace
 
 void Flow::conv_diff(const std::array<Field, 2>& q, double dt_g) {
-  const int sx = lay_.sx;
-  for (int a = 0; a < 2; ++a) {
-    int i0, i1, j0, j1;
-    face_range(a, 0, i0, i1);
-    face_range(a, 1, j0, j1);
-    const int sa = a == 0 ? 1 : sx;
-    auto run = [&](auto scheme) {
-      using S = decltype(scheme);
-      rhs_component<S>(q[a].data(), q[0].data(), q[1].data(), u0_[a].data(), V_[a].data(), f_[a].data(), sx,
-                       sa, i0, i1, j0, j1, float(nu_g_), float(dt_g), flux_x_.data(), flux_lo_.data(),
-                       flux_hi_.data());
-    };
-    if (prm_.convection == Convection::Quick)
-      run(Quick{});
-    else
-      run(Central{});
-  }
+  const int sx = lay_.sx, G = lay_.g;
+  // Rows [G, G + ny) hold every updated face of both components; each thread takes a block of rows with
+  // its own flux buffers and computes the lower y-fluxes of its first row itself (the same numbers the
+  // row below would have passed up).
+  for_rows(threads_, G, G + lay_.ny, long(lay_.nx) * lay_.ny * 2, [&](int ja, int jb, int t) {
+    float* fx = flux_.data() + std::size_t(3 * t) * (sx + 2);
+    for (int a = 0; a < 2; ++a) {
+      int i0, i1, j0, j1;
+      face_range(a, 0, i0, i1);
+      face_range(a, 1, j0, j1);
+      j0 = std::max(j0, ja), j1 = std::min(j1, jb);
+      if (j0 >= j1) continue;
+      const int sa = a == 0 ? 1 : sx;
+      auto run = [&](auto scheme) {
+        using S = decltype(scheme);
+        rhs_component<S>(q[a].data(), q[0].data(), q[1].data(), u0_[a].data(), V_[a].data(), f_[a].data(), sx,
+                         sa, i0, i1, j0, j1, float(nu_g_), float(dt_g), fx, fx + (sx + 2), fx + 2 * (sx + 2));
+      };
+      if (prm_.convection == Convection::Quick)
+        run(Quick{});
+      else
+        run(Central{});
+    }
+  });
 }
 
 // u = V + μ0 f + μ1·∂n f with f = u* − V (predictor); corrector: u = ½(u + that).
 void Flow::bdim_blend(bool corrector) {
-  const int sx = lay_.sx;
-  for (int a = 0; a < 2; ++a) {
-    int i0, i1, j0, j1;
-    face_range(a, 0, i0, i1);
-    face_range(a, 1, j0, j1);
-    const float* __restrict f = f_[a].data();
-    const float* __restrict V = V_[a].data();
-    const float* __restrict m0 = mu0_[a].data();
-    float* __restrict u = u_[a].data();
-    for (int j = j0; j < j1; ++j) {
-      const int r = j * sx;
-      if (corrector)
-        for (int k = r + i0; k < r + i1; ++k) u[k] = 0.5f * (u[k] + V[k] + m0[k] * f[k]);
-      else
-        for (int k = r + i0; k < r + i1; ++k) u[k] = V[k] + m0[k] * f[k];
+  const int sx = lay_.sx, G = lay_.g;
+  // Row by row: the zeroth-moment update of a row, then (in the band) its first-moment term. f is only
+  // read, so a row's update needs no other row's.
+  for_rows(threads_, G, G + lay_.ny, long(lay_.nx) * lay_.ny * 2, [&](int ja, int jb, int) {
+    for (int a = 0; a < 2; ++a) {
+      int i0, i1, j0, j1;
+      face_range(a, 0, i0, i1);
+      face_range(a, 1, j0, j1);
+      const float* __restrict f = f_[a].data();
+      const float* __restrict V = V_[a].data();
+      const float* __restrict m0 = mu0_[a].data();
+      const float* __restrict m1x = mu1_[a][0].data();
+      const float* __restrict m1y = mu1_[a][1].data();
+      float* __restrict u = u_[a].data();
+      // μ1 is zero outside the band: add the first-moment term there only.
+      const int bi0 = std::max(i0, band_i0_), bi1 = std::min(i1, band_i1_ + 1);
+      const int bj0 = std::max(j0, band_j0_), bj1 = std::min(j1, band_j1_ + 1);
+      const float w = corrector ? 0.25f : 0.5f;  // ½ of the central difference, times ½ in the corrector
+      for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j) {
+        const int r = j * sx;
+        if (corrector)
+          for (int k = r + i0; k < r + i1; ++k) u[k] = 0.5f * (u[k] + V[k] + m0[k] * f[k]);
+        else
+          for (int k = r + i0; k < r + i1; ++k) u[k] = V[k] + m0[k] * f[k];
+        if (j < bj0 || j >= bj1) continue;
+        for (int k = r + bi0; k < r + bi1; ++k)
+          u[k] += w * (m1x[k] * (f[k + 1] - f[k - 1]) + m1y[k] * (f[k + sx] - f[k - sx]));
+      }
     }
-    // μ1 is zero outside the band: add the first-moment term there only.
-    const int bi0 = std::max(i0, band_i0_), bi1 = std::min(i1, band_i1_ + 1);
-    const int bj0 = std::max(j0, band_j0_), bj1 = std::min(j1, band_j1_ + 1);
-    const float* __restrict m1x = mu1_[a][0].data();
-    const float* __restrict m1y = mu1_[a][1].data();
-    const float w = corrector ? 0.25f : 0.5f;  // ½ of the central difference, times ½ in the corrector
-    for (int j = bj0; j < bj1; ++j) {
-      const int r = j * sx;
-      for (int k = r + bi0; k < r + bi1; ++k)
-        u[k] += w * (m1x[k] * (f[k + 1] - f[k - 1]) + m1y[k] * (f[k + sx] - f[k - sx]));
-    }
-  }
+  });
 }
 
 }  // namespace fishrl::cfd

@@ -6,25 +6,29 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
+#include "cfd/parallel.h"
 #include "cfd/reduce.h"
 
 namespace fishrl::cfd {
 namespace {
-// Thread CPU time: the split of a step is not inflated by other processes sharing the core.
+// The step timers' clock (see StepTimers): this thread's CPU time with one thread, wall time with several.
 struct Clock {
-  static double now() {
+  clockid_t id;
+  explicit Clock(int threads) : id(threads > 1 ? CLOCK_MONOTONIC : CLOCK_THREAD_CPUTIME_ID) {}
+  double now() const {
     timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    clock_gettime(id, &ts);
     return double(ts.tv_sec) * 1e9 + double(ts.tv_nsec);
   }
+  double ns_since(double& t0) const {
+    const double t1 = now();
+    const double ns = t1 - t0;
+    t0 = t1;
+    return ns;
+  }
 };
-double ns_since(double& t0) {
-  const double t1 = Clock::now();
-  const double ns = t1 - t0;
-  t0 = t1;
-  return ns;
-}
 }  // namespace
 
 const char* to_string(FlowStatus s) {
@@ -45,6 +49,10 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
       prm_.eps <= 0)
     throw std::invalid_argument(
         "FlowParams: need nx, ny >= 8, cells_per_length > 0, nu >= 0, cfl > 0, eps > 0");
+  if (prm_.threads < 1 || prm_.threads > kMaxThreads || prm_.parallel_min_cells < 0)
+    throw std::invalid_argument("FlowParams: threads must be 1.." + std::to_string(kMaxThreads) + " (got " +
+                                std::to_string(prm_.threads) + ") and parallel_min_cells >= 0");
+  threads_ = {prm_.threads, prm_.parallel_min_cells};
   h_ = 1.0 / prm_.cells_per_length;
   nu_g_ = prm_.nu / h_;
   px_ = prm_.bx == BoundaryX::Periodic;
@@ -64,9 +72,11 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
   for (int i = 0; i < lay_.sx; ++i) {
     if (!py_) mu0_[1][G * lay_.sx + i] = 0.f, mu0_[1][(G + lay_.ny) * lay_.sx + i] = 0.f;
   }
-  flux_x_.assign(lay_.sx + 2, 0.f), flux_lo_.assign(lay_.sx + 2, 0.f), flux_hi_.assign(lay_.sx + 2, 0.f);
+  flux_.assign(std::size_t(3 * prm_.threads) * (lay_.sx + 2), 0.f);
+  cfl_parts_.assign(std::size_t(prm_.threads), CflPart{});
+  load_rows_.assign(std::size_t(lay_.ny), {});
   pois_ = std::make_unique<MultiLevelPoisson>(lay_, px_, py_, mu0_[0].data(), mu0_[1].data(), p_.data(),
-                                              sigma_.data());
+                                              sigma_.data(), threads_);
   if (pois_->levels() < 3)
     throw std::invalid_argument(
         "FlowParams: nx and ny must be a·2^n with at least 3 multigrid levels (e.g. 576 x 288)");
@@ -134,7 +144,9 @@ int Flow::face_range(int a, int dir, int& lo, int& hi) const {
 }
 
 FlowStatus Flow::step(double dt) {
-  double t0 = Clock::now();
+  const Clock clock(threads_.count);
+  auto ns_since = [&](double& t) { return clock.ns_since(t); };
+  double t0 = clock.now();
   const double dt_g = dt / h_;
   const double t1 = t_ + dt;
   if (body_ && prm_.remeasure) {
@@ -142,8 +154,10 @@ FlowStatus Flow::step(double dt) {
     pois_->update();
   }
   timers_.measure_ns += ns_since(t0);
-  std::copy(u_[0].begin(), u_[0].end(), u0_[0].begin());
-  std::copy(u_[1].begin(), u_[1].end(), u0_[1].begin());
+  for_rows(threads_, 0, lay_.sy, 2 * long(lay_.size()), [&](int ja, int jb, int) {
+    for (int a = 0; a < 2; ++a)
+      std::copy(u_[a].begin() + ja * lay_.sx, u_[a].begin() + jb * lay_.sx, u0_[a].begin() + ja * lay_.sx);
+  });
   timers_.rest_ns += ns_since(t0);
   // Predictor.
   conv_diff(u0_, dt_g);
@@ -183,23 +197,31 @@ FlowStatus Flow::advance_to(double t_end) {
   return FlowStatus::Ok;
 }
 
-// dt_g = cfl / (max_cell Σ outflow + 5 ν_g); NonFinite / VelocityLimit if a velocity is bad.
+// dt_g = cfl / (max_cell Σ outflow + 5 ν_g); NonFinite / VelocityLimit if a velocity is bad. A max and an
+// "any" over rows: the threads' shares combine exactly in any order.
 FlowStatus Flow::check_and_cfl() {
   const int sx = lay_.sx, nx = lay_.nx;
   const float lim = float(prm_.velocity_limit);
-  MaxCheck acc;
-  float* __restrict out = flux_x_.data();
-  for (int j = 0; j < lay_.ny; ++j) {
-    const int k0 = lay_.cell(0, j);
-    const float* __restrict u = u_[0].data() + k0;
-    const float* __restrict v = u_[1].data() + k0;
-    for (int i = 0; i < nx; ++i)
-      out[i] =
-          std::max(0.f, u[i + 1]) + std::max(0.f, -u[i]) + std::max(0.f, v[i + sx]) + std::max(0.f, -v[i]);
-    acc.add(out, u, nx, lim);
-    acc.add(out, v, nx, lim);
-  }
-  if (acc.any_bad()) {
+  std::fill(cfl_parts_.begin(), cfl_parts_.end(), CflPart{});
+  for_rows(threads_, 0, lay_.ny, long(nx) * lay_.ny, [&](int ja, int jb, int t) {
+    MaxCheck acc;
+    float* __restrict out = flux_.data() + std::size_t(3 * t) * (sx + 2);
+    for (int j = ja; j < jb; ++j) {
+      const int k0 = lay_.cell(0, j);
+      const float* __restrict u = u_[0].data() + k0;
+      const float* __restrict v = u_[1].data() + k0;
+      for (int i = 0; i < nx; ++i)
+        out[i] =
+            std::max(0.f, u[i + 1]) + std::max(0.f, -u[i]) + std::max(0.f, v[i + sx]) + std::max(0.f, -v[i]);
+      acc.add(out, u, nx, lim);
+      acc.add(out, v, nx, lim);
+    }
+    cfl_parts_[t] = {acc.max(), acc.any_bad()};
+  });
+  float fmax = 0;
+  bool bad = false;
+  for (const CflPart& c : cfl_parts_) fmax = c.max > fmax ? c.max : fmax, bad |= c.bad;
+  if (bad) {
     for (int j = 0; j < lay_.ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const int k = lay_.cell(i, j);
@@ -207,7 +229,6 @@ FlowStatus Flow::check_and_cfl() {
       }
     return FlowStatus::VelocityLimit;
   }
-  const float fmax = acc.max();
   if (!std::isfinite(fmax)) return FlowStatus::NonFinite;
   dt_cfl_g_ = prm_.cfl / (double(fmax) + 5 * nu_g_ + 1e-12);
   return FlowStatus::Ok;

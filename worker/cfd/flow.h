@@ -44,14 +44,17 @@ struct FlowParams {
   Convection convection = Convection::Quick;
   BoundaryX bx = BoundaryX::InflowOutflow;
   BoundaryY by = BoundaryY::FreeSlip;
-  double velocity_limit = 20.0;  ///< a run whose |u| exceeds this (in U) stops with VelocityLimit
+  double velocity_limit = 20.0;    ///< a run whose |u| exceeds this (in U) stops with VelocityLimit
   double poisson_tol = 1e-4;       ///< rms divergence residual per cell (U)
   double poisson_max_ratio = 100;  ///< and max |residual| < this · poisson_tol (a guard against local errors)
-  int poisson_max_cycles = 32;   ///< V-cycles per projection at most
-  int poisson_min_cycles = 1;    ///< V-cycles per projection at least (0 lets p lag a step: noisy forces)
-  Vec2 origin{0, 0};             ///< position of the lower-left domain corner
-  bool remeasure = true;         ///< re-measure the body every step (false: static body)
-  bool integrate_loads = false;  ///< accumulate ∫F dt, ∫M dt, ∫P dt per part over every sub-step
+  int poisson_max_cycles = 32;     ///< V-cycles per projection at most
+  int poisson_min_cycles = 1;      ///< V-cycles per projection at least (0 lets p lag a step: noisy forces)
+  Vec2 origin{0, 0};               ///< position of the lower-left domain corner
+  bool remeasure = true;           ///< re-measure the body every step (false: static body)
+  bool integrate_loads = false;    ///< accumulate ∫F dt, ∫M dt, ∫P dt per part over every sub-step
+  /// Threads of this flow's row loops, 1..256 (OpenMP; the results are bit-identical for every count).
+  int threads = 1;
+  long parallel_min_cells = 8192;  ///< loops over fewer cells (coarse multigrid levels) stay on one thread
   /// nu_from_re(Re, length, U) = U length / Re.
   static double nu_from_re(double re, double length = 1.0, double u = 1.0) { return u * length / re; }
 };
@@ -72,7 +75,9 @@ struct PartLoads {
   Vec2 force() const { return pressure_force + viscous_force; }
 };
 
-/// Wall-clock split of the time steps so far (nanoseconds), for the benchmark.
+/// Time split of the time steps so far (nanoseconds), for the benchmark: CPU time of the calling thread with
+/// one thread (not inflated by other processes sharing the core), wall time with several (the calling
+/// thread's CPU time would miss the others' work).
 struct StepTimers {
   double measure_ns = 0;     ///< body measurement (μ0, μ1, V) and multigrid coefficient update
   double momentum_ns = 0;    ///< convection–diffusion and the BDIM blend
@@ -110,7 +115,7 @@ class Flow {
   double cfl_dt() const { return dt_cfl_g_ * h_; }
 
   /// time() = simulated time; steps() = time steps taken; params() = the construction parameters;
-  /// h() = cell size 1/cells_per_length; timers() = accumulated CPU time split of the steps.
+  /// h() = cell size 1/cells_per_length; timers() = accumulated time split of the steps (StepTimers).
   double time() const { return t_; }
   long steps() const { return timers_.steps; }
   const FlowParams& params() const { return prm_; }
@@ -125,6 +130,7 @@ class Flow {
   /// from kernel-weighted sums over cells near the part: F_p = −Σ p n kern(d) Δx and
   /// F_v = Σ 2ν S·n kern(d − ε) Δx (d in cells; see forces.cpp). Each cell counts for the nearest
   /// part only, so the parts' loads add up to the union's and hidden (overlapping) surface is skipped.
+  /// Uses the flow's row scratch (and its threads): call it from one thread at a time.
   PartLoads loads(int part, Vec2 about) const;
   /// total_loads(about) = the sum of loads(k, about) over all parts.
   PartLoads total_loads(Vec2 about) const;
@@ -185,7 +191,14 @@ class Flow {
   StepTimers timers_;
   std::vector<PartLoads> integrals_;  // sized in the constructor / set_body
   void accumulate_loads(double dt);
-  std::vector<float> flux_x_, flux_lo_, flux_hi_;  // row buffers of convection–diffusion
+  ThreadPolicy threads_;     // from prm_.threads, prm_.parallel_min_cells (parallel.h)
+  std::vector<float> flux_;  // 3 row buffers per thread: convection–diffusion fluxes, the CFL pass
+  struct CflPart {           // one thread's share of the CFL and health pass
+    float max = 0;
+    bool bad = false;
+  };
+  std::vector<CflPart> cfl_parts_;                        // one per thread
+  mutable std::vector<std::array<double, 7>> load_rows_;  // loads(): each row's partial sums
   // Index box of faces touched by the last measure (reset to fluid before the next).
   int band_i0_ = 0, band_i1_ = -1, band_j0_ = 0, band_j1_ = -1;
   bool px_, py_;

@@ -8,11 +8,14 @@
 // Re 100 cylinder, see docs/cfd.md).
 // Each cell counts for the nearest part only (smallest d), so the parts' loads add up to the
 // union's and where two links overlap at a joint neither counts the surface hidden in the other.
+// Sums are kept per row and the rows added in row order, so the loads do not depend on the thread count.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "cfd/flow.h"
 #include "cfd/kernel.h"
+#include "cfd/parallel.h"
 
 namespace fishrl::cfd {
 
@@ -26,13 +29,19 @@ PartLoads Flow::loads(int part, Vec2 about) const {
   const int i1 = std::min(lay_.nx - 1, int(std::floor((b.hi.x + m - prm_.origin.x) / h_)));
   const int j0 = std::max(0, int(std::floor((b.lo.y - m - prm_.origin.y) / h_)));
   const int j1 = std::min(lay_.ny - 1, int(std::floor((b.hi.y + m - prm_.origin.y) / h_)));
+  if (i1 < i0 || j1 < j0) return out;
   const int nparts = body_->num_parts();
+  Box boxes[64];  // the other parts' boxes, for the nearest-part test
+  for (int o = 0; o < std::min(nparts, 64); ++o) boxes[o] = body_->bounds_part(o, t_);
   const double eps = prm_.eps;
   const double two_nu = 2 * nu_g_;  // 2ν_g S_g = physical stress (ν_g = ν/h, S_g = S h)
   const float* u = u_[0].data();
   const float* v = u_[1].data();
-  double fpx = 0, fpy = 0, fvx = 0, fvy = 0, mz = 0, pw = 0, pwp = 0;
-  for (int j = j0; j <= j1; ++j)
+  body_->prepare(t_);
+  // Each row's sums on its own (rows in parallel, parallel.h), then the rows added in order.
+  const long work = long(i1 - i0 + 1) * (j1 - j0 + 1) * kSampleWork;
+  for_each_row(threads_, j0, j1 + 1, work, [&](int j, int) {
+    double fpx = 0, fpy = 0, fvx = 0, fvy = 0, mz = 0, pw = 0, pwp = 0;
     for (int i = i0; i <= i1; ++i) {
       const Vec2 x = cell_centre(i, j);
       const BodySample s = body_->sample_part(part, x, t_);
@@ -45,7 +54,7 @@ PartLoads Flow::loads(int part, Vec2 about) const {
       bool mine = true;
       for (int o = 0; o < nparts && mine; ++o) {
         if (o == part) continue;
-        const Box bo = body_->bounds_part(o, t_);
+        const Box bo = o < 64 ? boxes[o] : body_->bounds_part(o, t_);
         if (x.x < bo.lo.x - m || x.x > bo.hi.x + m || x.y < bo.lo.y - m || x.y > bo.hi.y + m) continue;
         const double dog = body_->sample_part(o, x, t_).d / h_;
         mine = o < part ? dog > dg : dog >= dg;
@@ -66,11 +75,16 @@ PartLoads Flow::loads(int part, Vec2 about) const {
       pw -= dot(dF, s.V);
       pwp -= dot(dFp, s.V);
     }
-  out.pressure_force = {fpx, fpy};
-  out.viscous_force = {fvx, fvy};
-  out.moment = mz;
-  out.power = pw;
-  out.pressure_power = pwp;
+    load_rows_[j] = {fpx, fpy, fvx, fvy, mz, pw, pwp};
+  });
+  std::array<double, 7> sum{};
+  for (int j = j0; j <= j1; ++j)
+    for (int c = 0; c < 7; ++c) sum[c] += load_rows_[j][c];
+  out.pressure_force = {sum[0], sum[1]};
+  out.viscous_force = {sum[2], sum[3]};
+  out.moment = sum[4];
+  out.power = sum[5];
+  out.pressure_power = sum[6];
   return out;
 }
 

@@ -35,6 +35,15 @@ struct AlignedAllocator {
 /// A scalar field: contiguous float32 storage over a Layout (no grid metrics stored).
 using Field = std::vector<float, AlignedAllocator<float>>;
 
+/// The most threads one solver takes (FlowParams::threads, the tools' --threads).
+inline constexpr int kMaxThreads = 256;
+
+/// The threads of one solver's row loops (parallel.h; results do not depend on them, docs/cfd.md).
+struct ThreadPolicy {
+  int count = 1;          ///< threads per solver; 1 runs every loop on the calling thread, outside OpenMP
+  long min_cells = 8192;  ///< a loop over fewer cells stays on the calling thread (a fork and join cost ~µs)
+};
+
 /// Index arithmetic of one grid level.
 struct Layout {
   int nx = 0, ny = 0;  ///< interior cells

@@ -3,13 +3,15 @@
 // For every face within (2 + ε) cells of a part's bounding box: d, n, V = the part's sample at the
 // face; the union keeps the smallest d. Then μ0 = kern0(d/ε), μ1_aj = ε kern1(d/ε) n_j, V_a = V·e_a.
 // Faces touched last time are reset to fluid (μ0 = 1, μ1 = 0, V = 0) first, so the cost follows
-// the body, not the domain. The distance scratch reuses the f arrays (free between steps).
+// the body, not the domain. The distance scratch reuses the f arrays (free between steps). Rows of the
+// box are measured in parallel (parallel.h): each face's value depends on that face alone.
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "cfd/flow.h"
 #include "cfd/kernel.h"
+#include "cfd/parallel.h"
 
 namespace fishrl::cfd {
 
@@ -35,13 +37,16 @@ void Flow::measure(double t) {
     return f;
   };
   // 1. Reset the previous band to fluid.
-  for (int a = 0; a < 2; ++a) {
-    const auto [i0, i1, j0, j1] = interior_faces(a, band_i0_, band_i1_, band_j0_, band_j1_);
-    for (int j = j0; j < j1; ++j)
-      for (int k = j * sx + i0; k < j * sx + i1; ++k) {
-        mu0_[a][k] = 1.f, V_[a][k] = 0.f, mu1_[a][0][k] = 0.f, mu1_[a][1][k] = 0.f;
-      }
-  }
+  const long band_faces = 2L * (band_i1_ - band_i0_ + 1) * (band_j1_ - band_j0_ + 1);
+  for_rows(threads_, band_j0_, band_j1_ + 1, band_faces, [&](int ja, int jb, int) {
+    for (int a = 0; a < 2; ++a) {
+      const auto [i0, i1, j0, j1] = interior_faces(a, band_i0_, band_i1_, band_j0_, band_j1_);
+      for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j)
+        for (int k = j * sx + i0; k < j * sx + i1; ++k) {
+          mu0_[a][k] = 1.f, V_[a][k] = 0.f, mu1_[a][0][k] = 0.f, mu1_[a][1][k] = 0.f;
+        }
+    }
+  });
   band_i0_ = 0, band_i1_ = -1, band_j0_ = 0, band_j1_ = -1;
   if (!body_) return;
   const double eps = prm_.eps;
@@ -67,23 +72,28 @@ void Flow::measure(double t) {
   }
   if (ui1 < ui0 || uj1 < uj0) return;
   band_i0_ = ui0, band_i1_ = ui1, band_j0_ = uj0, band_j1_ = uj1;
-  // The scratch is filled on interior faces only: conv_diff overwrites exactly those before the blend reads
-  // f, while the wall and inlet faces keep f = 0, and the blend's dn f stencil reads them at the first
-  // interior faces. (Filling the whole box put inf there once a body came within 3 + eps cells of a wall:
-  // 0 * inf = NaN in one step, found as TPPO's "flow: non-finite" slide into the bottom wall.)
+  // 3. Row by row of the union box (rows are independent; their costs differ, so they are dealt out one at
+  // a time): first the distance scratch, then every part on its faces in this row, in part order, the
+  // nearest winning (a tie keeps the lower part). The scratch is filled on interior faces only:
+  // conv_diff overwrites exactly those before the blend reads f, while the wall and inlet faces keep
+  // f = 0, and the blend's dn f stencil reads them at the first interior faces. (Filling the whole box put
+  // inf there once a body came within 3 + eps cells of a wall: 0 * inf = NaN in one step, found as TPPO's
+  // "flow: non-finite" slide into the bottom wall.)
   const float inf = std::numeric_limits<float>::infinity();
-  for (int a = 0; a < 2; ++a) {
-    const auto [i0, i1, j0, j1] = interior_faces(a, ui0, ui1, uj0, uj1);
-    for (int j = j0; j < j1 && i0 < i1; ++j)
-      std::fill(f_[a].data() + j * sx + i0, f_[a].data() + j * sx + i1, inf);
-  }
-  // 3. Sample every part on the faces of its box; the nearest part wins.
-  for (int part = 0; part < nparts; ++part) {
-    const IBox ib = part < 64 ? boxes[part] : IBox{ui0, ui1, uj0, uj1};
+  body_->prepare(t);
+  const long work = 2L * (ui1 - ui0 + 1) * (uj1 - uj0 + 1) * kSampleWork;
+  for_each_row(threads_, uj0, uj1 + 1, work, [&](int j, int) {
     for (int a = 0; a < 2; ++a) {
-      const auto [i0, i1, j0, j1] = interior_faces(a, ib.i0, ib.i1, ib.j0, ib.j1);
-      float* dbest = f_[a].data();
-      for (int j = j0; j < j1; ++j)
+      const auto [i0, i1, j0, j1] = interior_faces(a, ui0, ui1, uj0, uj1);
+      if (j >= j0 && j < j1 && i0 < i1)
+        std::fill(f_[a].data() + j * sx + i0, f_[a].data() + j * sx + i1, inf);
+    }
+    for (int part = 0; part < nparts; ++part) {
+      const IBox ib = part < 64 ? boxes[part] : IBox{ui0, ui1, uj0, uj1};
+      for (int a = 0; a < 2; ++a) {
+        const auto [i0, i1, j0, j1] = interior_faces(a, ib.i0, ib.i1, ib.j0, ib.j1);
+        if (j < j0 || j >= j1) continue;
+        float* dbest = f_[a].data();
         for (int i = i0; i < i1; ++i) {
           const int k = j * sx + i;
           const BodySample s = body_->sample_part(part, face_pos(a, i, j), t);
@@ -96,8 +106,9 @@ void Flow::measure(double t) {
           mu1_[a][1][k] = float(m1 * s.n.y);
           V_[a][k] = float(a == 0 ? s.V.x : s.V.y);
         }
+      }
     }
-  }
+  });
 }
 
 void Flow::remeasure() {

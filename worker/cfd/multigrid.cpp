@@ -4,20 +4,29 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cfd/parallel.h"
 #include "cfd/reduce.h"
 
 namespace fishrl::cfd {
 
 template <class T>
 MultiLevelPoissonT<T>::MultiLevelPoissonT(const Layout& fine, bool periodic_x, bool periodic_y, T* Lx, T* Ly,
-                                          T* x, T* b)
-    : px_(periodic_x), py_(periodic_y) {
+                                          T* x, T* b, ThreadPolicy threads)
+    : px_(periodic_x), py_(periodic_y), threads_(threads) {
+  threads_.count = std::clamp(threads_.count, 1, kMaxThreads);
+  const std::size_t nt = std::size_t(threads_.count);
+  auto per_row = [&](Level& lv) {
+    lv.row.assign(2 * nt * std::size_t(lv.lay.sx), T(0));  // two row buffers per thread for the smoother
+    lv.row_sum.assign(std::size_t(lv.lay.ny), 0.0);
+    lv.row_max.assign(std::size_t(lv.lay.ny), 0.0);
+    lv.row_active.assign(std::size_t(lv.lay.ny + 1), 0);
+  };
   Level l0;
   l0.lay = fine;
   l0.Lx = Lx, l0.Ly = Ly, l0.x = x, l0.b = b;
   l0.iD.assign(fine.size(), T(0));
   l0.r.assign(fine.size(), T(0));
-  l0.row.assign(2 * std::size_t(fine.sx), T(0));  // two row buffers for the smoother
+  per_row(l0);
   levels_.push_back(std::move(l0));
   int nx = fine.nx, ny = fine.ny;
   while (nx % 2 == 0 && ny % 2 == 0 && nx / 2 >= 4 && ny / 2 >= 4) {
@@ -26,7 +35,8 @@ MultiLevelPoissonT<T>::MultiLevelPoissonT(const Layout& fine, bool periodic_x, b
     c.lay = Layout(nx, ny, 1);
     const std::size_t n = c.lay.size();
     c.own_Lx.assign(n, T(0)), c.own_Ly.assign(n, T(0)), c.own_x.assign(n, T(0)), c.own_b.assign(n, T(0));
-    c.iD.assign(n, T(0)), c.r.assign(n, T(0)), c.row.assign(2 * std::size_t(c.lay.sx), T(0));
+    c.iD.assign(n, T(0)), c.r.assign(n, T(0));
+    per_row(c);
     levels_.push_back(std::move(c));
   }
   for (std::size_t l = 1; l < levels_.size(); ++l) {
@@ -65,27 +75,37 @@ void MultiLevelPoissonT<T>::update() {
   for (std::size_t l = 0; l < levels_.size(); ++l) {
     Level& c = levels_[l];
     const Layout& L = c.lay;
+    const long cells = long(L.nx) * L.ny;
     if (l > 0) {
       const Level& f = levels_[l - 1];
       const Layout& F = f.lay;
-      for (int j = 0; j < L.ny; ++j)
-        for (int i = 0; i <= L.nx; ++i)
-          c.Lx[L.cell(i, j)] = T(0.5) * (f.Lx[F.cell(2 * i, 2 * j)] + f.Lx[F.cell(2 * i, 2 * j + 1)]);
-      for (int j = 0; j <= L.ny; ++j)
-        for (int i = 0; i < L.nx; ++i)
-          c.Ly[L.cell(i, j)] = T(0.5) * (f.Ly[F.cell(2 * i, 2 * j)] + f.Ly[F.cell(2 * i + 1, 2 * j)]);
+      for_rows(threads_, 0, L.ny + 1, cells, [&](int ja, int jb, int) {
+        for (int j = ja; j < jb; ++j) {
+          if (j < L.ny)
+            for (int i = 0; i <= L.nx; ++i)
+              c.Lx[L.cell(i, j)] = T(0.5) * (f.Lx[F.cell(2 * i, 2 * j)] + f.Lx[F.cell(2 * i, 2 * j + 1)]);
+          for (int i = 0; i < L.nx; ++i)
+            c.Ly[L.cell(i, j)] = T(0.5) * (f.Ly[F.cell(2 * i, 2 * j)] + f.Ly[F.cell(2 * i + 1, 2 * j)]);
+        }
+      });
     }
     fill_ghosts(c, c.Lx);
     fill_ghosts(c, c.Ly);
-    c.active = 0;
-    for (int j = 0; j < L.ny; ++j)
-      for (int i = 0; i < L.nx; ++i) {
-        const int k = L.cell(i, j);
-        const T D = -((c.Lx[k] + c.Lx[k + 1]) + (c.Ly[k] + c.Ly[k + L.sx]));
-        const bool on = D < -T(1e-5);
-        c.iD[k] = on ? T(1) / D : T(0);
-        c.active += on;
+    for_rows(threads_, 0, L.ny, cells, [&](int ja, int jb, int) {
+      for (int j = ja; j < jb; ++j) {
+        int n = 0;
+        for (int i = 0; i < L.nx; ++i) {
+          const int k = L.cell(i, j);
+          const T D = -((c.Lx[k] + c.Lx[k + 1]) + (c.Ly[k] + c.Ly[k + L.sx]));
+          const bool on = D < -T(1e-5);
+          c.iD[k] = on ? T(1) / D : T(0);
+          n += on;
+        }
+        c.row_active[j] = n;
       }
+    });
+    c.active = 0;
+    for (int j = 0; j < L.ny; ++j) c.active += c.row_active[j];
   }
 }
 
@@ -117,21 +137,19 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
   const T* __restrict Lx = lv.Lx;
   const T* __restrict Ly = lv.Ly;
   const T* __restrict iD = lv.iD.data();
-  T* __restrict tmp0 = lv.row.data();
-  T* __restrict tmp1 = tmp0 + sx;
   // First row of the reflected upper half (an odd ny needs none: its chequerboard is mirror-symmetric).
   const bool split = ny % 2 == 0;
   const int jc = split ? ny / 2 : ny;
   const bool exact_pair = &lv == &levels_.front();
-  auto compute = [&](int j) {
+  auto compute = [&](int j, T* __restrict out) {
     const int k0 = L.cell(0, j);
     for (int i = 0; i < nx; ++i) {
       const int k = k0 + i;
       const T off = (Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1]) + (Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx]);
-      tmp0[i] = iD[k] * (b[k] - off);
+      out[i] = iD[k] * (b[k] - off);
     }
   };
-  auto compute_pair = [&] {
+  auto compute_pair = [&](T* __restrict out0, T* __restrict out1) {
     const int ka0 = L.cell(0, jc - 1), kb0 = ka0 + sx;
     for (int i = 0; i < nx; ++i) {
       const int ka = ka0 + i, kb = kb0 + i;
@@ -144,11 +162,11 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
         const T q = (c * c) * (ia * ib);
         const bool ok = q < T(0.999);
         const T inv = ok ? T(1) / (T(1) - q) : T(1);
-        tmp0[i] = ok ? ia * (ra - (c * ib) * rb) * inv : ia * (ra - c * x[kb]);
-        tmp1[i] = ok ? ib * (rb - (c * ia) * ra) * inv : ib * (rb - c * x[ka]);
+        out0[i] = ok ? ia * (ra - (c * ib) * rb) * inv : ia * (ra - c * x[kb]);
+        out1[i] = ok ? ib * (rb - (c * ia) * ra) * inv : ib * (rb - c * x[ka]);
       } else {
-        tmp0[i] = ia * (ra - c * x[kb]);
-        tmp1[i] = ib * (rb - c * x[ka]);
+        out0[i] = ia * (ra - c * x[kb]);
+        out1[i] = ib * (rb - c * x[ka]);
       }
     }
   };
@@ -162,24 +180,61 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
       for (int g = L.g + nx; g < sx; ++g) r[g] = r[g - nx];
     }
   };
-  for (int s = 0; s < sweeps; ++s)
-    for (int colour = 0; colour < 2; ++colour) {
-      fill_ghosts(lv, x);  // periodic ghost rows hold the old values across the wrap (a Jacobi pair)
-      for (int j = 0; j < ny; ++j) {
-        if (split && j + 1 == jc) {
-          compute_pair();
-          store(j, colour, tmp0);
-          store(j + 1, colour, tmp1);
-          ++j;
-        } else {
-          compute(j);
-          store(j, colour, tmp0);
-        }
+  // relax(ja, jb, colour, t): the cells of one colour in rows [ja, jb), the centre pair (jc − 1, jc)
+  // together; t picks the thread's row buffers.
+  auto relax = [&](int ja, int jb, int colour, int t) {
+    T* __restrict tmp0 = lv.row.data() + 2 * std::size_t(t) * sx;
+    T* __restrict tmp1 = tmp0 + sx;
+    for (int j = ja; j < jb; ++j) {
+      if (split && j + 1 == jc) {
+        compute_pair(tmp0, tmp1);
+        store(j, colour, tmp0);
+        store(j + 1, colour, tmp1);
+        ++j;
+      } else {
+        compute(j, tmp0);
+        store(j, colour, tmp0);
       }
     }
+  };
+  // The rows of one colour are independent: a cell of the colour reads only cells of the other colour
+  // (and the pair its partner, relaxed by the same thread), so any split of the rows gives the same
+  // values. A thread takes whole units (a row, or the centre pair), at least two. A row's store rewrites
+  // its other-colour cells with their own values (a vector blend) and the rows beside it read them, so a
+  // thread's last unit waits until every thread's other units are done (phase 2): no row is then read while
+  // another thread writes it.
+  const int units = split ? ny - 1 : ny;
+  auto unit_row = [&](int u) { return split && u >= jc ? u + 1 : u; };
+  const int team = team_size(threads_, units, long(nx) * ny, 2);
+  if (team <= 1) {
+    for (int s = 0; s < sweeps; ++s)
+      for (int colour = 0; colour < 2; ++colour) {
+        fill_ghosts(lv, x);  // periodic ghost rows hold the old values across the wrap (a Jacobi pair)
+        run_body(relax, 0, ny, colour, 0);
+      }
+    return;
+  }
+#pragma omp parallel num_threads(team)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const int ua = int(long(units) * t / nt), ub = int(long(units) * (t + 1) / nt);
+    const int ra = unit_row(ua), rl = unit_row(ub - 1), rb = unit_row(ub);
+    for (int s = 0; s < sweeps; ++s)
+      for (int colour = 0; colour < 2; ++colour) {
+        if (px_ || py_) {
+#pragma omp single
+          fill_ghosts(lv, x);
+        }
+        run_body(relax, ra, rl, colour, t);  // phase 1: all but the last unit
+#pragma omp barrier
+        run_body(relax, rl, rb, colour, t);  // phase 2: the last unit
+#pragma omp barrier
+      }
+  }
 }
 
-// r = b − A x (0 in solid cells); optionally its rms over active cells and max |r|.
+// r = b − A x (0 in solid cells); optionally its rms over active cells and max |r| (per-row partials,
+// rows added in order).
 template <class T>
 void MultiLevelPoissonT<T>::residual(Level& lv, double* rms, double* rmax) {
   const Layout& L = lv.lay;
@@ -191,22 +246,29 @@ void MultiLevelPoissonT<T>::residual(Level& lv, double* rms, double* rmax) {
   const T* __restrict Ly = lv.Ly;
   const T* __restrict iD = lv.iD.data();
   T* __restrict r = lv.r.data();
-  SumSqMax<T> acc;
   const int nx = L.nx, ny = L.ny;
   const bool want = rms || rmax;
-  for (int j = 0; j < ny; ++j) {
-    const int k0 = L.cell(0, j);
-    for (int k = k0; k < k0 + nx; ++k) {
-      const T sum = (Lx[k] + Lx[k + 1]) + (Ly[k] + Ly[k + sx]);
-      const T Ax = (Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1]) + (Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx]) -
-                   sum * x[k];
-      const T res = b[k] - Ax;
-      r[k] = res * T(iD[k] != T(0));
+  for_rows(threads_, 0, ny, long(nx) * ny, [&](int ja, int jb, int) {
+    for (int j = ja; j < jb; ++j) {
+      const int k0 = L.cell(0, j);
+      for (int k = k0; k < k0 + nx; ++k) {
+        const T sum = (Lx[k] + Lx[k + 1]) + (Ly[k] + Ly[k + sx]);
+        const T Ax = (Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1]) +
+                     (Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx]) - sum * x[k];
+        const T res = b[k] - Ax;
+        r[k] = res * T(iD[k] != T(0));
+      }
+      if (!want) continue;
+      SumSqMax<T> acc;
+      acc.add(r + k0, nx);
+      lv.row_sum[j] = acc.sum();
+      lv.row_max[j] = acc.max();
     }
-    if (want) acc.add(r + k0, nx);
-  }
-  const double s2 = acc.sum();
-  const double m = acc.max();
+  });
+  if (!want) return;
+  const double s2 = row_sum(lv.row_sum.data(), ny);
+  double m = 0;
+  for (int j = 0; j < ny; ++j) m = lv.row_max[j] > m ? lv.row_max[j] : m;
   if (rms) *rms = lv.active > 0 ? std::sqrt(s2 / lv.active) : 0.0;
   if (rmax) *rmax = m;
 }
@@ -214,26 +276,30 @@ void MultiLevelPoissonT<T>::residual(Level& lv, double* rms, double* rmax) {
 template <class T>
 void MultiLevelPoissonT<T>::restrict_to(const Level& f, Level& c) {
   const Layout &F = f.lay, &C = c.lay;
-  for (int j = 0; j < C.ny; ++j) {
-    const T* r0 = f.r.data() + F.cell(0, 2 * j);
-    const T* r1 = r0 + F.sx;
-    T* bc = c.b + C.cell(0, j);
-    T* xc = c.x + C.cell(0, j);
-    for (int i = 0; i < C.nx; ++i) {
-      bc[i] = (r0[2 * i] + r0[2 * i + 1]) + (r1[2 * i] + r1[2 * i + 1]);
-      xc[i] = T(0);
+  for_rows(threads_, 0, C.ny, long(F.nx) * F.ny, [&](int ja, int jb, int) {
+    for (int j = ja; j < jb; ++j) {
+      const T* r0 = f.r.data() + F.cell(0, 2 * j);
+      const T* r1 = r0 + F.sx;
+      T* bc = c.b + C.cell(0, j);
+      T* xc = c.x + C.cell(0, j);
+      for (int i = 0; i < C.nx; ++i) {
+        bc[i] = (r0[2 * i] + r0[2 * i + 1]) + (r1[2 * i] + r1[2 * i + 1]);
+        xc[i] = T(0);
+      }
     }
-  }
+  });
 }
 
 template <class T>
 void MultiLevelPoissonT<T>::prolong_add(const Level& c, Level& f) {
   const Layout &F = f.lay, &C = c.lay;
-  for (int j = 0; j < F.ny; ++j) {
-    const T* xc = c.x + C.cell(0, j / 2);
-    T* xf = f.x + F.cell(0, j);
-    for (int i = 0; i < F.nx; ++i) xf[i] += xc[i / 2];
-  }
+  for_rows(threads_, 0, F.ny, long(F.nx) * F.ny, [&](int ja, int jb, int) {
+    for (int j = ja; j < jb; ++j) {
+      const T* xc = c.x + C.cell(0, j / 2);
+      T* xf = f.x + F.cell(0, j);
+      for (int i = 0; i < F.nx; ++i) xf[i] += xc[i / 2];
+    }
+  });
 }
 
 // Conjugate gradients on the (small) coarsest level, from x = 0, mean-free source.
@@ -316,18 +382,27 @@ void MultiLevelPoissonT<T>::vcycle(int l) {
 
 template <class T>
 PoissonResult MultiLevelPoissonT<T>::solve(double tol, int max_cycles, double scale, int min_cycles,
-                                            double max_ratio) {
+                                           double max_ratio) {
   Level& l0 = levels_[0];
   const Layout& L = l0.lay;
-  // Remove the mean source over active cells: the all-Neumann problem needs Σ b = 0.
-  MaskedSum<T> total;
-  for (int j = 0; j < L.ny; ++j) total.add(l0.b + L.cell(0, j), l0.iD.data() + L.cell(0, j), L.nx);
-  const double mean = l0.active > 0 ? total.sum() / l0.active : 0;
+  // Remove the mean source over active cells: the all-Neumann problem needs Σ b = 0 (per-row sums, rows
+  // added in order).
+  const long cells = long(L.nx) * L.ny;
+  for_rows(threads_, 0, L.ny, cells, [&](int ja, int jb, int) {
+    for (int j = ja; j < jb; ++j) {
+      MaskedSum<T> total;
+      total.add(l0.b + L.cell(0, j), l0.iD.data() + L.cell(0, j), L.nx);
+      l0.row_sum[j] = total.sum();
+    }
+  });
+  const double mean = l0.active > 0 ? row_sum(l0.row_sum.data(), L.ny) / l0.active : 0;
   const T m = T(mean);
-  for (int j = 0; j < L.ny; ++j) {
-    const int k0 = L.cell(0, j);
-    for (int k = k0; k < k0 + L.nx; ++k) l0.b[k] = l0.iD[k] != T(0) ? l0.b[k] - m : T(0);
-  }
+  for_rows(threads_, 0, L.ny, cells, [&](int ja, int jb, int) {
+    for (int j = ja; j < jb; ++j) {
+      const int k0 = L.cell(0, j);
+      for (int k = k0; k < k0 + L.nx; ++k) l0.b[k] = l0.iD[k] != T(0) ? l0.b[k] - m : T(0);
+    }
+  });
   Result res;
   double rms, rmax;
   residual(l0, &rms, &rmax);

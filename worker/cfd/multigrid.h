@@ -9,7 +9,9 @@
 // sum of the two fine faces over 2 (rediscretisation), residuals restrict by the sum of the four
 // children, corrections prolong piecewise-constant. V(1,2) cycles with red–black Gauss–Seidel;
 // conjugate gradients solve the coarsest level. Convergence: rms(r)·s < tol and max|r|·s < max_ratio·tol
-// over active cells, s a caller scale (grid-independent: no sum over cells).
+// over active cells, s a caller scale (grid-independent: no sum over cells). Row loops of levels with at
+// least ThreadPolicy::min_cells cells run on the policy's threads; sums over cells are per-row sums added
+// in row order, so the solution is bit-identical for every thread count (parallel.h).
 #pragma once
 #include <array>
 #include <vector>
@@ -35,16 +37,17 @@ class MultiLevelPoissonT {
   using Array = std::vector<T, AlignedAllocator<T>>;
   using Result = PoissonResult;
   /// Build the hierarchy on the finest layout. Lx, Ly, x, b are the caller's level-0 arrays
-  /// (the flow's μ0 faces, pressure and source); they must outlive this object.
-  MultiLevelPoissonT(const Layout& fine, bool periodic_x, bool periodic_y, T* Lx, T* Ly, T* x, T* b);
+  /// (the flow's μ0 faces, pressure and source); they must outlive this object. threads: see ThreadPolicy.
+  MultiLevelPoissonT(const Layout& fine, bool periodic_x, bool periodic_y, T* Lx, T* Ly, T* x, T* b,
+                     ThreadPolicy threads = {});
 
   /// update(): recompute every level's diagonal and the coarse coefficients from level-0 L.
   void update();
 
   /// solve(tol, max_cycles, scale, min_cycles, max_ratio): at least min_cycles, then V-cycles on A x = b from
-  /// the current x (warm start) until rms(r)·scale < tol and max|r|·scale < max_ratio·tol. The mean of b over active
-  /// cells is removed first (all-Neumann problem). Writes rms(r)·scale after each cycle to history() (up to
-  /// 64 cycles).
+  /// the current x (warm start) until rms(r)·scale < tol and max|r|·scale < max_ratio·tol. The mean of b over
+  /// active cells is removed first (all-Neumann problem). Writes rms(r)·scale after each cycle to history()
+  /// (up to 64 cycles).
   Result solve(double tol, int max_cycles, double scale = 1.0, int min_cycles = 0, double max_ratio = 10);
 
   /// history()[c] = rms residual after cycle c (c = 0: before the first), times scale.
@@ -59,13 +62,16 @@ class MultiLevelPoissonT {
  private:
   struct Level {
     Layout lay;
-    Array own_Lx, own_Ly, own_x, own_b;  // storage on coarse levels
-    Array iD, r, cg_p, cg_q, row;
+    Array own_Lx, own_Ly, own_x, own_b;    // storage on coarse levels
+    Array iD, r, cg_p, cg_q, row;          // row: the smoother's two row buffers per thread
+    std::vector<double> row_sum, row_max;  // per-row partial sums and maxima (rows added in order)
+    std::vector<int> row_active;           // per-row active-cell counts
     T *Lx = nullptr, *Ly = nullptr, *x = nullptr, *b = nullptr;
     int active = 0;
   };
   std::vector<Level> levels_;
   bool px_, py_;
+  ThreadPolicy threads_;
   std::array<double, 65> history_{};
 
   void fill_ghosts(Level& lv, T* a) const;

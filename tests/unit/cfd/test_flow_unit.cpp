@@ -106,15 +106,19 @@ TEST(Flow, HydrostaticPressureForceIsBuoyancy) {
 }
 
 TEST(Flow, StepDoesNotAllocate) {
-  FlowParams p = small_channel();
-  Flow flow(p, moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}, 0.2, 1.0));
-  ASSERT_EQ(flow.advance_to(0.05), FlowStatus::Ok);
-  const long before = g_allocs.load();
-  for (int i = 0; i < 5; ++i) ASSERT_EQ(flow.step(0.01), FlowStatus::Ok);
-  ASSERT_EQ(flow.advance(0.05), FlowStatus::Ok);
-  (void)flow.loads(0, {2, 2});
-  (void)flow.pressure_at({3, 2});
-  EXPECT_EQ(g_allocs.load() - before, 0);
+  for (int threads :
+       {1, 2}) {  // 2: the finest level's loops on two threads (OpenMP's team memory is not new)
+    FlowParams p = small_channel();
+    p.threads = threads;
+    Flow flow(p, moving_circle({2.0, 2.0}, 1.0, {0.0, 0.0}, 0.2, 1.0));
+    ASSERT_EQ(flow.advance_to(threads == 1 ? 0.05 : 0.02), FlowStatus::Ok);
+    const long before = g_allocs.load();
+    for (int i = 0; i < (threads == 1 ? 5 : 2); ++i) ASSERT_EQ(flow.step(0.01), FlowStatus::Ok);
+    ASSERT_EQ(flow.advance(threads == 1 ? 0.05 : 0.01), FlowStatus::Ok);
+    (void)flow.loads(0, {2, 2});
+    (void)flow.pressure_at({3, 2});
+    EXPECT_EQ(g_allocs.load() - before, 0) << threads << " threads";
+  }
 }
 
 TEST(Flow, SameInputsGiveBitIdenticalFields) {
