@@ -38,7 +38,14 @@ class Env {
   virtual std::map<std::string, double> episode_metrics() const { return {}; }
 };
 
+// How this process runs an environment, beside its config: what the machine offers, never a setting of the
+// experiment (so never in a config), and it never changes a result.
+struct EnvRuntime {
+  int flow_threads =
+      1;  // threads of the fish's flow solver (cfd::FlowParams::threads; bit-identical results)
+};
+
 // Builds the environment an EnvConfig names; throws std::invalid_argument with a message naming the field.
-std::unique_ptr<Env> make_env(const EnvConfig& cfg);
+std::unique_ptr<Env> make_env(const EnvConfig& cfg, const EnvRuntime& runtime = {});
 
 }  // namespace fishrl

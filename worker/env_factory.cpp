@@ -6,12 +6,12 @@
 
 namespace fishrl {
 
-std::unique_ptr<Env> make_env(const EnvConfig& cfg) {
+std::unique_ptr<Env> make_env(const EnvConfig& cfg, const EnvRuntime& runtime) {
   switch (cfg.kind_case()) {
     case EnvConfig::kPendulum:
       return std::make_unique<Pendulum>(cfg.pendulum(), cfg.max_steps());
     case EnvConfig::kFish:
-      return std::make_unique<fish::FishEnv>(cfg.fish(), cfg.max_steps());
+      return std::make_unique<fish::FishEnv>(cfg.fish(), cfg.max_steps(), runtime.flow_threads);
     case EnvConfig::KIND_NOT_SET:
       break;
   }

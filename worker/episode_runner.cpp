@@ -46,7 +46,7 @@ void run_episode(const wire::Lease& lease, const RunnerHooks& h) {
   std::unique_ptr<Env> env;
   std::unique_ptr<ActingPolicy> policy;
   try {
-    env = make_env(spec.env());
+    env = make_env(spec.env(), h.env_runtime);
     policy = make_policy(spec, *env, h);
   } catch (const std::exception& e) {
     spdlog::warn("lease {} (episode {}): cannot start: {}", lease.lease_id(), spec.episode_id(), e.what());

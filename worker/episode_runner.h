@@ -22,6 +22,7 @@ struct RunnerHooks {
   std::atomic<uint64_t>* progress = nullptr;              // steps done, for heartbeats
   std::function<const wire::Weights*(uint64_t)> weights;  // the policy cache
   NetworkPolicyFactory network;
+  EnvRuntime env_runtime;  // the worker's --threads
 };
 
 // Returns normally in every case; failures (bad spec, env error) are emitted as an Error naming the lease.

@@ -397,6 +397,7 @@ struct WorkerDaemon::Impl {
         return cache.get(v);  // entries outlive the call: the cache keeps several versions
       };
       hooks.network = network;
+      hooks.env_runtime = opt.env_runtime;
       run_episode(lease, hooks);
       ++episodes_done;
       running = false;

@@ -24,6 +24,8 @@ struct WorkerOptions {
   // TCP.
   std::optional<CurveKeyPair> curve_key;
   std::string curve_server_key;
+  EnvRuntime
+      env_runtime;  // --threads: flow-solver threads of each episode (this machine's, not the config's)
 };
 
 // The loop is the ZeroMQ guide's Paranoid Pirate worker: poll, handle each message, heartbeat when due,

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 
+#include "cfd/grid.h"
 #include "fish/spin_up_cache.h"
 #include "log.h"
 #include "network_policy.h"
@@ -37,6 +38,12 @@ int main(int argc, char** argv) {
       app.add_option("--key", key, "CURVE: this worker's key pair (fishrl-keys gen), allowed by the learner");
   sk->needs(k);
   k->needs(sk);
+  app.add_option(
+         "--threads", opt.env_runtime.flow_threads,
+         "flow-solver threads per episode, 1..256 (default 1: training runs one worker per core; "
+         "more for an evaluation or a long episode on an otherwise idle machine; the same results for "
+         "any count)")
+      ->check(CLI::Range(1, fishrl::cfd::kMaxThreads));
   app.add_flag("--persist", opt.persist, "on Shutdown keep waiting for the next learner (systemd daemons)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error");
   std::string cache_dir;
@@ -56,7 +63,9 @@ int main(int argc, char** argv) {
     }
     spdlog::info("CURVE on: worker key {}, learner key {}", opt.curve_key->public_z85, opt.curve_server_key);
   }
-  fishrl::init_worker_threads();
+  fishrl::init_worker_threads();  // LibTorch and OpenBLAS on one thread; --threads is the flow solver's only
+  if (opt.env_runtime.flow_threads > 1)
+    spdlog::info("flow solver on {} threads per episode", opt.env_runtime.flow_threads);
   fishrl::WorkerDaemon daemon(opt, fishrl::network_policy_factory());
   g_daemon = &daemon;
   fishrl::install_stop_signals([] {

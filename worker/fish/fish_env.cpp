@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "fish_config_check.h"
 #include "fish_geometry.h"
@@ -14,13 +15,17 @@
 
 namespace fishrl::fish {
 
-FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps)
+FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps, int flow_threads)
     : cfg_(cfg),
       max_steps_(max_steps),
+      flow_threads_(flow_threads),
       g_(fish_geometry(cfg)),
       domain_{cfg.domain_length(), cfg.domain_width()},
       reward_(cfg, g_, domain_) {
   check_fish_config(cfg);
+  if (flow_threads < 1 || flow_threads > cfd::kMaxThreads)
+    throw std::invalid_argument("fish: flow threads must be 1.." + std::to_string(cfd::kMaxThreads) +
+                                " (got " + std::to_string(flow_threads) + ")");
   // 13 sensors evenly spaced along the straight body's perimeter by arc length (upper side from the head tip
   // to the tail, then the lower side back), each attached to the link it sits on.
   const int n = 2000;
@@ -92,6 +97,7 @@ std::vector<float> FishEnv::reset(uint64_t) {
   fp.eps = cfg_.eps();
   fp.velocity_limit = cfg_.velocity_limit();
   fp.integrate_loads = true;
+  fp.threads = flow_threads_;
   flow_ = std::make_unique<cfd::Flow>(fp, fish_->body());
   spin_up_source_ = "none";
   if (cfg_.spin_up_time() > 0) {

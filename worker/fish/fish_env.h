@@ -16,7 +16,8 @@ inline constexpr float kMaxDelta = 0.03f;  // action bound per control step (rad
 
 class FishEnv final : public Env {
  public:
-  FishEnv(const FishConfig& cfg, uint32_t max_steps);
+  // flow_threads: threads of the flow solver (cfd::FlowParams::threads, 1..256), the same results for any.
+  FishEnv(const FishConfig& cfg, uint32_t max_steps, int flow_threads = 1);
   int obs_dim() const override { return cfg_.pressure_sensors() ? 7 + kSensors : 7; }
   int act_dim() const override { return 4; }
   std::vector<float> action_low() const override { return std::vector<float>(4, -kMaxDelta); }
@@ -49,6 +50,7 @@ class FishEnv final : public Env {
 
   FishConfig cfg_;
   uint32_t max_steps_;
+  int flow_threads_;
   Geometry g_;
   Domain domain_;
   std::unique_ptr<FishBody> fish_;
