@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "cfd/grid.h"
 #include "config_load.h"
 #include "network_policy.h"
 #include "number_list.h"
@@ -19,6 +20,11 @@ void add_episode_options(CLI::App& app, EpisodeOptions& o) {
   app.add_option("--cfl", o.cfl,
                  "sub-step CFL number (overrides env.fish.cfl; C_T is first order in it, docs/cfd.md)")
       ->check(CLI::Range(0.05, 2.0));
+  app.add_option(
+         "--threads", o.threads,
+         "flow-solver threads, 1..256 (default 1); the numbers are bit-identical for every count, the "
+         "policy stays on one thread")
+      ->check(CLI::Range(1, cfd::kMaxThreads));
   auto* gait = app.add_option(
       "--gait", o.gait, "trig gait A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 (radians per step, L per step, rad/time)");
   auto* ckpt =
@@ -57,7 +63,7 @@ EpisodeSource make_episode_source(const EpisodeOptions& o) {
   if (o.resolution) s.cfg.mutable_env()->mutable_fish()->set_resolution(o.resolution);
   if (o.cfl > 0) s.cfg.mutable_env()->mutable_fish()->set_cfl(o.cfl);
   try {
-    s.env = make_env(s.cfg.env());
+    s.env = make_env(s.cfg.env(), EnvRuntime{o.threads});
   } catch (const std::invalid_argument& e) {
     if (!o.resolution) throw;
     throw std::invalid_argument("--resolution " + std::to_string(o.resolution) + ": " + e.what());

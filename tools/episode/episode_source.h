@@ -20,10 +20,11 @@ struct EpisodeOptions {
   std::string gait;         // A1,A2,A3,A4,OMEGA,P1,P2,P3,P4
   std::string checkpoint;   // checkpoint file, run directory or weights blob
   std::string actions;      // an action file (action_file.h)
+  int threads = 1;          // flow-solver threads (the policy stays on one: policy::set_torch_threads)
 };
 
-// Adds --config, --resolution, --cfl, --gait, --checkpoint and --actions (one of the last three is required:
-// checked by make_episode_source, so the message can say which).
+// Adds --config, --resolution, --cfl, --threads, --gait, --checkpoint and --actions (one of the last three is
+// required: checked by make_episode_source, so the message can say which).
 void add_episode_options(CLI::App& app, EpisodeOptions& o);
 
 struct EpisodeSource {

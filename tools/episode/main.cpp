@@ -1,9 +1,9 @@
 // fishrl-episode: one fish episode run locally from a config and a trig gait or a trained policy; prints one
 // JSON object.
-//   fishrl-episode --config FILE [--resolution N] [--cfl C] (--gait A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 |
-//   --checkpoint FILE |
-//                  --actions FILE)
+//   fishrl-episode --config FILE [--resolution N] [--cfl C] [--threads N]
+//                  (--gait A1,A2,A3,A4,OMEGA,P1,P2,P3,P4 | --checkpoint FILE | --actions FILE)
 //                  [--csv FILE] [--snapshots T1,T2,... [--out-dir DIR]]
+// --threads runs the flow solver on N threads: the same numbers as one thread, bit for bit.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>

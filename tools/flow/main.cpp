@@ -1,7 +1,8 @@
 // fishrl-flow: the flow analysis of one fish episode (paper figures "ana", "iteration" b1, "pareto" b2-b3).
-//   fishrl-flow --config FILE [--resolution N] (--gait A1,...,P4 | --checkpoint FILE) [--out-dir DIR]
-//               [--times T1,T2,...] [--vorticity-range W] [--arrow-scale S] [--pixels-per-cell N] [--python
-//               PY]
+//   fishrl-flow --config FILE [--resolution N] [--threads N] (--gait A1,...,P4 | --checkpoint FILE)
+//               [--out-dir DIR] [--times T1,T2,...] [--vorticity-range W] [--arrow-scale S]
+//               [--pixels-per-cell N] [--python PY]
+// --threads runs the flow solver on N threads (the same numbers as one thread, bit for bit).
 // Writes vorticity_t*.png, wake_profiles.csv/.png, energy_per_link.csv/.png, energy_per_link_period.csv,
 // midline.csv/.png and motion.csv into DIR and prints a JSON summary on stdout. See docs/flow-analysis.md.
 #include <spdlog/fmt/fmt.h>

@@ -29,6 +29,7 @@ TaylorGreenResult run_taylor_green(const TaylorGreenOptions& o) {
   std::vector<Json> runs;
   for (int n : o.resolutions) {
     FlowParams p;
+    p.threads = o.threads;
     p.nx = p.ny = n;
     p.cells_per_length = n;
     p.nu = nu;
@@ -82,7 +83,7 @@ TaylorGreenResult run_taylor_green(const TaylorGreenOptions& o) {
 namespace {
 // Solve A x = b with A from face coefficients (Lx, Ly); b manufactured from x* = cos πx cos πy.
 template <class T>
-void poisson_problem(int n, bool with_body, double reduction, int max_cycles, int& cycles,
+void poisson_problem(int n, bool with_body, double reduction, int max_cycles, int threads, int& cycles,
                      std::vector<double>& factors, double& final_red) {
   using Array = typename MultiLevelPoissonT<T>::Array;
   const Layout L(n, n, 1);
@@ -105,7 +106,7 @@ void poisson_problem(int n, bool with_body, double reduction, int max_cycles, in
       b[k] = Lx[k] * (xs[k - 1] - xs[k]) + Lx[k + 1] * (xs[k + 1] - xs[k]) + Ly[k] * (xs[k - L.sx] - xs[k]) +
              Ly[k + L.sx] * (xs[k + L.sx] - xs[k]);
     }
-  MultiLevelPoissonT<T> mg(L, false, false, Lx.data(), Ly.data(), x.data(), b.data());
+  MultiLevelPoissonT<T> mg(L, false, false, Lx.data(), Ly.data(), x.data(), b.data(), {threads});
   // Relative tolerance: tol = reduction · r0 (r0 with x = 0 is rms(b)).
   MultiLevelPoisson::Result r = mg.solve(0.0, 0, 1.0);
   const double r0 = r.r0_rms;
@@ -119,15 +120,15 @@ void poisson_problem(int n, bool with_body, double reduction, int max_cycles, in
 
 PoissonResult run_poisson(const PoissonOptions& o) {
   PoissonResult res;
-  poisson_problem<double>(o.n, false, o.reduction, o.max_cycles, res.cycles_plain, res.factors_plain,
-                          res.reduction_plain);
-  poisson_problem<double>(o.n, true, o.reduction, o.max_cycles, res.cycles_body, res.factors_body,
+  poisson_problem<double>(o.n, false, o.reduction, o.max_cycles, o.threads, res.cycles_plain,
+                          res.factors_plain, res.reduction_plain);
+  poisson_problem<double>(o.n, true, o.reduction, o.max_cycles, o.threads, res.cycles_body, res.factors_body,
                           res.reduction_body);
   // The same algorithm in float32 (the flow's storage): reports where round-off stops it.
   int cf = 0;
   std::vector<double> ff;
   double rf = 0;
-  poisson_problem<float>(o.n, true, o.reduction, o.max_cycles, cf, ff, rf);
+  poisson_problem<float>(o.n, true, o.reduction, o.max_cycles, o.threads, cf, ff, rf);
   res.json.add("case", "poisson")
       .add("n", o.n)
       .add("target_reduction", o.reduction)
@@ -164,6 +165,7 @@ double mean_period(const std::vector<double>& t, const std::vector<double>& s) {
 CylinderResult run_cylinder(const CylinderOptions& o) {
   CylinderResult res;
   FlowParams p;
+  p.threads = o.threads;
   p.cells_per_length = o.resolution;
   p.nx = int(std::lround(o.domain_x * o.resolution));
   p.ny = int(std::lround(o.domain_y * o.resolution));
@@ -250,6 +252,7 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
 AddedMassResult run_added_mass(const AddedMassOptions& o) {
   AddedMassResult res;
   FlowParams p;
+  p.threads = o.threads;
   p.cells_per_length = o.resolution;
   p.nx = p.ny = int(std::lround(o.box * o.resolution));
   p.nu = 1.0 / o.re;
@@ -298,6 +301,7 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
   const double f = o.sr / D;
   const double theta0 = std::asin(std::clamp(o.ad * D / 2.0, 0.0, 1.0));
   FlowParams p;
+  p.threads = o.threads;
   p.cells_per_length = o.resolution;
   p.nx = 8 * o.resolution;
   p.ny = 4 * o.resolution;

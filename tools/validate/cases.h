@@ -15,6 +15,7 @@ struct TaylorGreenOptions {
   double t_end = 1.0;
   double cfl = 0.5;
   double poisson_tol = 1e-6;  ///< tight: the default 1e-4 would dominate the error at 128²
+  int threads = 1;            ///< flow-solver threads (FlowParams::threads: the same figures for any count)
 };
 struct TaylorGreenResult {
   std::vector<double> errors;  ///< rms velocity error against the analytic field, per resolution
@@ -30,6 +31,7 @@ struct PoissonOptions {
   int n = 256;
   double reduction = 1e-6;
   int max_cycles = 10;
+  int threads = 1;  ///< flow-solver threads (FlowParams::threads: the same figures for any count)
 };
 struct PoissonResult {
   int cycles_plain = 0, cycles_body = 0;
@@ -50,6 +52,7 @@ struct CylinderOptions {
   double eps = 1.0;
   std::string series;  ///< if set, write "t cd cl cycles" lines to this file
   std::string output;  ///< if set, write OUTPUT.vti and OUTPUT.png (vorticity) at the end
+  int threads = 1;     ///< flow-solver threads (FlowParams::threads: the same figures for any count)
 };
 struct CylinderResult {
   double cd_mean = 0, cl_amp = 0, cl_rms = 0, st = 0, cd_pressure = 0;
@@ -68,6 +71,7 @@ struct AddedMassOptions {
   double re = 1e4;      ///< a D / ν scale: ν = 1/re
   double t0 = 0.02, t1 = 0.1;
   double dt = 0.002;
+  int threads = 1;  ///< flow-solver threads (FlowParams::threads: the same figures for any count)
 };
 struct AddedMassResult {
   double ca = 0, ca_total = 0, ca_confined_theory = 0;
@@ -87,6 +91,7 @@ struct FoilOptions {
   double cycles = 6, avg_cycles = 3;
   double cfl = 0.8, eps = 1.0;
   std::string output;  ///< if set, write OUTPUT.vti and OUTPUT.png (vorticity) at the end
+  int threads = 1;     ///< flow-solver threads (FlowParams::threads: the same figures for any count)
 };
 struct FoilResult {
   double ct = 0, cp = 0, eta = 0, cl_rms = 0;

@@ -1,11 +1,13 @@
-// fishrl-validate CASE [--resolution N] [--re RE] [...]: runs one validation case of the BDIM
+// fishrl-validate CASE [--resolution N] [--re RE] [--threads N] [...]: runs one validation case of the BDIM
 // solver and prints one JSON object with its figures. Cases: taylor-green, poisson, cylinder,
-// added-mass, pitching-foil (add --convergence or --zero-thrust for the appendix-A tables).
+// added-mass, pitching-foil (add --convergence or --zero-thrust for the appendix-A tables). --threads runs
+// the solver on N threads: the same figures bit for bit, only wall_s changes.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <sstream>
 
 #include "cases.h"
+#include "cfd/grid.h"
 
 using namespace fishrl::validate;
 
@@ -28,6 +30,7 @@ int main(int argc, char** argv) {
   std::string series;
   std::string resolutions = "16,32,64,96,128", srs = "0.2,0.25,0.3,0.35,0.4,0.5";
   bool convergence = false, zero_thrust = false;
+  int threads = 1;
   app.add_option("case", which, "taylor-green | poisson | cylinder | added-mass | pitching-foil")->required();
   app.add_option("--resolution", resolution, "cells per the case's length (box, D, chord)");
   app.add_option("--re", re, "Reynolds number");
@@ -46,6 +49,9 @@ int main(int argc, char** argv) {
   app.add_option("--series", series, "cylinder: write the force time series to this file");
   std::string output;
   app.add_option("--output", output, "cylinder, pitching-foil: write OUTPUT.vti and OUTPUT.png at the end");
+  app.add_option("--threads", threads,
+                 "flow-solver threads, 1..256 (default 1); the figures are bit-identical for every count")
+      ->check(CLI::Range(1, fishrl::cfd::kMaxThreads));
   app.add_flag("--convergence", convergence, "pitching-foil: C_T and eta over --resolutions");
   app.add_flag("--zero-thrust", zero_thrust, "pitching-foil: A_D of zero thrust over --srs");
   CLI11_PARSE(app, argc, argv);
@@ -55,6 +61,7 @@ int main(int argc, char** argv) {
     Json out;
     if (which == "taylor-green") {
       TaylorGreenOptions o;
+      o.threads = threads;
       if (app.count("--resolutions")) {
         o.resolutions.clear();
         for (double r : parse_list(resolutions)) o.resolutions.push_back(int(r));
@@ -67,10 +74,12 @@ int main(int argc, char** argv) {
       out = run_taylor_green(o).json;
     } else if (which == "poisson") {
       PoissonOptions o;
+      o.threads = threads;
       if (resolution > 0) o.n = resolution;
       out = run_poisson(o).json;
     } else if (which == "cylinder") {
       CylinderOptions o;
+      o.threads = threads;
       if (resolution > 0) o.resolution = resolution;
       if (re > 0) o.re = re;
       if (t_end > 0) o.t_end = t_end;
@@ -84,11 +93,13 @@ int main(int argc, char** argv) {
       out = run_cylinder(o).json;
     } else if (which == "added-mass") {
       AddedMassOptions o;
+      o.threads = threads;
       if (resolution > 0) o.resolution = resolution;
       if (re > 0) o.re = re;
       out = run_added_mass(o).json;
     } else if (which == "pitching-foil") {
       FoilOptions o;
+      o.threads = threads;
       if (resolution > 0) o.resolution = resolution;
       if (re > 0) o.re = re;
       if (cfl > 0) o.cfl = cfl;
@@ -134,6 +145,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "unknown case '%s'\n", which.c_str());
       return 2;
     }
+    out.add("threads", threads);
     std::printf("%s\n", out.str().c_str());
     return 0;
   } catch (const std::exception& e) {
