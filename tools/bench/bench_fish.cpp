@@ -18,9 +18,11 @@
 #include "fish/fish_env.h"
 #include "fish/spin_up_cache.h"
 #include "policy_runtime.h"
+#include "thrust_gait.h"
 
 namespace {
 using fishrl::bench::arg;
+using fishrl::bench::thrust_gait;
 using namespace fishrl;
 
 double cpu_s() {
@@ -34,15 +36,6 @@ std::vector<int> ints(const std::string& s) {
   std::stringstream ss(s);
   for (std::string t; std::getline(ss, t, ',');) v.push_back(std::stoi(t));
   return v;
-}
-
-// The thrust gait of the tests: tail and trunk at 1.5 Hz (St 1.5 on L*), no phase offsets.
-TrigGait thrust_gait() {
-  TrigGait g;
-  for (double a : {0.0, 0.01, 0.03, 0.0}) g.add_amplitude(a);
-  for (int i = 0; i < 4; ++i) g.add_phase(0);
-  g.set_omega(2 * std::numbers::pi * 1.5);
-  return g;
 }
 
 FishConfig fish_at(int res) {
@@ -105,8 +98,8 @@ FISHRL_BENCH(fish,
     char grid[32];
     std::snprintf(grid, sizeof grid, "%dx%d", nx, ny);
     const double cs = double(tm.steps - sub0) * nx * ny;  // cell-substeps
-    std::printf("%-6d %-10s %8.2f %10.3f %10.3f %10.3f %10.3f %10.2f %12.2f | %.1f %.1f %.1f %.1f, %.2f\n", r, grid,
-                spin, step_s * per, cfd_s * per, (step_s - cfd_s) * per, pol_s * per,
+    std::printf("%-6d %-10s %8.2f %10.3f %10.3f %10.3f %10.3f %10.2f %12.2f | %.1f %.1f %.1f %.1f, %.2f\n", r,
+                grid, spin, step_s * per, cfd_s * per, (step_s - cfd_s) * per, pol_s * per,
                 double(tm.steps - sub0) / steps, 200 * (step_s + pol_s) / steps,
                 (tm.measure_ns - t0m.measure_ns) / cs, (tm.momentum_ns - t0m.momentum_ns) / cs,
                 (tm.projection_ns - t0m.projection_ns) / cs, (tm.rest_ns - t0m.rest_ns) / cs,
