@@ -1,7 +1,8 @@
 // fishrl-flow and fishrl-episode run as a user runs them, on the 16-cells-per-length test config: every file
 // is written, pictures are valid PNGs of the expected size, the .vti snapshot is well-formed XML with the
 // grid's extent, a checkpoint or weights file drives the episode, and bad input is refused with the option
-// named (exit code 1, never a crash).
+// named (exit code 1, never a crash). --threads (fishrl-episode, fishrl-flow, fishrl-validate,
+// fishrl-worker): two threads print one thread's numbers, and a bad count is refused naming the option.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 
 #include "checkpoint.h"
@@ -277,4 +279,48 @@ TEST(FlowTool, BadInputIsRefusedWithTheOptionNamed) {
     EXPECT_EQ(e.status, 1) << cases[i].first << "\n" << e.err;
     EXPECT_NE(e.err.find(cases[i].second), std::string::npos) << cases[i].first << "\n" << e.err;
   }
+}
+
+// fishrl-episode --threads 2 prints the numbers of --threads 1, the per-step CSV (observations with the
+// pressure sensors, rewards, forces, power parts) byte for byte too. At 32 cells per L*, where the finest
+// grid's loops run on the threads (the 16-cell grid stays below FlowParams::parallel_min_cells), and with
+// the spin-up cache off, so each run spins its own flow up on its own threads.
+TEST(EpisodeTool, TwoThreadsPrintTheNumbersOfOne) {
+  const fs::path dir = scratch("threads");
+  const Cleanup cleanup{dir};
+  std::string out[2], csv[2];
+  for (int t = 1; t <= 2; ++t) {
+    const fs::path run = dir / std::to_string(t);
+    const auto e = exec("FISHRL_CACHE_DIR= " + kBin + "/fishrl-episode --config " + kConfig +
+                            " --resolution 32 --gait " + kGait + " --threads " + std::to_string(t) +
+                            " --csv " + (run / "steps.csv").string(),
+                        run);
+    ASSERT_EQ(e.status, 0) << e.err;
+    out[t - 1] = std::regex_replace(e.out, std::regex("\"wall_s\":[-0-9.e]+"), "\"wall_s\":_");
+    csv[t - 1] = slurp((run / "steps.csv").string());
+  }
+  EXPECT_NE(out[0].find("\"steps\":200,\"early_stop\":null"), std::string::npos) << out[0];
+  EXPECT_NE(out[0].find("\"resolution\":32"), std::string::npos) << out[0];
+  EXPECT_EQ(out[0].find("\"ct\":0,"), std::string::npos) << out[0];  // a real episode, not an empty one
+  EXPECT_EQ(out[0], out[1]);
+  EXPECT_GT(csv[0].size(), 10000u);
+  EXPECT_TRUE(csv[0] == csv[1]) << "the per-step CSVs differ";
+}
+
+// A bad --threads is refused by every tool that has the option, naming it (CLI11's exit code, no crash).
+TEST(ThreadsOption, BadCountsAreRefusedWithTheOptionNamed) {
+  const fs::path dir = scratch("bad_threads");
+  const Cleanup cleanup{dir};
+  const std::vector<std::string> tools = {
+      kBin + "/fishrl-episode --config " + kConfig + " --gait " + kGait,
+      kBin + "/fishrl-flow --config " + kConfig + " --gait " + kGait + " --out-dir " + (dir / "o").string(),
+      kBin + "/fishrl-validate poisson", kBin + "/fishrl-worker --connect tcp://127.0.0.1:9"};
+  int i = 0;
+  for (const auto& tool : tools)
+    for (const char* n : {"0", "-1", "257", "two"}) {
+      const auto e = exec(tool + " --threads=" + n, dir / std::to_string(i++));
+      EXPECT_NE(e.status, 0) << tool << " --threads=" << n;
+      EXPECT_NE(e.status, -1) << tool << " --threads=" << n;
+      EXPECT_NE(e.err.find("--threads"), std::string::npos) << tool << " --threads=" << n << "\n" << e.err;
+    }
 }

@@ -14,6 +14,8 @@ fishrl_test(test_env_shape SOURCES test_env_shape.cpp LIBS fishrl_env fishrl_com
 fishrl_test(test_shipped_configs SOURCES test_shipped_configs.cpp LIBS fishrl_fish fishrl_env LABEL unit)
 fishrl_test(test_fish_period SOURCES test_fish_period.cpp LIBS fishrl_fish LABEL unit)
 add_subdirectory(cfd)
+# The flow solver's OpenMP threads beside LibTorch's one thread (a worker or tool with --threads).
+fishrl_test(test_flow_torch_threads SOURCES test_flow_torch_threads.cpp LIBS fishrl_policy fishrl_cfd LABEL unit)
 # Flow-analysis tools (tools/episode, tools/flow; docs/flow-analysis.md): parsing, schedules, period
 # detection, body shape.
 fishrl_test(test_flow_units SOURCES test_flow_units.cpp LIBS fishrl_flow_analysis LABEL unit)
