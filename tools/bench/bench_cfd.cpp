@@ -1,6 +1,7 @@
-// fishrl-bench cfd [--steps N] [--samples S]: ns per cell per time step of the BDIM solver on one
-// thread, split into body measurement / momentum (convection–diffusion + BDIM blend) / projection /
-// rest, for Taylor–Green 256², the Re 100 cylinder and a moving three-part foil on 576 x 288.
+// fishrl-bench cfd [--steps N] [--samples S] [--case NAME] [--threads T]: ns per cell per time step of the
+// BDIM solver (one thread unless --threads), split into body measurement / momentum (convection–diffusion +
+// BDIM blend) / projection / rest, for Taylor–Green 256², the Re 100 cylinder and a moving three-part foil
+// on 576 x 288. Thread CPU time on one thread, wall time on more (fishrl-bench threads compares the two).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,10 +20,11 @@
 namespace {
 using namespace fishrl::cfd;
 
-// Thread CPU time in ns (the machine is shared: wall time would include other processes).
-double cpu_ns() {
+// Thread CPU time in ns (the machine is shared: wall time would include other processes); wall time when
+// the solver runs on several threads (this thread's CPU time would miss the others' work).
+double clock_ns(bool wall) {
   timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  clock_gettime(wall ? CLOCK_MONOTONIC : CLOCK_THREAD_CPUTIME_ID, &ts);
   return double(ts.tv_sec) * 1e9 + double(ts.tv_nsec);
 }
 
@@ -90,22 +92,35 @@ std::vector<Case> make_cases() {
 }  // namespace
 
 FISHRL_BENCH(cfd,
-             "[--steps N] [--samples S] [--case NAME]: BDIM solver: ns per cell-step "
+             "[--steps N] [--samples S] [--case NAME] [--threads T]: BDIM solver: ns per cell-step "
              "(measure/momentum/projection/rest), V-cycles, bytes per cell") {
-  int steps = 40, samples = 5;
+  int steps = 40, samples = 5, threads = 1;
   std::string only;
   for (std::size_t i = 0; i + 1 < args.size(); ++i) {
     if (args[i] == "--steps") steps = std::stoi(args[i + 1]);
     if (args[i] == "--samples") samples = std::stoi(args[i + 1]);
     if (args[i] == "--case") only = args[i + 1];
+    if (args[i] == "--threads") threads = std::stoi(args[i + 1]);
   }
-  std::printf(
-      "fishrl-bench cfd: one thread, %d samples of %d steps after warm-up; thread CPU ns per cell per step\n",
-      samples, steps);
+  if (threads < 1 || threads > kMaxThreads) {
+    std::fprintf(stderr, "fishrl-bench cfd: --threads must be 1..%d (got %d)\n", kMaxThreads, threads);
+    return 2;
+  }
+  const bool wall = threads > 1;
+  if (threads == 1)
+    std::printf(
+        "fishrl-bench cfd: one thread, %d samples of %d steps after warm-up; thread CPU ns per cell per "
+        "step\n",
+        samples, steps);
+  else
+    std::printf(
+        "fishrl-bench cfd: %d threads, %d samples of %d steps after warm-up; wall ns per cell per step\n",
+        threads, samples, steps);
   std::printf("%-28s %9s %8s %8s %8s | %7s %7s %7s %7s | %7s %7s\n", "case", "cells", "min", "median", "max",
               "measure", "moment.", "project", "rest", "Vcyc/st", "B/cell");
   for (Case& c : make_cases()) {
     if (!only.empty() && c.name.find(only) == std::string::npos) continue;
+    c.params.threads = threads;
     Flow flow(c.params, c.body);
     flow.set_velocity(c.init);
     for (int i = 0; i < c.warmup; ++i)
@@ -114,9 +129,9 @@ FISHRL_BENCH(cfd,
     std::vector<double> per;
     StepTimers before = flow.timers();
     for (int s = 0; s < samples; ++s) {
-      const double t0 = cpu_ns();
+      const double t0 = clock_ns(wall);
       for (int i = 0; i < steps; ++i) flow.step(flow.cfl_dt());
-      per.push_back((cpu_ns() - t0) / (cells * steps));
+      per.push_back((clock_ns(wall) - t0) / (cells * steps));
     }
     const StepTimers& t = flow.timers();
     const double n = double(t.steps - before.steps) * cells;

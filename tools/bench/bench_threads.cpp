@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <map>
 #include <string>
 #include <vector>
@@ -100,13 +101,18 @@ FISHRL_BENCH(
   std::map<int, Episode> best;
   bool same = true;
   Episode first;
-  for (int k = 0; k < repeat; ++k)
-    for (int n : counts) {
-      Episode e = run(res, n, warmup, steps);
-      if (k == 0 && n == 1) first = e;
-      same = same && identical(first, e);
-      if (!best.count(n) || e.wall_s < best[n].wall_s) best[n] = std::move(e);
-    }
+  try {
+    for (int k = 0; k < repeat; ++k)
+      for (int n : counts) {
+        Episode e = run(res, n, warmup, steps);
+        if (k == 0 && n == 1) first = e;
+        same = same && identical(first, e);
+        if (!best.count(n) || e.wall_s < best[n].wall_s) best[n] = std::move(e);
+      }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fishrl-bench threads: %s\n", e.what());
+    return 2;
+  }
   const cfd::Flow::Snapshot& s = first.end;
   const double cells = double(s.nx) * s.ny;
   std::printf(
