@@ -9,8 +9,8 @@
 //
 // With one thread, or a loop smaller than ThreadPolicy::min_cells, the body runs on the calling thread
 // without entering OpenMP (an `if(false)` region still builds and frees a team in libgomp on every call).
-// Both paths call the same compiled body (run_body is never inlined), so the serial and the parallel path
-// cannot be vectorised or FMA-contracted differently.
+// Both paths call the same compiled body (run_body is never inlined or cloned), so the serial and the
+// parallel path cannot be vectorised or FMA-contracted differently.
 #pragma once
 #include <omp.h>
 
@@ -32,10 +32,10 @@ inline int team_size(const ThreadPolicy& policy, int units, long work, int min_u
   return std::max(1, std::min(policy.count, units / std::max(1, min_units)));
 }
 
-/// run_body(fn, args...) = fn(args...), never inlined: a loop body called through it is one piece of machine
-/// code for the serial and the parallel path alike.
+/// run_body(fn, args...) = fn(args...), never inlined or cloned: a loop body called through it is one piece
+/// of machine code for the serial and the parallel path alike.
 template <class F, class... A>
-[[gnu::noinline]] void run_body(F& fn, A... args) {
+[[gnu::noinline, gnu::noclone]] void run_body(F& fn, A... args) {
   fn(args...);
 }
 
