@@ -41,8 +41,8 @@ class Env {
 // How this process runs an environment, beside its config: what the machine offers, never a setting of the
 // experiment (so never in a config), and it never changes a result.
 struct EnvRuntime {
-  int flow_threads =
-      1;  // threads of the fish's flow solver (cfd::FlowParams::threads; bit-identical results)
+  int flow_threads = 1;                 // the fish's flow-solver threads (cfd::FlowParams::threads)
+  long flow_parallel_min_cells = 8192;  // its loops over fewer cells stay on one thread (a tuning knob)
 };
 
 // Builds the environment an EnvConfig names; throws std::invalid_argument with a message naming the field.

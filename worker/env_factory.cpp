@@ -11,7 +11,7 @@ std::unique_ptr<Env> make_env(const EnvConfig& cfg, const EnvRuntime& runtime) {
     case EnvConfig::kPendulum:
       return std::make_unique<Pendulum>(cfg.pendulum(), cfg.max_steps());
     case EnvConfig::kFish:
-      return std::make_unique<fish::FishEnv>(cfg.fish(), cfg.max_steps(), runtime.flow_threads);
+      return std::make_unique<fish::FishEnv>(cfg.fish(), cfg.max_steps(), runtime);
     case EnvConfig::KIND_NOT_SET:
       break;
   }

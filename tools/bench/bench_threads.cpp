@@ -1,10 +1,11 @@
-// fishrl-bench threads [--threads N] [--resolution R] [--steps S] [--warmup W] [--repeat K]: one fish episode
-// on 1 thread and on N threads (FlowParams::threads) in the same process, from the same developed flow
-// (spin-up to t = 1): S control steps (dt 0.01) of the 1.5 Hz thrust gait after W untimed ones, K times
-// each, alternating 1 and N. Prints wall ms per control step, wall ns per cell-substep, V-cycles per
-// substep, the CFD split, the speed-up over one thread (best of the K runs of each), and whether the
-// N-thread episode ended bit-identical to the one-thread episode (velocity, pressure, reward, metrics).
-// Wall time: a threaded run's CPU time says nothing of its speed, so measure on an otherwise idle machine.
+// fishrl-bench threads [--threads N] [--resolution R] [--steps S] [--warmup W] [--repeat K] [--min-cells C]:
+// one fish episode on 1 thread and on N threads (FlowParams::threads; C its parallel_min_cells, default
+// 8192, to tune) in the same process, from the same developed flow (spin-up to t = 1): S control steps
+// (dt 0.01) of the 1.5 Hz thrust gait after W untimed ones, K times each, alternating 1 and N. Prints wall
+// ms per control step, wall ns per cell-substep, V-cycles per substep, the CFD split, the speed-up over one
+// thread (best of the K runs of each), and whether the N-thread episode ended bit-identical to the
+// one-thread episode (velocity, pressure, reward, metrics). Wall time: a threaded run's CPU time says
+// nothing of its speed, so measure on an otherwise idle machine.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -33,11 +34,11 @@ struct Episode {
   const char* spin_up = "";
 };
 
-Episode run(int res, int threads, int warmup, int steps) {
+Episode run(int res, const EnvRuntime& runtime, int warmup, int steps) {
   FishConfig c;
   c.set_resolution(uint32_t(res));
   c.set_spin_up_time(1.0);
-  fish::FishEnv env(c, uint32_t(warmup + steps), threads);
+  fish::FishEnv env(c, uint32_t(warmup + steps), runtime);
   Episode e;
   auto obs = env.reset(1);
   e.spin_up = env.spin_up_source();
@@ -79,20 +80,24 @@ bool identical(const Episode& a, const Episode& b) {
 
 FISHRL_BENCH(
     threads,
-    "[--threads N] [--resolution R] [--steps S] [--warmup W] [--repeat K]: one fish episode on 1 and "
-    "N flow-solver threads: wall ms per control step, ns per cell-substep, speed-up, bit-identity") {
+    "[--threads N] [--resolution R] [--steps S] [--warmup W] [--repeat K] [--min-cells C]: one fish "
+    "episode on 1 and N flow-solver threads: wall ms per control step, ns per cell-substep, speed-up, "
+    "bit-identity") {
   int threads = 2, res = 96, steps = 40, warmup = 5, repeat = 1;
+  long min_cells = EnvRuntime{}.flow_parallel_min_cells;
   for (std::size_t i = 0; i + 1 < args.size(); ++i) {
     if (args[i] == "--threads") threads = std::stoi(args[i + 1]);
     if (args[i] == "--resolution") res = std::stoi(args[i + 1]);
     if (args[i] == "--steps") steps = std::stoi(args[i + 1]);
     if (args[i] == "--warmup") warmup = std::stoi(args[i + 1]);
     if (args[i] == "--repeat") repeat = std::stoi(args[i + 1]);
+    if (args[i] == "--min-cells") min_cells = std::stol(args[i + 1]);
   }
-  if (threads < 1 || threads > cfd::kMaxThreads || res < 8 || steps < 1 || warmup < 0 || repeat < 1) {
+  if (threads < 1 || threads > cfd::kMaxThreads || res < 8 || steps < 1 || warmup < 0 || repeat < 1 ||
+      min_cells < 0) {
     std::fprintf(stderr,
                  "fishrl-bench threads: need 1 <= --threads <= %d, --resolution >= 8, --steps >= 1, "
-                 "--warmup >= 0, --repeat >= 1\n",
+                 "--warmup >= 0, --repeat >= 1, --min-cells >= 0\n",
                  cfd::kMaxThreads);
     return 2;
   }
@@ -104,7 +109,10 @@ FISHRL_BENCH(
   try {
     for (int k = 0; k < repeat; ++k)
       for (int n : counts) {
-        Episode e = run(res, n, warmup, steps);
+        EnvRuntime rt;
+        rt.flow_threads = n;
+        rt.flow_parallel_min_cells = min_cells;
+        Episode e = run(res, rt, warmup, steps);
         if (k == 0 && n == 1) first = e;
         same = same && identical(first, e);
         if (!best.count(n) || e.wall_s < best[n].wall_s) best[n] = std::move(e);
@@ -118,8 +126,10 @@ FISHRL_BENCH(
   std::printf(
       "fishrl-bench threads: fish at %d cells per L* (%dx%d), %d control steps (dt 0.01) of the 1.5 Hz "
       "thrust "
-      "gait after %d untimed, from the developed flow at t = 1 (spin-up: %s); best of %d; wall time\n",
-      res, s.nx, s.ny, steps, warmup, first.spin_up, repeat);
+      "gait after %d untimed, from the developed flow at t = 1 (spin-up: %s); parallel_min_cells %ld; best "
+      "of "
+      "%d; wall time\n",
+      res, s.nx, s.ny, steps, warmup, first.spin_up, min_cells, repeat);
   std::printf("%-8s %10s %16s %10s %9s | %8s %8s %8s %8s | %8s\n", "threads", "ms/step", "ns/cell-substep",
               "substeps", "Vcyc/sub", "measure", "moment.", "project", "rest", "speed-up");
   const double base_ms = 1e3 * best[1].wall_s / std::max(1, best[1].timed);

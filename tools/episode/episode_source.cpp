@@ -63,7 +63,9 @@ EpisodeSource make_episode_source(const EpisodeOptions& o) {
   if (o.resolution) s.cfg.mutable_env()->mutable_fish()->set_resolution(o.resolution);
   if (o.cfl > 0) s.cfg.mutable_env()->mutable_fish()->set_cfl(o.cfl);
   try {
-    s.env = make_env(s.cfg.env(), EnvRuntime{o.threads});
+    EnvRuntime runtime;
+    runtime.flow_threads = o.threads;
+    s.env = make_env(s.cfg.env(), runtime);
   } catch (const std::invalid_argument& e) {
     if (!o.resolution) throw;
     throw std::invalid_argument("--resolution " + std::to_string(o.resolution) + ": " + e.what());

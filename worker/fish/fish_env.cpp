@@ -15,17 +15,19 @@
 
 namespace fishrl::fish {
 
-FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps, int flow_threads)
+FishEnv::FishEnv(const FishConfig& cfg, uint32_t max_steps, const EnvRuntime& runtime)
     : cfg_(cfg),
       max_steps_(max_steps),
-      flow_threads_(flow_threads),
+      runtime_(runtime),
       g_(fish_geometry(cfg)),
       domain_{cfg.domain_length(), cfg.domain_width()},
       reward_(cfg, g_, domain_) {
   check_fish_config(cfg);
-  if (flow_threads < 1 || flow_threads > cfd::kMaxThreads)
+  if (runtime.flow_threads < 1 || runtime.flow_threads > cfd::kMaxThreads ||
+      runtime.flow_parallel_min_cells < 0)
     throw std::invalid_argument("fish: flow threads must be 1.." + std::to_string(cfd::kMaxThreads) +
-                                " (got " + std::to_string(flow_threads) + ")");
+                                " (got " + std::to_string(runtime.flow_threads) +
+                                ") and parallel_min_cells >= 0");
   // 13 sensors evenly spaced along the straight body's perimeter by arc length (upper side from the head tip
   // to the tail, then the lower side back), each attached to the link it sits on.
   const int n = 2000;
@@ -97,7 +99,8 @@ std::vector<float> FishEnv::reset(uint64_t) {
   fp.eps = cfg_.eps();
   fp.velocity_limit = cfg_.velocity_limit();
   fp.integrate_loads = true;
-  fp.threads = flow_threads_;
+  fp.threads = runtime_.flow_threads;
+  fp.parallel_min_cells = runtime_.flow_parallel_min_cells;
   flow_ = std::make_unique<cfd::Flow>(fp, fish_->body());
   spin_up_source_ = "none";
   if (cfg_.spin_up_time() > 0) {

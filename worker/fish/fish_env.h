@@ -16,8 +16,8 @@ inline constexpr float kMaxDelta = 0.03f;  // action bound per control step (rad
 
 class FishEnv final : public Env {
  public:
-  // flow_threads: threads of the flow solver (cfd::FlowParams::threads, 1..256), the same results for any.
-  FishEnv(const FishConfig& cfg, uint32_t max_steps, int flow_threads = 1);
+  // runtime: the flow solver's threads (cfd::FlowParams::threads, 1..256; the same results for any count).
+  FishEnv(const FishConfig& cfg, uint32_t max_steps, const EnvRuntime& runtime = {});
   int obs_dim() const override { return cfg_.pressure_sensors() ? 7 + kSensors : 7; }
   int act_dim() const override { return 4; }
   std::vector<float> action_low() const override { return std::vector<float>(4, -kMaxDelta); }
@@ -50,7 +50,7 @@ class FishEnv final : public Env {
 
   FishConfig cfg_;
   uint32_t max_steps_;
-  int flow_threads_;
+  EnvRuntime runtime_;
   Geometry g_;
   Domain domain_;
   std::unique_ptr<FishBody> fish_;
