@@ -164,23 +164,30 @@ TEST(HandlerFuzz, HostilePeersDoNotDisturbAnHonestWorker) {
   EXPECT_EQ(h.handler->stats().frames_accepted, 20 * h.episodes);
 }
 
-TEST(HandlerFuzz, SilentWorkerLosesItsLeaseToAnother) {
-  Harness h(1);
+// "a" takes the one episode's lease, "b" registers, then "a" goes silent while "b" keeps heartbeating until
+// t = 7 s (past liveness x interval, 5 s by default). Returns the lease "a" held.
+uint64_t lease_then_fall_silent(Harness& h) {
   wire::Envelope ready;
   ready.mutable_ready();
   h.deliver("a", enc(hello("a")), 0);
   h.deliver("a", enc(ready), 0);
   h.handler->tick(0, h.out);
-  ASSERT_TRUE(h.table.lease_of("a"));
+  const auto lease = h.table.lease_of("a");
+  EXPECT_TRUE(lease);
   h.deliver("b", enc(hello("b")), 0.5);
   h.deliver("b", enc(ready), 0.5);
-  // "a" goes silent; "b" keeps heartbeating. After liveness x interval (5 s default), "a" is purged.
   wire::Envelope hb;
   hb.mutable_heartbeat();
   for (double t = 1; t < 7; t += 0.5) {
     h.deliver("b", enc(hb), t);
     h.handler->tick(t, h.out);
   }
+  return lease.value_or(0);
+}
+
+TEST(HandlerFuzz, SilentWorkerLosesItsLeaseToAnother) {
+  Harness h(1);
+  ASSERT_NE(lease_then_fall_silent(h), 0u);
   EXPECT_FALSE(h.table.lease_of("a"));
   EXPECT_TRUE(h.table.lease_of("b"));
   EXPECT_EQ(h.handler->stats().workers_lost, 1u);
@@ -191,23 +198,13 @@ TEST(HandlerFuzz, SilentWorkerLosesItsLeaseToAnother) {
 // Hello.
 TEST(HandlerFuzz, ALateChunkFromAPurgedWorkerIsDroppedAndCounted) {
   Harness h(1);
-  wire::Envelope ready;
-  ready.mutable_ready();
-  h.deliver("a", enc(hello("a")), 0);
-  h.deliver("a", enc(ready), 0);
-  h.handler->tick(0, h.out);
-  const auto lease = h.table.lease_of("a");
-  ASSERT_TRUE(lease);
-  wire::Envelope hb;
-  hb.mutable_heartbeat();
-  h.deliver("b", enc(hello("b")), 0.5);
-  h.deliver("b", enc(ready), 0.5);
-  for (double t = 1; t < 7; t += 0.5) h.deliver("b", enc(hb), t), h.handler->tick(t, h.out);
+  const uint64_t lease = lease_then_fall_silent(h);
+  ASSERT_NE(lease, 0u);
   ASSERT_EQ(h.handler->stats().workers_lost, 1u);
   h.out.clear();
   wire::Envelope chunk;
   auto* c = chunk.mutable_chunk();
-  c->set_lease_id(*lease);
+  c->set_lease_id(lease);
   c->set_episode_id(1);
   c->set_attempt(1);
   c->set_chunk_index(0);

@@ -82,10 +82,6 @@ Vec2 cv_outflux(const cfd::Flow& flow, const ControlVolume& b) {
   return {fx, fy};
 }
 
-}  // namespace fishrl::validate
-
-namespace fishrl::validate {
-
 Vec2 wall_shear_viscous_force(const cfd::Flow& flow, int part, double d1, double d2) {
   const cfd::Body* body = flow.body();
   if (!body || part < 0 || part >= body->num_parts()) return {0, 0};

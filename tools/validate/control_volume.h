@@ -21,10 +21,6 @@ cfd::Vec2 cv_momentum(const cfd::Flow& flow, const ControlVolume& box);
 /// cv_outflux(flow, box) = ∮ (u (u·n) + p n - 2ν S·n) dS over the box's faces, n outward (units U² L).
 cfd::Vec2 cv_outflux(const cfd::Flow& flow, const ControlVolume& box);
 
-}  // namespace fishrl::validate
-
-namespace fishrl::validate {
-
 /// wall_shear_viscous_force(flow, part, d1, d2) = the viscous force on one part from the wall shear
 /// reconstructed outside the BDIM band: at each cell within a cell of the surface (weighted by the two-sided
 /// surface delta, as the pressure force), the tangential velocity relative to the body at d1 and d2 cells out
