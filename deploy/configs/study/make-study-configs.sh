@@ -54,12 +54,15 @@ for name in ptppo-20 tppo-20 ptppo-7 pmppo pref-thrust pref-efficiency; do
   grep -q 'resolution: 48 ' "$R48/$name.pbtxt" || { echo "make-study-configs: $name (48): edit failed" >&2; exit 1; }
 done
 # BC from the best gait alone (the paper clones "various trigonometric data"; at 48 cells the clone of the best 8
-# drifts into the link limit, docs/pipeline.md): the project's variant of PTPPO-20.
-{
-  echo "# 48 cells per L*: PTPPO-20 with BC on the best gait only (keep_best 1), the project's variant"
-  echo "# Written by deploy/configs/study/make-study-configs.sh from ../study/ptppo-20.pbtxt; run with deploy/run-study.sh."
-  sed -e '/^#/d' -e 's/resolution: 32 /resolution: 48 /' -e 's/^name: .*/name: "ptppo-20-best1"/' \
-    -e 's/keep_best: 8/keep_best: 1/' "$HERE/ptppo-20.pbtxt"
-} >"$R48/ptppo-20-best1.pbtxt"
-grep -q 'keep_best: 1$' "$R48/ptppo-20-best1.pbtxt" || { echo "make-study-configs: ptppo-20-best1: edit failed" >&2; exit 1; }
+# drifts into the link limit, docs/pipeline.md): the project's variant of PTPPO-20 and of the two preferences
+# (the best gait by each config's own reward).
+for name in ptppo-20 pref-thrust pref-efficiency; do
+  {
+    echo "# 48 cells per L*: $(sed -n 1s/^#\ //p "$HERE/$name.pbtxt"), with BC on the best gait only (keep_best 1), the project's variant"
+    echo "# Written by deploy/configs/study/make-study-configs.sh from ../study/$name.pbtxt; run with deploy/run-study.sh."
+    sed -e '/^#/d' -e 's/resolution: 32 /resolution: 48 /' -e "s/^name: .*/name: \"$name-best1\"/" \
+      -e 's/keep_best: 8/keep_best: 1/' "$HERE/$name.pbtxt"
+  } >"$R48/$name-best1.pbtxt"
+  grep -q 'keep_best: 1$' "$R48/$name-best1.pbtxt" || { echo "make-study-configs: $name-best1: edit failed" >&2; exit 1; }
+done
 echo "make-study-configs: wrote $(ls "$R48"/*.pbtxt | wc -l) configs in $R48"
