@@ -3,7 +3,7 @@
 #   tests/golden/capture.sh BIN_DIR OUT_DIR
 # Writes: gaits.csv/pareto.csv of the quick config's whole search (2 workers, rows sorted by index),
 # one fishrl-episode JSON and per-step CSV per shipped fish config (16 cells, one fixed gait; the quick config
-# also at its own 32 cells and with an action file), and the pendulum learning curves (MLP and transformer,
+# also at its own grid and with an action file), and the pendulum learning curves (MLP and transformer,
 # seed 3). Wall-clock fields are dropped so that two captures of the same build are identical.
 set -euo pipefail
 BIN=$(cd "$1" && pwd)
@@ -23,9 +23,12 @@ for cfg in "$SRC"/deploy/configs/*.pbtxt "$SRC"/deploy/configs/study/*.pbtxt; do
   "$BIN/fishrl-episode" --config "$cfg" --resolution 16 --gait $GAIT --csv "$OUT/episode-$name.csv" 2>/dev/null \
     | strip_json >"$OUT/episode-$name.json"
 done
-"$BIN/fishrl-episode" --config "$SRC/deploy/configs/quick.pbtxt" --gait $GAIT --csv "$OUT/episode-quick-32.csv" \
-  2>/dev/null | strip_json >"$OUT/episode-quick-32.json"
-awk 'NR > 1 && NR <= 41 { print $23 "," $24 "," $25 "," $26 }' FS=, "$OUT/episode-quick-32.csv" >"$OUT/actions.txt"
+"$BIN/fishrl-episode" --config "$SRC/deploy/configs/quick.pbtxt" --gait $GAIT --csv "$OUT/episode-quick-own.csv" \
+  2>/dev/null | strip_json >"$OUT/episode-quick-own.json"
+# The first 40 steps' actions (columns action_0..action_3, wherever the observation count puts them).
+awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
+         NR <= 41 { print $col["action_0"] "," $col["action_1"] "," $col["action_2"] "," $col["action_3"] }' \
+  "$OUT/episode-quick-own.csv" >"$OUT/actions.txt"
 sed -i 's/,/ /g' "$OUT/actions.txt"
 "$BIN/fishrl-episode" --config "$SRC/deploy/configs/quick.pbtxt" --resolution 16 --actions "$OUT/actions.txt" \
   --csv "$OUT/episode-quick-actions.csv" 2>/dev/null | strip_json >"$OUT/episode-quick-actions.json"

@@ -42,13 +42,14 @@ start_worker() {  # start_worker ID LOG: a stock worker; it takes heartbeats and
   LAST_WORKER=$!
 }
 # tiny_quick_config DEST [SED_ARGS...]: the quick config (the main job) with tiny budgets for a whole-pipeline
-# test: 16 cells (its refinement check at 32), a 2-gait grid, 100-step episodes, 1000-step PPO rounds and 2000
+# test: 16 cells (its refinement check at 32), the 20 observations of the paper (with pressures), a 2-gait grid,
+# 100-step episodes, 1000-step PPO rounds and 2000
 # steps; SED_ARGS edit further.
 tiny_quick_config() {
   local dest=$1
   shift
   sed -e 's/^  max_steps: 200/  max_steps: 100/' \
-      -e 's/resolution: 32 /resolution: 16 /' \
+      -e 's/resolution: [0-9]* /resolution: 16 /' -e 's/ pressure_sensors: false }/ }/' \
       -e 's/^  total_steps: .*/  total_steps: 2000/' \
       -e '/^  gait_search {/,/^  }/c\
   gait_search {\

@@ -1,17 +1,17 @@
 #!/usr/bin/env bash
-# Writes the study configs of this folder from deploy/configs/quick.pbtxt (the main job), so that every one
-# differs from it only in what its name says. Run it after changing quick.pbtxt:
+# Writes the study configs of this folder from base.pbtxt (the paper's method; the main job until session 7), so every one
+# differs from it only in what its name says. Run it after changing base.pbtxt:
 #   deploy/configs/study/make-study-configs.sh
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
-QUICK=$HERE/../quick.pbtxt
-# variant NAME "HEADER" SED_ARGS...: quick.pbtxt without its header comment, renamed, edited.
+QUICK=$HERE/base.pbtxt
+# variant NAME "HEADER" SED_ARGS...: base.pbtxt without its header comment, renamed, edited.
 variant() {
   local name=$1 header=$2
   shift 2
   {
     echo "# $header"
-    echo "# Written by make-study-configs.sh from quick.pbtxt (see its header for what is the project's choice);"
+    echo "# Written by make-study-configs.sh from base.pbtxt (see its header for what is the project's choice);"
     echo "# run with deploy/run-study.sh."
     sed -e '/^#/d' -e "s/^name: .*/name: \"$name\"/" "$@" "$QUICK"
   } >"$HERE/$name.pbtxt"
