@@ -47,6 +47,9 @@ class Body {
   virtual BodySample sample_part(int k, Vec2 x, double t) const = 0;
   /// bounds_part(k, t) = a box containing part k at time t.
   virtual Box bounds_part(int k, double t) const = 0;
+  /// farther_than(k, x, t, r) = true only if x is certainly at least r from part k's surface, outside it (a
+  /// cheap bound that lets the measurement skip faces beyond the kernel; false when unsure).
+  virtual bool farther_than(int k, Vec2 x, double t, double r) const { return false; }
   /// sample(x, t) = the part with the smallest d (union: d = min_k d_k, n and V of that part).
   virtual BodySample sample(Vec2 x, double t) const;
 };
@@ -188,6 +191,8 @@ class RigidBody : public Body {
   int num_parts() const override { return int(parts_.size()); }
   BodySample sample_part(int k, Vec2 x, double t) const override;
   Box bounds_part(int k, double t) const override;
+  /// farther_than(k, x, t, r): the distance of ξ to the shape's frame box is at least r.
+  bool farther_than(int k, Vec2 x, double t, double r) const override;
   /// prepare(t): every part's pose at t into its cache.
   void prepare(double t) const override;
   /// part(k) = shape and motion of part k.
@@ -215,6 +220,7 @@ class BodyUnion : public Body {
   int num_parts() const override { return int(part_of_.size()); }
   BodySample sample_part(int k, Vec2 x, double t) const override;
   Box bounds_part(int k, double t) const override;
+  bool farther_than(int k, Vec2 x, double t, double r) const override;
   /// prepare(t): every member's.
   void prepare(double t) const override;
 

@@ -51,6 +51,15 @@ BodySample RigidBody::sample_part(int k, Vec2 x, double t) const {
   return out;
 }
 
+bool RigidBody::farther_than(int k, Vec2 x, double t, double r) const {
+  const PoseCache& pc = pose_of(k, t);
+  const Vec2 xi = rotate(x - pc.pose.origin, pc.c, -pc.s);
+  const Box fb = parts_[k].shape->frame_box();
+  const double dx = std::max({fb.lo.x - xi.x, 0.0, xi.x - fb.hi.x});
+  const double dy = std::max({fb.lo.y - xi.y, 0.0, xi.y - fb.hi.y});
+  return dx * dx + dy * dy >= r * r;
+}
+
 Box RigidBody::bounds_part(int k, double t) const {
   const RigidPart& part = parts_[k];
   const Pose p = part.motion->pose(t);
@@ -71,6 +80,11 @@ int BodyUnion::add(std::shared_ptr<const Body> body) {
   for (int k = 0; k < body->num_parts(); ++k) part_of_.push_back({int(members_.size()), k});
   members_.push_back(std::move(body));
   return first;
+}
+
+bool BodyUnion::farther_than(int k, Vec2 x, double t, double r) const {
+  const auto [m, j] = part_of_[k];
+  return members_[m]->farther_than(j, x, t, r);
 }
 
 BodySample BodyUnion::sample_part(int k, Vec2 x, double t) const {

@@ -78,8 +78,10 @@ void Flow::measure(double t) {
   // conv_diff overwrites exactly those before the blend reads f, while the wall and inlet faces keep
   // f = 0, and the blend's dn f stencil reads them at the first interior faces. (Filling the whole box put
   // inf there once a body came within 3 + eps cells of a wall: 0 * inf = NaN in one step, found as TPPO's
-  // "flow: non-finite" slide into the bottom wall.)
+  // "flow: non-finite" slide into the bottom wall.) A face that the part's frame box puts beyond the margin
+  // is not sampled (Body::farther_than): the shape's distance is most of the measurement's cost.
   const float inf = std::numeric_limits<float>::infinity();
+  const double skip_r = margin;
   body_->prepare(t);
   const long work = 2L * (ui1 - ui0 + 1) * (uj1 - uj0 + 1) * kSampleWork;
   for_each_row(threads_, uj0, uj1 + 1, work, [&](int j, int) {
@@ -96,7 +98,12 @@ void Flow::measure(double t) {
         float* dbest = f_[a].data();
         for (int i = i0; i < i1; ++i) {
           const int k = j * sx + i;
-          const BodySample s = body_->sample_part(part, face_pos(a, i, j), t);
+          const Vec2 x = face_pos(a, i, j);
+          // Beyond ε + 2 cells of the surface μ0 = 1 and μ1 = 0 there and at every face the blend's ∂n f
+          // stencil reads from a face within ε, so the reset's fluid values do (f = u* − V must carry the
+          // body's V one face beyond the band: Flow.BodyMovingWithTheStreamLeavesItUniform fails at ε).
+          if (body_->farther_than(part, x, t, skip_r)) continue;
+          const BodySample s = body_->sample_part(part, x, t);
           const double dg = s.d / h_;
           if (!(dg < dbest[k])) continue;
           dbest[k] = float(dg);

@@ -27,8 +27,9 @@ inline Vec2& operator-=(Vec2& a, Vec2 b) {
 inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 /// cross(a, b) = a_x b_y − a_y b_x, the z-component of a × b (counter-clockwise positive).
 inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-/// norm(a) = |a|
-inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+/// norm(a) = |a| (not std::hypot: several times the cost in the body measurement, and the lengths here cannot
+/// overflow)
+inline double norm(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 /// rotate(a, θ) = R(θ) a, counter-clockwise by θ radians.
 inline Vec2 rotate(Vec2 a, double c, double s) { return {c * a.x - s * a.y, s * a.x + c * a.y}; }
 inline Vec2 rotate(Vec2 a, double theta) { return rotate(a, std::cos(theta), std::sin(theta)); }

@@ -172,3 +172,33 @@ TEST(BodyUnion, KeepsPartIdentityAndTakesTheNearest) {
   EXPECT_NEAR(near2.V.x, 1.0, 1e-12);
   EXPECT_NEAR(u.sample_part(0, {2.0, 0}, 0).d, 1.0, 1e-12);
 }
+
+// farther_than is the measurement's licence to skip a face: it may say "unsure" (false) anywhere, but
+// "farther" only where the true distance is at least r (and the point outside). A pitched, heaving foil
+// section on a union, sampled over a grid around it, with r from a tenth of a cell to several cells.
+TEST(BodyUnion, FartherThanNeverSkipsAPointWithinTheRadius) {
+  auto m = std::make_shared<HarmonicMotion>();
+  m->pivot0 = {1.0, 0.5};
+  m->frequency = 1.0;
+  m->heave_amp = 0.05;
+  m->pitch_amp = 0.4;
+  m->pitch_phase = 0.3;
+  auto rb = std::make_shared<RigidBody>();
+  rb->add(std::make_shared<NacaFoil>(1.0, 0.12, 0.25, 0.0, 0.4, 0.3, 0.7), m);
+  BodyUnion u;
+  u.add(rb);
+  int skipped = 0, points = 0;
+  for (double t : {0.0, 0.17, 0.6}) {
+    u.prepare(t);
+    for (double r : {0.001, 0.01, 0.05})
+      for (double x = 0.3; x <= 1.7; x += 0.0125)
+        for (double y = 0.0; y <= 1.0; y += 0.0125) {
+          ++points;
+          if (!u.farther_than(0, {x, y}, t, r)) continue;
+          ++skipped;
+          EXPECT_GE(u.sample_part(0, {x, y}, t).d, r) << x << "," << y << " t " << t << " r " << r;
+        }
+  }
+  // The bound must also be useful: most of this box is far from a 0.4-chord section.
+  EXPECT_GT(skipped, points / 2);
+}
