@@ -70,12 +70,23 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
     return r && r->failed.empty() ? r : nullptr;
   };
   const EvalResult *gait = usable("best trig gait"), *bc = usable("BC start"), *ppo = usable("PPO final");
+  // The return is the training objective (and ranks the gaits); the paper's front is drawn on (C_T, eta),
+  // where a higher return need not mean a better swimmer (symlog rewards a steady thrust; the penalties count
+  // too).
+  auto on_front = [&](const EvalResult& a, const EvalResult& b) {
+    const double dct = metric(a, "ct") - metric(b, "ct"), deta = metric(a, "eta") - metric(b, "eta");
+    if (dct >= 0 && deta >= 0) return "on (C_T, eta) it dominates the gait";
+    if (dct <= 0 && deta <= 0) return "on (C_T, eta) the gait dominates it";
+    return dct > 0 ? "on (C_T, eta) it trades efficiency for thrust"
+                   : "on (C_T, eta) it trades thrust for efficiency";
+  };
   md += "\n";
   if (ppo && gait)
-    md +=
-        fmt::format("PPO final against the best trig gait: return {:+.2f} ({}), C_T {:+.4f}, eta {:+.4f}.\n",
-                    ppo->ret - gait->ret, ppo->ret > gait->ret ? "better" : "NOT better",
-                    metric(*ppo, "ct") - metric(*gait, "ct"), metric(*ppo, "eta") - metric(*gait, "eta"));
+    md += fmt::format(
+        "PPO final against the best trig gait: return {:+.2f} ({}), C_T {:+.4f}, eta {:+.4f}; {}.\n",
+        ppo->ret - gait->ret, ppo->ret > gait->ret ? "better" : "NOT better",
+        metric(*ppo, "ct") - metric(*gait, "ct"), metric(*ppo, "eta") - metric(*gait, "eta"),
+        on_front(*ppo, *gait));
   if (ppo && bc)
     md += fmt::format("PPO final against its BC start: return {:+.2f} ({}).\n", ppo->ret - bc->ret,
                       ppo->ret > bc->ret ? "better" : "NOT better");
@@ -121,9 +132,11 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
             pg->early_stop, pg->steps);
       else if (pg && gg)
         md += fmt::format(
-            "At {} cells per L*: PPO final against the best trig gait: return {:+.2f} ({}), C_T {:+.4f}{}.\n",
+            "At {} cells per L*: PPO final against the best trig gait: return {:+.2f} ({}), C_T {:+.4f}, eta "
+            "{:+.4f}; {}{}.\n",
             g, pg->ret - gg->ret, pg->ret > gg->ret ? "better: survives" : "NOT better: does not survive",
-            metric(*pg, "ct") - metric(*gg, "ct"),
+            metric(*pg, "ct") - metric(*gg, "ct"), metric(*pg, "eta") - metric(*gg, "eta"),
+            on_front(*pg, *gg),
             gg->early_stop.empty() ? "" : fmt::format(" (the gait stopped early: {})", gg->early_stop));
     }
   }

@@ -21,6 +21,7 @@ EvalResult result(const std::string& label, double ret, double ct, uint32_t reso
   EvalResult r;
   r.label = label, r.what = label + " source", r.ret = ret, r.steps = 200, r.resolution = resolution;
   r.metrics = {{"ct", ct},
+               {"eta", ct / 2},
                {"ct_total", ct},
                {"cp_total", 2.0},
                {"eta_total", ct / 2},
@@ -65,6 +66,12 @@ TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
       std::string::npos)
       << md;
   EXPECT_NE(md.find("| PPO final | 64 | 1700.00 | 0.4000 |"), std::string::npos) << md;
+  // The front's verdict beside the return's: higher C_T and eta dominate, lower both are dominated.
+  EXPECT_NE(md.find("(better), C_T +0.2000, eta +0.1000; on (C_T, eta) it dominates the gait."),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("C_T -0.0500, eta -0.0250; on (C_T, eta) the gait dominates it."), std::string::npos)
+      << md;
   // Both conventions in the main table: with the viscous force and from the pressure alone.
   EXPECT_NE(md.find("| PPO final | 1500.00 | 0.5000 | 2.0000 | 0.2500 | 0.5100 | 2.0000 | 0.2550 |"),
             std::string::npos)
@@ -79,7 +86,7 @@ TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
       std::string::npos);
   const std::string csv = slurp(dir + "/summary.csv");
   EXPECT_NE(csv.find("fine_resolution,fine_gait_return"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",0.51,0.255,64,1900,0.45,0,1700,0.4,0,-,-200\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",0.51,0.255,64,1900,0.45,0.225,1700,0.4,0.2,-,-200\n"), std::string::npos) << csv;
   const std::string js = slurp(dir + "/summary.json");
   EXPECT_NE(js.find("\"refined\":[{\"resolution\":64,"), std::string::npos) << js;
   fs::remove_all(dir);
