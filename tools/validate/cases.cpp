@@ -174,6 +174,7 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
   p.nu = 1.0 / o.re;
   p.cfl = o.cfl;
   p.eps = o.eps;
+  p.viscous_stress = o.viscous_stress;
   p.remeasure = false;
   const Vec2 c{o.x_centre, 0.5 * o.domain_y};
   Flow flow(p, make_fixed_circle(c, 1.0));
@@ -183,7 +184,26 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
     return Vec2{1.0, 0.3 * std::exp(-r2)};
   });
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<double> ts, cd, cl, cdp, cv_out, cv_mom, cdv_ws1, cdv_ws2;
+  std::vector<double> ts, cd, cl, cdp, cv_out, cv_mom;
+  // Wall-shear reconstructions of the viscous drag (control_volume.h): sample distances in cells, no slip.
+  struct WallShearFit {
+    const char* name;
+    std::vector<double> d;
+    bool no_slip;
+  };
+  const std::vector<WallShearFit> fits = {{"line 2", {2.0}, true},
+                                          {"quadratic 1.5 2.5", {1.5, 2.5}, true},
+                                          {"quadratic 1 2", {1, 2}, true},
+                                          {"quadratic 2 3", {2, 3}, true},
+                                          {"quadratic 1.5 3", {1.5, 3}, true},
+                                          {"quadratic 2.5 3.5", {2.5, 3.5}, true},
+                                          {"cubic 1 2 3", {1, 2, 3}, true},
+                                          {"cubic 1.5 2.5 3.5", {1.5, 2.5, 3.5}, true},
+                                          {"cubic 2 3 4", {2, 3, 4}, true},
+                                          {"free quadratic 1.5 2.5 3.5", {1.5, 2.5, 3.5}, false},
+                                          {"free quadratic 2 3 4", {2, 3, 4}, false},
+                                          {"free cubic 1.5 2.5 3.5 4.5", {1.5, 2.5, 3.5, 4.5}, false}};
+  std::vector<std::vector<double>> cdv_ws(fits.size());
   // The control volume: o.cv_box D around the centre (x from -cv_box to +2 cv_box: the near wake), the check
   // on the surface integral (control_volume.h).
   const ControlVolume box =
@@ -207,8 +227,8 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
       cl.push_back(2 * l.force().y);
       cv_out.push_back(cv_outflux(flow, box).x);
       cv_mom.push_back(cv_momentum(flow, box).x);
-      cdv_ws1.push_back(2 * wall_shear_viscous_force(flow, 0, 2.0, 0).x);
-      cdv_ws2.push_back(2 * wall_shear_viscous_force(flow, 0, 1.5, 2.5).x);
+      for (std::size_t f = 0; f < fits.size(); ++f)
+        cdv_ws[f].push_back(2 * wall_shear_viscous_force(flow, 0, fits[f].d, fits[f].no_slip).x);
     }
   }
   if (series) std::fclose(series);
@@ -236,10 +256,11 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
     for (std::size_t i = first; i < cd.size(); ++i) out += cv_out[i];
     const double dmdt = (cv_mom.back() - cv_mom[first]) / (ts.back() - ts[first]);
     res.cd_cv = 2 * (-out / double(nwin) - dmdt);
-    double a = 0, b = 0;
-    for (std::size_t i = first; i < cd.size(); ++i) a += cdv_ws1[i], b += cdv_ws2[i];
-    res.cd_viscous_ws_linear = a / double(nwin);
-    res.cd_viscous_ws_quadratic = b / double(nwin);
+    for (std::size_t f = 0; f < fits.size(); ++f) {
+      double a = 0;
+      for (std::size_t i = first; i < cd.size(); ++i) a += cdv_ws[f][i];
+      res.cd_viscous_ws.add(fits[f].name, a / double(nwin));
+    }
   }
   res.cd_pressure = nwin ? mp / nwin : NAN;
   res.cl_rms = nwin ? std::sqrt(ms / nwin) : NAN;
@@ -255,9 +276,9 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
       .add("domain_y", o.domain_y)
       .add("cd_mean", res.cd_mean)
       .add("cd_pressure", res.cd_pressure)
+      .add("viscous_stress", o.viscous_stress == ViscousStress::BandEdge ? "band-edge" : "wall-shear")
       .add("cd_control_volume", res.cd_cv)
-      .add("cd_viscous_wall_shear_linear", res.cd_viscous_ws_linear)
-      .add("cd_viscous_wall_shear_quadratic", res.cd_viscous_ws_quadratic)
+      .add("cd_viscous_wall_shear", res.cd_viscous_ws)
       .add("cv_box", o.cv_box)
       .add("cl_amp", res.cl_amp)
       .add("cl_rms", res.cl_rms)
@@ -332,6 +353,7 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
   p.nu = 1.0 / o.re;
   p.cfl = o.cfl;
   p.eps = o.eps;
+  p.viscous_stress = o.viscous_stress;
   auto body = std::make_shared<RigidBody>();
   auto motion = std::make_shared<HarmonicMotion>();
   motion->pivot0 = {2.0, 2.0 + 0.25 / o.resolution};
@@ -372,6 +394,7 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
   (void)t_end;
   res.json.add("case", "pitching-foil")
       .add("resolution", o.resolution)
+      .add("viscous_stress", o.viscous_stress == ViscousStress::BandEdge ? "band-edge" : "wall-shear")
       .add("re", o.re)
       .add("sr", o.sr)
       .add("ad", o.ad)

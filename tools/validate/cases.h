@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "cfd/flow.h"
 #include "json.h"
 
 namespace fishrl::validate {
@@ -50,6 +51,7 @@ struct CylinderOptions {
   double t_end = 150, t_stats = 80;     ///< statistics over [t_stats, t_end] in D/U
   double cfl = 0.8;
   double eps = 1.0;
+  cfd::ViscousStress viscous_stress = cfd::ViscousStress::WallShear;  ///< FlowParams::viscous_stress
   double cv_box = 2.0;  ///< control volume: [-b, 2b] x [-b, b] D about the centre (control_volume.h)
   std::string series;   ///< if set, write "t cd cl cycles" lines to this file
   std::string output;   ///< if set, write OUTPUT.vti and OUTPUT.png (vorticity) at the end
@@ -58,9 +60,8 @@ struct CylinderOptions {
 struct CylinderResult {
   double cd_mean = 0, cl_amp = 0, cl_rms = 0, st = 0, cd_pressure = 0;
   double cd_cv = NAN;  ///< mean C_D from the control volume's momentum balance
-  /// viscous part of C_D from the reconstructed wall shear (control_volume.h): line through 2 cells out,
-  /// parabola through 1.5 and 2.5 cells out
-  double cd_viscous_ws_linear = NAN, cd_viscous_ws_quadratic = NAN;
+  /// viscous part of C_D from the wall shear reconstructed by several fits (control_volume.h), by fit name
+  Json cd_viscous_ws;
   long cells = 0, steps = 0;
   double t_sim = 0, wall_s = 0;
   std::string status;
@@ -95,6 +96,7 @@ struct FoilOptions {
   double sr = 0.3, ad = 2.0;
   double cycles = 6, avg_cycles = 3;
   double cfl = 0.8, eps = 1.0;
+  cfd::ViscousStress viscous_stress = cfd::ViscousStress::WallShear;  ///< FlowParams::viscous_stress
   std::string output;  ///< if set, write OUTPUT.vti and OUTPUT.png (vorticity) at the end
   int threads = 1;     ///< flow-solver threads (FlowParams::threads: the same figures for any count)
 };

@@ -82,9 +82,34 @@ Vec2 cv_outflux(const cfd::Flow& flow, const ControlVolume& b) {
   return {fx, fy};
 }
 
-Vec2 wall_shear_viscous_force(const cfd::Flow& flow, int part, double d1, double d2) {
+namespace {
+// derivative_weights(z) = w with p'(0) = Σ w_k p(z_k) for the polynomial p through the nodes z (Lagrange).
+std::vector<double> derivative_weights(const std::vector<double>& z) {
+  std::vector<double> w(z.size());
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    double den = 1, num = 0;
+    for (std::size_t j = 0; j < z.size(); ++j)
+      if (j != k) den *= z[k] - z[j];
+    for (std::size_t l = 0; l < z.size(); ++l) {
+      if (l == k) continue;
+      double prod = 1;
+      for (std::size_t j = 0; j < z.size(); ++j)
+        if (j != k && j != l) prod *= -z[j];
+      num += prod;
+    }
+    w[k] = num / den;
+  }
+  return w;
+}
+}  // namespace
+
+Vec2 wall_shear_viscous_force(const cfd::Flow& flow, int part, const std::vector<double>& d, bool no_slip) {
   const cfd::Body* body = flow.body();
-  if (!body || part < 0 || part >= body->num_parts()) return {0, 0};
+  if (!body || part < 0 || part >= body->num_parts() || d.empty()) return {0, 0};
+  std::vector<double> z = d;
+  if (no_slip) z.insert(z.begin(), 0.0);  // the node u_t(0) = 0 adds nothing to the sum
+  std::vector<double> wd = derivative_weights(z);
+  if (no_slip) wd.erase(wd.begin());
   const auto& prm = flow.params();
   const double h = flow.h(), t = flow.time();
   const cfd::Box bx = body->bounds_part(part, t);
@@ -103,13 +128,12 @@ Vec2 wall_shear_viscous_force(const cfd::Flow& flow, int part, double d1, double
       if (w <= 0) continue;
       const Vec2 xs{x.x - s.d * s.n.x, x.y - s.d * s.n.y};  // the nearest surface point
       const Vec2 tan{-s.n.y, s.n.x};
-      auto ut = [&](double dc) {
-        const Vec2 q = flow.velocity_at({xs.x + dc * h * s.n.x, xs.y + dc * h * s.n.y});
-        return (q.x - s.V.x) * tan.x + (q.y - s.V.y) * tan.y;
-      };
-      const double u1 = ut(d1);
-      const double a = d2 > 0 ? (u1 * d2 * d2 - ut(d2) * d1 * d1) / (d1 * d2 * (d2 - d1)) : u1 / d1;
-      const double tau = prm.nu * a / h;  // ∂u_t/∂n at the wall, times ν
+      double a = 0;  // ∂u_t/∂d at the wall, d in cells
+      for (std::size_t k = 0; k < d.size(); ++k) {
+        const Vec2 q = flow.velocity_at({xs.x + d[k] * h * s.n.x, xs.y + d[k] * h * s.n.y});
+        a += wd[k] * ((q.x - s.V.x) * tan.x + (q.y - s.V.y) * tan.y);
+      }
+      const double tau = prm.nu * a / h;
       fx += tau * tan.x * w * h, fy += tau * tan.y * w * h;
     }
   return {fx, fy};

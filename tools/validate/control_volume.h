@@ -4,6 +4,8 @@
 // separates an error of the force measurement from an error of the flow (docs/cfd.md, near-body accuracy).
 //   F_body = -d/dt ∫_box u dV - ∮_box (u (u·n) + p n - 2ν S·n) dS      (fluid density 1, units of flow.h)
 #pragma once
+#include <vector>
+
 #include "cfd/flow.h"
 
 namespace fishrl::validate {
@@ -21,11 +23,13 @@ cfd::Vec2 cv_momentum(const cfd::Flow& flow, const ControlVolume& box);
 /// cv_outflux(flow, box) = ∮ (u (u·n) + p n - 2ν S·n) dS over the box's faces, n outward (units U² L).
 cfd::Vec2 cv_outflux(const cfd::Flow& flow, const ControlVolume& box);
 
-/// wall_shear_viscous_force(flow, part, d1, d2) = the viscous force on one part from the wall shear
-/// reconstructed outside the BDIM band: at each cell within a cell of the surface (weighted by the two-sided
-/// surface delta, as the pressure force), the tangential velocity relative to the body at d1 and d2 cells out
-/// along the normal, fitted by u_t = a d + b d² (no slip at d = 0), gives τ_w = ν a / h. d2 <= 0 fits the
-/// line through d1 alone. An experiment beside forces.cpp's one-cell delta at the band's outer edge.
-cfd::Vec2 wall_shear_viscous_force(const cfd::Flow& flow, int part, double d1, double d2);
+/// wall_shear_viscous_force(flow, part, d, no_slip) = the viscous force on one part from the wall shear
+/// reconstructed outside the BDIM band, an experiment beside forces.cpp (which runs the chosen fit): at each
+/// cell within a cell of the surface (weighted by the two-sided surface delta, as the pressure force), the
+/// tangential velocity relative to the body at the distances d (cells) out along the normal from the nearest
+/// surface point, interpolated by a polynomial u_t(d) (with no_slip through u_t(0) = 0, of degree d.size();
+/// without, of degree d.size() - 1 through the samples alone), gives τ_w = ν u_t'(0) / h.
+cfd::Vec2 wall_shear_viscous_force(const cfd::Flow& flow, int part, const std::vector<double>& d,
+                                   bool no_slip);
 
 }  // namespace fishrl::validate

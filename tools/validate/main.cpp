@@ -52,6 +52,12 @@ int main(int argc, char** argv) {
          "--cv-box", cv_box,
          "cylinder: control volume [-B, 2B] x [-B, B] D about the centre for the momentum-balance C_D")
       ->check(CLI::Range(0.6, 100.0));
+  std::string viscous_stress = "wall-shear";
+  app.add_option(
+         "--viscous-stress", viscous_stress,
+         "cylinder, pitching-foil: the loads' viscous traction, wall-shear (default) or band-edge (before "
+         "issue 12, FlowParams::viscous_stress)")
+      ->check(CLI::IsMember({"wall-shear", "band-edge"}));
   std::string output;
   app.add_option("--output", output, "cylinder, pitching-foil: write OUTPUT.vti and OUTPUT.png at the end");
   app.add_option("--threads", threads,
@@ -93,6 +99,7 @@ int main(int argc, char** argv) {
       if (domain_y > 0) o.domain_y = domain_y;
       if (cfl > 0) o.cfl = cfl;
       if (eps > 0) o.eps = eps;
+      if (viscous_stress == "band-edge") o.viscous_stress = fishrl::cfd::ViscousStress::BandEdge;
       if (cv_box > 0) o.cv_box = cv_box;
       o.series = series;
       o.output = output;
@@ -110,6 +117,7 @@ int main(int argc, char** argv) {
       if (re > 0) o.re = re;
       if (cfl > 0) o.cfl = cfl;
       if (eps > 0) o.eps = eps;
+      if (viscous_stress == "band-edge") o.viscous_stress = fishrl::cfd::ViscousStress::BandEdge;
       if (cycles > 0) o.cycles = cycles;
       o.sr = sr, o.ad = ad;
       o.output = output;

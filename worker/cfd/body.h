@@ -47,6 +47,9 @@ class Body {
   virtual BodySample sample_part(int k, Vec2 x, double t) const = 0;
   /// bounds_part(k, t) = a box containing part k at time t.
   virtual Box bounds_part(int k, double t) const = 0;
+  /// velocity_part(k, x, t) = sample_part(k, x, t).V, the velocity of part k's material (continued
+  /// outside the part by its rigid motion), without the distance; the loads sample it near the surface.
+  virtual Vec2 velocity_part(int k, Vec2 x, double t) const { return sample_part(k, x, t).V; }
   /// sample(x, t) = the part with the smallest d (union: d = min_k d_k, n and V of that part).
   virtual BodySample sample(Vec2 x, double t) const;
 };
@@ -188,6 +191,8 @@ class RigidBody : public Body {
   int num_parts() const override { return int(parts_.size()); }
   BodySample sample_part(int k, Vec2 x, double t) const override;
   Box bounds_part(int k, double t) const override;
+  /// velocity_part(k, x, t) = velocity + omega ẑ × (x − origin) of part k's pose (no distance).
+  Vec2 velocity_part(int k, Vec2 x, double t) const override;
   /// prepare(t): every part's pose at t into its cache.
   void prepare(double t) const override;
   /// part(k) = shape and motion of part k.
@@ -215,6 +220,7 @@ class BodyUnion : public Body {
   int num_parts() const override { return int(part_of_.size()); }
   BodySample sample_part(int k, Vec2 x, double t) const override;
   Box bounds_part(int k, double t) const override;
+  Vec2 velocity_part(int k, Vec2 x, double t) const override;
   /// prepare(t): every member's.
   void prepare(double t) const override;
 

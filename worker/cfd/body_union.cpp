@@ -51,6 +51,11 @@ BodySample RigidBody::sample_part(int k, Vec2 x, double t) const {
   return out;
 }
 
+Vec2 RigidBody::velocity_part(int k, Vec2 x, double t) const {
+  const Pose& p = pose_of(k, t).pose;
+  return p.velocity + p.omega * perp(x - p.origin);
+}
+
 Box RigidBody::bounds_part(int k, double t) const {
   const RigidPart& part = parts_[k];
   const Pose p = part.motion->pose(t);
@@ -76,6 +81,11 @@ int BodyUnion::add(std::shared_ptr<const Body> body) {
 BodySample BodyUnion::sample_part(int k, Vec2 x, double t) const {
   const auto [m, j] = part_of_[k];
   return members_[m]->sample_part(j, x, t);
+}
+
+Vec2 BodyUnion::velocity_part(int k, Vec2 x, double t) const {
+  const auto [m, j] = part_of_[k];
+  return members_[m]->velocity_part(j, x, t);
 }
 
 void BodyUnion::prepare(double t) const {

@@ -33,6 +33,9 @@ enum class BoundaryX { InflowOutflow, Periodic };
 enum class BoundaryY { FreeSlip, Periodic };
 /// Face interpolation of the convected velocity: QUICK with a median limiter, or central.
 enum class Convection { Quick, Central };
+/// Viscous traction in Flow::loads (forces.cpp): the wall shear reconstructed from the velocity outside
+/// the BDIM band, or the strain at the band's outer edge (before issue 12; reads low, kept to reproduce).
+enum class ViscousStress { WallShear, BandEdge };
 
 struct FlowParams {
   int nx = 576, ny = 288;        ///< interior cells; each a·2ⁿ with ≥ 4 multigrid levels
@@ -52,6 +55,7 @@ struct FlowParams {
   Vec2 origin{0, 0};               ///< position of the lower-left domain corner
   bool remeasure = true;           ///< re-measure the body every step (false: static body)
   bool integrate_loads = false;    ///< accumulate ∫F dt, ∫M dt, ∫P dt per part over every sub-step
+  ViscousStress viscous_stress = ViscousStress::WallShear;  ///< how loads() measures the viscous traction
   /// Threads of this flow's row loops, 1..256 (OpenMP; the results are bit-identical for every count).
   int threads = 1;
   long parallel_min_cells = 8192;  ///< loops over fewer cells (coarse multigrid levels) stay on one thread
@@ -128,9 +132,10 @@ class Flow {
 
   /// loads(part, about) = pressure and viscous force, moment about `about` and power of one part,
   /// from kernel-weighted sums over cells near the part: F_p = −Σ p n kern(d) Δx and
-  /// F_v = Σ 2ν S·n kern(d − ε) Δx (d in cells; see forces.cpp). Each cell counts for the nearest
-  /// part only, so the parts' loads add up to the union's and hidden (overlapping) surface is skipped.
-  /// Uses the flow's row scratch (and its threads): call it from one thread at a time.
+  /// F_v = Σ τ_w t kern(d) Δx with the wall shear τ_w fitted to the velocity outside the BDIM band
+  /// (ViscousStress::BandEdge: Σ 2ν S·n kern(d − ε) Δx; d in cells; see forces.cpp). Each cell counts for the
+  /// nearest part only, so the parts' loads add up to the union's and hidden (overlapping) surface is
+  /// skipped. Uses the flow's row scratch (and its threads): call it from one thread at a time.
   PartLoads loads(int part, Vec2 about) const;
   /// total_loads(about) = the sum of loads(k, about) over all parts.
   PartLoads total_loads(Vec2 about) const;

@@ -99,6 +99,8 @@ std::vector<float> FishEnv::reset(uint64_t) {
   fp.eps = cfg_.eps();
   fp.velocity_limit = cfg_.velocity_limit();
   fp.integrate_loads = true;
+  fp.viscous_stress = cfg_.viscous_stress() == FishConfig::BAND_EDGE ? cfd::ViscousStress::BandEdge
+                                                                     : cfd::ViscousStress::WallShear;
   fp.threads = runtime_.flow_threads;
   fp.parallel_min_cells = runtime_.flow_parallel_min_cells;
   flow_ = std::make_unique<cfd::Flow>(fp, fish_->body());
