@@ -32,9 +32,9 @@ namespace {
 constexpr std::array<double, 4> kWallShearOffsets = {0.5, 1.5, 2.5, 3.5};
 constexpr int kWallShearSamples = int(kWallShearOffsets.size());
 
-// wall_shear_weights(eps) = w with p'(0) = Σ w_k p(d_k) for the polynomial p of degree K − 1 through the K
-// samples at d_k = eps + kWallShearOffsets[k] (Lagrange: L_k'(0) = Σ_{l≠k} Π_{j≠k,l} (−d_j) / Π_{j≠k} (d_k −
-// d_j)).
+// wall_shear_weights(eps) = w with p'(0) = Σ w_k p(d_k) for the polynomial p of degree K − 1 through
+// the K samples at d_k = eps + kWallShearOffsets[k]; Lagrange:
+//   w_k = L_k'(0) = Σ_{l≠k} Π_{j≠k,l} (−d_j) / Π_{j≠k} (d_k − d_j).
 std::array<double, kWallShearSamples> wall_shear_weights(double eps) {
   std::array<double, kWallShearSamples> d{}, w{};
   for (int k = 0; k < kWallShearSamples; ++k) d[k] = eps + kWallShearOffsets[k];
