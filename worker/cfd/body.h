@@ -47,11 +47,11 @@ class Body {
   virtual BodySample sample_part(int k, Vec2 x, double t) const = 0;
   /// bounds_part(k, t) = a box containing part k at time t.
   virtual Box bounds_part(int k, double t) const = 0;
+  /// sample(x, t) = the part with the smallest d (union: d = min_k d_k, n and V of that part).
+  virtual BodySample sample(Vec2 x, double t) const;
   /// velocity_part(k, x, t) = sample_part(k, x, t).V, the velocity of part k's material (continued
   /// outside the part by its rigid motion), without the distance; the loads sample it near the surface.
   virtual Vec2 velocity_part(int k, Vec2 x, double t) const { return sample_part(k, x, t).V; }
-  /// sample(x, t) = the part with the smallest d (union: d = min_k d_k, n and V of that part).
-  virtual BodySample sample(Vec2 x, double t) const;
 };
 
 /// Pose of a rigid part at time t: body-frame point ξ maps to x = origin + R(angle) ξ; the body
@@ -191,12 +191,12 @@ class RigidBody : public Body {
   int num_parts() const override { return int(parts_.size()); }
   BodySample sample_part(int k, Vec2 x, double t) const override;
   Box bounds_part(int k, double t) const override;
-  /// velocity_part(k, x, t) = velocity + omega ẑ × (x − origin) of part k's pose (no distance).
-  Vec2 velocity_part(int k, Vec2 x, double t) const override;
   /// prepare(t): every part's pose at t into its cache.
   void prepare(double t) const override;
   /// part(k) = shape and motion of part k.
   const RigidPart& part(int k) const { return parts_[k]; }
+  /// velocity_part(k, x, t) = velocity + omega ẑ × (x − origin) of part k's pose (no distance).
+  Vec2 velocity_part(int k, Vec2 x, double t) const override;
 
  private:
   std::vector<RigidPart> parts_;
@@ -220,9 +220,10 @@ class BodyUnion : public Body {
   int num_parts() const override { return int(part_of_.size()); }
   BodySample sample_part(int k, Vec2 x, double t) const override;
   Box bounds_part(int k, double t) const override;
-  Vec2 velocity_part(int k, Vec2 x, double t) const override;
   /// prepare(t): every member's.
   void prepare(double t) const override;
+  /// velocity_part(k, x, t): part k of the union, see Body.
+  Vec2 velocity_part(int k, Vec2 x, double t) const override;
 
  private:
   std::vector<std::shared_ptr<const Body>> members_;

@@ -51,11 +51,6 @@ BodySample RigidBody::sample_part(int k, Vec2 x, double t) const {
   return out;
 }
 
-Vec2 RigidBody::velocity_part(int k, Vec2 x, double t) const {
-  const Pose& p = pose_of(k, t).pose;
-  return p.velocity + p.omega * perp(x - p.origin);
-}
-
 Box RigidBody::bounds_part(int k, double t) const {
   const RigidPart& part = parts_[k];
   const Pose p = part.motion->pose(t);
@@ -71,6 +66,11 @@ Box RigidBody::bounds_part(int k, double t) const {
   return b;
 }
 
+Vec2 RigidBody::velocity_part(int k, Vec2 x, double t) const {
+  const Pose& p = pose_of(k, t).pose;
+  return p.velocity + p.omega * perp(x - p.origin);
+}
+
 int BodyUnion::add(std::shared_ptr<const Body> body) {
   const int first = int(part_of_.size());
   for (int k = 0; k < body->num_parts(); ++k) part_of_.push_back({int(members_.size()), k});
@@ -83,11 +83,6 @@ BodySample BodyUnion::sample_part(int k, Vec2 x, double t) const {
   return members_[m]->sample_part(j, x, t);
 }
 
-Vec2 BodyUnion::velocity_part(int k, Vec2 x, double t) const {
-  const auto [m, j] = part_of_[k];
-  return members_[m]->velocity_part(j, x, t);
-}
-
 void BodyUnion::prepare(double t) const {
   for (const auto& m : members_) m->prepare(t);
 }
@@ -95,6 +90,11 @@ void BodyUnion::prepare(double t) const {
 Box BodyUnion::bounds_part(int k, double t) const {
   const auto [m, j] = part_of_[k];
   return members_[m]->bounds_part(j, t);
+}
+
+Vec2 BodyUnion::velocity_part(int k, Vec2 x, double t) const {
+  const auto [m, j] = part_of_[k];
+  return members_[m]->velocity_part(j, x, t);
 }
 
 std::shared_ptr<RigidBody> make_fixed_circle(Vec2 centre, double diameter) {
