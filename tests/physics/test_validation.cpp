@@ -40,6 +40,10 @@ TEST(Physics, CylinderRe100SheddingMatchesTheLiterature) {
   std::printf("%s\n", r.json.str().c_str());
   ASSERT_EQ(r.status, "ok");
   EXPECT_NEAR(r.cd_mean, 1.33, 0.05 * 1.33);
+  // The surface integral measures the drag of the flow that the momentum balance over a box around the body
+  // measures (control_volume.h): with the wall-shear stress they agree to 1 % from D = 24 on in the 16 D-high
+  // domain (docs/cfd.md, Near-body accuracy); the band-edge strain read 5 % low here.
+  EXPECT_NEAR(r.cd_mean, r.cd_cv, 0.02 * r.cd_cv);
   EXPECT_NEAR(r.st, 0.165, 0.04 * 0.165);
   EXPECT_NEAR(r.cl_amp, 0.33, 0.15 * 0.33);
 }
