@@ -185,7 +185,8 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
   });
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> ts, cd, cl, cdp, cv_out, cv_mom;
-  // Wall-shear reconstructions of the viscous drag (control_volume.h): sample distances in cells, no slip.
+  // Wall-shear reconstructions of the viscous drag (control_volume.h): sample distances in cells from the
+  // surface, pinned to no slip or not; "free cubic 1.5 2.5 3.5 4.5" is forces.cpp's at eps = 1.
   struct WallShearFit {
     const char* name;
     std::vector<double> d;
