@@ -52,6 +52,9 @@ class Body {
   virtual bool farther_than(int k, Vec2 x, double t, double r) const { return false; }
   /// sample(x, t) = the part with the smallest d (union: d = min_k d_k, n and V of that part).
   virtual BodySample sample(Vec2 x, double t) const;
+  /// velocity_part(k, x, t) = sample_part(k, x, t).V, the velocity of part k's material (continued
+  /// outside the part by its rigid motion), without the distance; the loads sample it near the surface.
+  virtual Vec2 velocity_part(int k, Vec2 x, double t) const { return sample_part(k, x, t).V; }
 };
 
 /// Pose of a rigid part at time t: body-frame point ξ maps to x = origin + R(angle) ξ; the body
@@ -197,6 +200,8 @@ class RigidBody : public Body {
   void prepare(double t) const override;
   /// part(k) = shape and motion of part k.
   const RigidPart& part(int k) const { return parts_[k]; }
+  /// velocity_part(k, x, t) = velocity + omega ẑ × (x − origin) of part k's pose (no distance).
+  Vec2 velocity_part(int k, Vec2 x, double t) const override;
 
  private:
   std::vector<RigidPart> parts_;
@@ -223,6 +228,8 @@ class BodyUnion : public Body {
   bool farther_than(int k, Vec2 x, double t, double r) const override;
   /// prepare(t): every member's.
   void prepare(double t) const override;
+  /// velocity_part(k, x, t): part k of the union, see Body.
+  Vec2 velocity_part(int k, Vec2 x, double t) const override;
 
  private:
   std::vector<std::shared_ptr<const Body>> members_;
