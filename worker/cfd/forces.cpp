@@ -83,6 +83,7 @@ PartLoads Flow::loads(int part, Vec2 about) const {
     double fpx = 0, fpy = 0, fvx = 0, fvy = 0, mz = 0, pw = 0, pwp = 0;
     for (int i = i0; i <= i1; ++i) {
       const Vec2 x = cell_centre(i, j);
+      if (body_->farther_than(part, x, t_, d_max * h_)) continue;  // no delta reaches it: skip the distance
       const BodySample s = body_->sample_part(part, x, t_);
       const double dg = s.d / h_;
       if (!(dg > -1 && dg < d_max)) continue;
