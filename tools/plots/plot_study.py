@@ -35,6 +35,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+DPI = 120  # --dpi
+
+
 def read_csv(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
@@ -107,7 +110,7 @@ def training_curves(runs, out, window):
     fig.suptitle(f"training curves (moving mean over {window} episodes; band: min-max over seeds)")
     fig.tight_layout()
     path = os.path.join(out, "training_curves.png")
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path
 
@@ -229,7 +232,7 @@ def pareto_plot(evals, root, out, allow_early_stop=False):
     ax.set_title("thrust against efficiency")
     fig.tight_layout()
     path = os.path.join(out, "pareto.png")
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path
 
@@ -399,7 +402,7 @@ def pareto_bc(evals, root, out, bindir, allow_early_stop=False):
                  f"$\\eta$ among $C_T > 0$ (right)", fontsize=11)
     fig.supxlabel(note, fontsize=7)
     path = os.path.join(out, "pareto_bc.png")
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path
 
@@ -416,7 +419,10 @@ def main():
                     help="directory of fishrl-flow, for runs without flow-ppo-final/ (default: the build's)")
     ap.add_argument("--allow-early-stop", action="store_true",
                     help="let policies whose deterministic episode stopped early be the best ones")
+    ap.add_argument("--dpi", type=int, default=120, help="resolution of the PNGs (84 for the small ones in docs/figures)")
     a = ap.parse_args()
+    global DPI
+    DPI = a.dpi
     if not os.path.isdir(a.study):
         sys.exit(f"plot_study.py: {a.study}: no such directory")
     out = a.out or a.study
