@@ -71,17 +71,7 @@ std::vector<Case> make_cases() {
     p.nx = 576, p.ny = 288;
     p.cells_per_length = 96;
     p.nu = 1.0 / 6000;
-    auto body = std::make_shared<RigidBody>();
-    for (int i = 0; i < 3; ++i) {
-      auto m = std::make_shared<HarmonicMotion>();
-      m->pivot0 = {1.5 + i / 3.0, 1.5};
-      m->frequency = 1.0;
-      m->heave_amp = 0.02 * (i + 1);
-      m->heave_phase = 0.6 * i;
-      m->pitch_amp = 0.1 * (i + 1);
-      m->pitch_phase = 0.6 * i + 0.5;
-      body->add(std::make_shared<NacaFoil>(1.0, 0.12, i / 3.0, 0.0, 0.4, i / 3.0, (i + 1) / 3.0), m);
-    }
+    auto body = make_three_section_foil({1.5, 1.5}, 1.0);
     cases.push_back({"moving 3-part foil 576x288", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
     // The same with the convergence bound before issue 12 (max |r| < 10 tol): the baseline in the same run.
     p.poisson_max_ratio = 10;

@@ -238,5 +238,9 @@ class BodyUnion : public Body {
 
 /// Convenience: a circle of diameter D centred at `centre`, fixed.
 std::shared_ptr<RigidBody> make_fixed_circle(Vec2 centre, double diameter);
+/// Convenience: a unit-chord NACA0012 cut into three sections (a fish-like moving body), section i pivoting
+/// about its leading edge at first_pivot + (i/3, 0), heaving 0.02 (i + 1) and pitching 0.1 (i + 1) rad at
+/// `frequency`, with phases 0.6 i and 0.6 i + 0.5: the solver benchmark's and the thread tests' moving body.
+std::shared_ptr<RigidBody> make_three_section_foil(Vec2 first_pivot, double frequency);
 
 }  // namespace fishrl::cfd

@@ -1,6 +1,7 @@
 // NACA 4-digit foil (or a chord-wise section of one) as an exact distance to a fine polyline.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "cfd/body.h"
 #include "cfd/naca.h"
@@ -149,6 +150,21 @@ double NacaFoil::distance(Vec2 xi, Vec2& n) const {
   cap(cap0_, cap_r0_);
   cap(cap1_, cap_r1_);
   return d;
+}
+
+std::shared_ptr<RigidBody> make_three_section_foil(Vec2 first_pivot, double frequency) {
+  auto body = std::make_shared<RigidBody>();
+  for (int i = 0; i < 3; ++i) {
+    auto m = std::make_shared<HarmonicMotion>();
+    m->pivot0 = {first_pivot.x + i / 3.0, first_pivot.y};
+    m->frequency = frequency;
+    m->heave_amp = 0.02 * (i + 1);
+    m->heave_phase = 0.6 * i;
+    m->pitch_amp = 0.1 * (i + 1);
+    m->pitch_phase = 0.6 * i + 0.5;
+    body->add(std::make_shared<NacaFoil>(1.0, 0.12, i / 3.0, 0.0, 0.4, i / 3.0, (i + 1) / 3.0), m);
+  }
+  return body;
 }
 
 }  // namespace fishrl::cfd

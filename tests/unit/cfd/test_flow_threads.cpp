@@ -31,20 +31,7 @@ FlowParams channel() {
   p.integrate_loads = true;
   return p;
 }
-std::shared_ptr<RigidBody> three_part_foil() {
-  auto body = std::make_shared<RigidBody>();
-  for (int i = 0; i < 3; ++i) {
-    auto m = std::make_shared<HarmonicMotion>();
-    m->pivot0 = {1.0 + i / 3.0, 1.0};
-    m->frequency = 2.0;
-    m->heave_amp = 0.02 * (i + 1);
-    m->heave_phase = 0.6 * i;
-    m->pitch_amp = 0.1 * (i + 1);
-    m->pitch_phase = 0.6 * i + 0.5;
-    body->add(std::make_shared<NacaFoil>(1.0, 0.12, i / 3.0, 0.0, 0.4, i / 3.0, (i + 1) / 3.0), m);
-  }
-  return body;
-}
+std::shared_ptr<RigidBody> three_part_foil() { return make_three_section_foil({1.0, 1.0}, 2.0); }
 // Periodic in x and y (the smoother's ghost rows and columns), a circle heaving across the box's middle.
 FlowParams periodic_box() {
   FlowParams p;
