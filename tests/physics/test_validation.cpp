@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <vector>
 
 #include "cases.h"
 
 using namespace fishrl::validate;
+using fishrl::cfd::LoadTime;
 
 TEST(Physics, TaylorGreenConvergesAtSecondOrder) {
   TaylorGreenOptions o;  // Re 1000, 32/64/128 cells per box, t = 1
@@ -53,6 +55,32 @@ TEST(Physics, AcceleratingCircleHasUnitAddedMass) {
   const AddedMassResult r = run_added_mass(o);
   std::printf("%s\n", r.json.str().c_str());
   EXPECT_NEAR(r.ca, 1.0, 0.05);
+}
+
+TEST(Physics, HeavingCylinderPowerIsReadWhereThePressureActs) {
+  // A circle heaving y = A sin ωt at KC 0.63 in fluid at rest (heaving_cylinder.cpp). The step's pressure
+  // is its impulse over dt, i.e. it acts at the middle of the step. Read with the body of the step's end,
+  // the added-mass force F = −C_a m ÿ meets a velocity dt/2 late, which adds C_a m ⟨ÿ²⟩ dt/2 to the mean
+  // power: C_a ω dt/2 in units of ½ m A² ω³ (0.13 at 25 steps per period, three times the power the flow
+  // dissipates). Read at the middle, the mean power converges in dt.
+  HeaveOptions o;  // D = 32 cells, 16 D box, A = 0.1 D, f = 0.5, 3 periods, fitted over the last 2
+  auto run = [&](int steps, LoadTime lt) {
+    HeaveOptions q = o;
+    q.steps_per_period = steps, q.load_time = lt;
+    const HeaveResult r = run_heaving_cylinder(q);
+    std::printf("%s\n", r.json.str().c_str());
+    EXPECT_EQ(r.status, "ok");
+    return r;
+  };
+  const HeaveResult end25 = run(25, LoadTime::End), mid25 = run(25, LoadTime::MidStep);
+  const HeaveResult mid100 = run(100, LoadTime::MidStep);
+  const double omega = 2 * std::numbers::pi * o.frequency, dt = 1.0 / o.frequency / 25;
+  const double bias = mid25.ca * omega * dt / 2;
+  EXPECT_NEAR(end25.power - mid25.power, bias, 0.1 * bias);
+  // The mid-step power at 25 steps per period within 25 % of that at 100 (the end-step one is 2.3x it).
+  EXPECT_NEAR(mid25.power, mid100.power, 0.25 * mid100.power);
+  EXPECT_GT(mid100.power, 0);  // the Stokes layer dissipates
+  EXPECT_NEAR(mid25.ca, 1.0, 0.1);
 }
 
 TEST(Physics, PitchingFoilConvergesWithThrustAndFroudeEfficiencyBelowOne) {

@@ -355,6 +355,8 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
   p.cfl = o.cfl;
   p.eps = o.eps;
   p.viscous_stress = o.viscous_stress;
+  p.load_time = o.load_time;
+  p.poisson_tol = o.poisson_tol;
   auto body = std::make_shared<RigidBody>();
   auto motion = std::make_shared<HarmonicMotion>();
   motion->pivot0 = {2.0, 2.0 + 0.25 / o.resolution};
@@ -373,7 +375,7 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
     s = flow.advance_to(t);
     if (s != FlowStatus::Ok) break;
     if (t > t_avg + 1e-9) {
-      const PartLoads l = flow.loads(0, motion->pose(t).origin);
+      const PartLoads l = flow.loads(0, motion->pose(flow.loads_time()).origin);
       sx += -l.force().x, sp += l.power, sl2 += l.force().y * l.force().y, ++n;
     }
   }
@@ -396,6 +398,9 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
   res.json.add("case", "pitching-foil")
       .add("resolution", o.resolution)
       .add("viscous_stress", o.viscous_stress == ViscousStress::BandEdge ? "band-edge" : "wall-shear")
+      .add("load_time", o.load_time == LoadTime::MidStep ? "mid-step" : "end")
+      .add("cfl", o.cfl)
+      .add("poisson_tol", o.poisson_tol)
       .add("re", o.re)
       .add("sr", o.sr)
       .add("ad", o.ad)

@@ -97,6 +97,8 @@ struct FoilOptions {
   double cycles = 6, avg_cycles = 3;
   double cfl = 0.8, eps = 1.0;
   cfd::ViscousStress viscous_stress = cfd::ViscousStress::WallShear;  ///< FlowParams::viscous_stress
+  cfd::LoadTime load_time = cfd::FlowParams{}.load_time;              ///< FlowParams::load_time
+  double poisson_tol = cfd::FlowParams{}.poisson_tol;                 ///< FlowParams::poisson_tol
   std::string output;  ///< if set, write OUTPUT.vti and OUTPUT.png (vorticity) at the end
   int threads = 1;     ///< flow-solver threads (FlowParams::threads: the same figures for any count)
 };
@@ -108,6 +110,30 @@ struct FoilResult {
   Json json;
 };
 FoilResult run_pitching_foil(const FoilOptions& o);
+
+/// Circle (D = 1) heaving y = A sin ωt in fluid at rest in a closed box, with a fixed Δt = T /
+/// steps_per_period: the added-mass coefficient and phase lag (in steps) of the pressure force's first
+/// harmonic against −ÿ, fitted over the last `fit_cycles`, and the mean power into the fluid over ½ρπR²A²ω³
+/// (heaving_cylinder.cpp).
+struct HeaveOptions {
+  int resolution = 32;  ///< cells per D
+  double box = 16;      ///< box side in D
+  double re = 1e4;      ///< D / ν with the unit velocity scale: ν = 1/re
+  double amplitude = 0.1, frequency = 0.5;
+  int steps_per_period = 50;
+  double cycles = 3, fit_cycles = 2;
+  cfd::ViscousStress viscous_stress = cfd::ViscousStress::WallShear;
+  cfd::LoadTime load_time = cfd::FlowParams{}.load_time;  ///< FlowParams::load_time
+  int threads = 1;
+};
+struct HeaveResult {
+  double ca = 0, lag_pressure_dt = 0, lag_total_dt = 0, power = 0, power_pressure = 0;
+  long steps = 0;
+  double wall_s = 0;
+  std::string status;
+  Json json;
+};
+HeaveResult run_heaving_cylinder(const HeaveOptions& o);
 
 /// A_D where C_T = 0 at a given Sr (secant/bisection on A_D ∈ [lo, hi]).
 struct ZeroThrust {

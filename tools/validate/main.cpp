@@ -1,7 +1,7 @@
 // fishrl-validate CASE [--resolution N] [--re RE] [--threads N] [...]: runs one validation case of the BDIM
 // solver and prints one JSON object with its figures. Cases: taylor-green, poisson, cylinder,
-// added-mass, pitching-foil (add --convergence or --zero-thrust for the appendix-A tables). --threads runs
-// the solver on N threads: the same figures bit for bit, only wall_s changes.
+// added-mass, pitching-foil (add --convergence or --zero-thrust for the appendix-A tables), heaving-cylinder.
+// --threads runs the solver on N threads: the same figures bit for bit, only wall_s changes.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <sstream>
@@ -31,7 +31,9 @@ int main(int argc, char** argv) {
   std::string resolutions = "16,32,64,96,128", srs = "0.2,0.25,0.3,0.35,0.4,0.5";
   bool convergence = false, zero_thrust = false;
   int threads = 1;
-  app.add_option("case", which, "taylor-green | poisson | cylinder | added-mass | pitching-foil")->required();
+  app.add_option("case", which,
+                 "taylor-green | poisson | cylinder | added-mass | pitching-foil | heaving-cylinder")
+      ->required();
   app.add_option("--resolution", resolution, "cells per the case's length (box, D, chord)");
   app.add_option("--re", re, "Reynolds number");
   app.add_option("--t-end", t_end, "simulated time (case units)");
@@ -58,11 +60,26 @@ int main(int argc, char** argv) {
          "cylinder, pitching-foil: the loads' viscous traction, wall-shear (default) or band-edge (before "
          "issue 12, FlowParams::viscous_stress)")
       ->check(CLI::IsMember({"wall-shear", "band-edge"}));
+  double poisson_tol = 0;
+  app.add_option("--poisson-tol", poisson_tol,
+                 "pitching-foil: rms divergence residual per cell the projection stops at (FlowParams)")
+      ->check(CLI::Range(1e-12, 1.0));
+  std::string load_time = "default";
+  app.add_option("--load-time", load_time,
+                 "pitching-foil, heaving-cylinder: the body's time in the loads, mid-step or end "
+                 "(FlowParams::load_time)")
+      ->check(CLI::IsMember({"default", "mid-step", "end"}));
   std::string output;
   app.add_option("--output", output, "cylinder, pitching-foil: write OUTPUT.vti and OUTPUT.png at the end");
   app.add_option("--threads", threads,
                  "flow-solver threads, 1..256 (default 1); the figures are bit-identical for every count")
       ->check(CLI::Range(1, fishrl::cfd::kMaxThreads));
+  int steps_per_period = 0;
+  double amplitude = 0, frequency = 0;
+  app.add_option("--steps-per-period", steps_per_period, "heaving-cylinder: fixed time steps per period")
+      ->check(CLI::Range(4, 100000));
+  app.add_option("--amplitude", amplitude, "heaving-cylinder: heave amplitude A in D");
+  app.add_option("--frequency", frequency, "heaving-cylinder: heave frequency in U/D");
   app.add_flag("--convergence", convergence, "pitching-foil: C_T and eta over --resolutions");
   app.add_flag("--zero-thrust", zero_thrust, "pitching-foil: A_D of zero thrust over --srs");
   CLI11_PARSE(app, argc, argv);
@@ -110,6 +127,19 @@ int main(int argc, char** argv) {
       if (resolution > 0) o.resolution = resolution;
       if (re > 0) o.re = re;
       out = run_added_mass(o).json;
+    } else if (which == "heaving-cylinder") {
+      HeaveOptions o;
+      o.threads = threads;
+      if (resolution > 0) o.resolution = resolution;
+      if (re > 0) o.re = re;
+      if (steps_per_period > 0) o.steps_per_period = steps_per_period;
+      if (amplitude > 0) o.amplitude = amplitude;
+      if (frequency > 0) o.frequency = frequency;
+      if (cycles > 0) o.cycles = cycles;
+      if (viscous_stress == "band-edge") o.viscous_stress = fishrl::cfd::ViscousStress::BandEdge;
+      if (load_time != "default")
+        o.load_time = load_time == "end" ? fishrl::cfd::LoadTime::End : fishrl::cfd::LoadTime::MidStep;
+      out = run_heaving_cylinder(o).json;
     } else if (which == "pitching-foil") {
       FoilOptions o;
       o.threads = threads;
@@ -119,6 +149,9 @@ int main(int argc, char** argv) {
       if (eps > 0) o.eps = eps;
       if (viscous_stress == "band-edge") o.viscous_stress = fishrl::cfd::ViscousStress::BandEdge;
       if (cycles > 0) o.cycles = cycles;
+      if (load_time != "default")
+        o.load_time = load_time == "end" ? fishrl::cfd::LoadTime::End : fishrl::cfd::LoadTime::MidStep;
+      if (poisson_tol > 0) o.poisson_tol = poisson_tol;
       o.sr = sr, o.ad = ad;
       o.output = output;
       if (convergence) {

@@ -93,13 +93,14 @@ void Flow::reset_load_integrals() {
   integrals_.assign(std::size_t(n), PartLoads{});
 }
 
-// Right-endpoint rule: ∫ ≈ Σ L(t_{n+1}) dt. The projection's pressure at t_{n+1} is the pressure over the
-// sub-step [t_n, t_{n+1}] (it makes that step's velocity divergence-free around that step's body), so each
-// sub-step's load is its end value, from the pressure and body pose that belong together. (The trapezoid
-// rule also took L(t_n): the previous step's pressure on the body re-posed for the next control step. Under a
-// motion that reverses every control step, that pressure is the reversal's impulse, and the displaced body
-// rectified it into a mean thrust at no net work: C_T 1.35 at C_P 0.02, Froude efficiency 65, learned by
-// TPPO on the 16-cell grid.)
+// One load per sub-step times its dt: ∫ ≈ Σ L_n dt_n. The projection's pressure is the sub-step's
+// impulse over dt (it makes that step's velocity divergence-free around that step's body), so each
+// sub-step's load comes from that pressure, with the body placed at the middle of the step by default
+// (LoadTime::MidStep: a midpoint rule; LoadTime::End, the right endpoint, read the power half a step late).
+// (The trapezoid rule also took the previous step's pressure on the body re-posed for the next control
+// step. Under a motion that reverses every control step, that pressure is the reversal's impulse, and the
+// displaced body rectified it into a mean thrust at no net work: C_T 1.35 at C_P 0.02, Froude efficiency
+// 65, learned by TPPO on the 16-cell grid.)
 void Flow::accumulate_loads(double dt) {
   for (std::size_t k = 0; k < integrals_.size(); ++k) {
     const PartLoads l = loads(int(k), {0, 0});
@@ -130,6 +131,7 @@ void Flow::set_pressure(const std::function<double(Vec2)>& fn) {
 
 void Flow::set_body(std::shared_ptr<const Body> body) {
   body_ = std::move(body);
+  dt_last_ = 0;
   remeasure();
   reset_load_integrals();
 }
@@ -177,6 +179,7 @@ FlowStatus Flow::step(double dt) {
   timers_.vcycles += project(0.5 * dt_g);
   timers_.projection_ns += ns_since(t0);
   t_ = t1;
+  dt_last_ = dt;
   ++timers_.steps;
   const FlowStatus s = check_and_cfl();
   if (prm_.integrate_loads && s == FlowStatus::Ok) accumulate_loads(dt);

@@ -36,6 +36,10 @@ enum class Convection { Quick, Central };
 /// Viscous traction in Flow::loads (forces.cpp): the wall shear reconstructed from the velocity outside
 /// the BDIM band, or the strain at the band's outer edge (before issue 12; reads low, kept to reproduce).
 enum class ViscousStress { WallShear, BandEdge };
+/// When in the last step Flow::loads puts the body: at the step's middle, where the step's pressure belongs
+/// (the projection's pressure is the step's impulse over its dt, docs/cfd.md "Load timing"), or at its end
+/// (before issue 12: the power and the pressure force's direction a half step late, first order in dt).
+enum class LoadTime { MidStep, End };
 
 struct FlowParams {
   int nx = 576, ny = 288;        ///< interior cells; each a·2ⁿ with ≥ 4 multigrid levels
@@ -56,6 +60,7 @@ struct FlowParams {
   bool remeasure = true;           ///< re-measure the body every step (false: static body)
   bool integrate_loads = false;    ///< accumulate ∫F dt, ∫M dt, ∫P dt per part over every sub-step
   ViscousStress viscous_stress = ViscousStress::WallShear;  ///< how loads() measures the viscous traction
+  LoadTime load_time = LoadTime::MidStep;                   ///< the body's time in loads()
   /// Threads of this flow's row loops, 1..256 (OpenMP; the results are bit-identical for every count).
   int threads = 1;
   long parallel_min_cells = 8192;  ///< loops over fewer cells (coarse multigrid levels) stay on one thread
@@ -136,12 +141,16 @@ class Flow {
   /// (ViscousStress::BandEdge: Σ 2ν S·n kern(d − ε) Δx; d in cells; see forces.cpp). Each cell counts for the
   /// nearest part only, so the parts' loads add up to the union's and hidden (overlapping) surface is
   /// skipped. Uses the flow's row scratch (and its threads): call it from one thread at a time.
+  /// The pressure part (and each traction's power) uses the body at loads_time(); the wall shear reads the
+  /// velocity field at time(). `about` should be a point at loads_time().
   PartLoads loads(int part, Vec2 about) const;
+  /// loads_time() = the body's time in loads(): time() − ½ last dt (LoadTime::MidStep), or time().
+  double loads_time() const { return prm_.load_time == LoadTime::MidStep ? t_ - 0.5 * dt_last_ : t_; }
   /// total_loads(about) = the sum of loads(k, about) over all parts.
   PartLoads total_loads(Vec2 about) const;
 
   /// load_integrals()[k] = time integrals of part k's loads since the last reset, each sub-step's
-  /// end-of-step load times its dt (needs params.integrate_loads; flow.cpp says why not the trapezoid):
+  /// loads() times its dt (needs params.integrate_loads; flow.cpp says why not the trapezoid):
   /// pressure_force/viscous_force hold ∫F dt (impulse), moment ∫M dt about the domain origin, power ∫P dt
   /// (work done on the fluid).
   const std::vector<PartLoads>& load_integrals() const { return integrals_; }
@@ -188,6 +197,7 @@ class Flow {
   Layout lay_;
   double h_, nu_g_;
   double t_ = 0, dt_cfl_g_ = 0.25;
+  double dt_last_ = 0;  // the last step's dt (0 before the first and after a restore or set_body)
   std::array<Field, 2> u_, u0_, f_, V_, mu0_;
   std::array<std::array<Field, 2>, 2> mu1_;
   Field p_, sigma_;  // p_ is the multigrid solution: each projection warm-starts from the last

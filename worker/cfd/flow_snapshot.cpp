@@ -25,6 +25,7 @@ void Flow::restore(const Snapshot& s) {
   std::copy(s.v.begin(), s.v.end(), u_[1].begin());
   std::copy(s.p.begin(), s.p.end(), p_.begin());
   t_ = s.t;
+  dt_last_ = 0;
   dt_cfl_g_ = s.dt_cfl_g;
 }
 

@@ -18,6 +18,9 @@
 // Each cell counts for the nearest part only (smallest d), so the parts' loads add up to the
 // union's and where two links overlap at a joint neither counts the surface hidden in the other.
 // Sums are kept per row and the rows added in row order, so the loads do not depend on the thread count.
+// The body is placed at loads_time() (LoadTime::MidStep: the middle of the last step, where its pressure
+// acts; the projection's pressure is the impulse over the step divided by dt), the velocity field is the
+// step's end: the free wall-shear fit does not care where the wall sits within a fraction of a cell.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -59,7 +62,8 @@ PartLoads Flow::loads(int part, Vec2 about) const {
   PartLoads out;
   if (!body_ || part < 0 || part >= body_->num_parts()) return out;
   const int sx = lay_.sx;
-  const Box b = body_->bounds_part(part, t_);
+  const double tl = loads_time();  // the body where the step's pressure acts (LoadTime)
+  const Box b = body_->bounds_part(part, tl);
   const double eps = prm_.eps;
   const bool wall_shear = prm_.viscous_stress == ViscousStress::WallShear;
   const double d_max = wall_shear ? 1 : eps + 1;  // the outer end of the deltas, cells
@@ -71,20 +75,20 @@ PartLoads Flow::loads(int part, Vec2 about) const {
   if (i1 < i0 || j1 < j0) return out;
   const int nparts = body_->num_parts();
   Box boxes[64];  // the other parts' boxes, for the nearest-part test
-  for (int o = 0; o < std::min(nparts, 64); ++o) boxes[o] = body_->bounds_part(o, t_);
+  for (int o = 0; o < std::min(nparts, 64); ++o) boxes[o] = body_->bounds_part(o, tl);
   const double two_nu = 2 * nu_g_;  // 2ν_g S_g = physical stress (ν_g = ν/h, S_g = S h)
   const std::array<double, kWallShearSamples> ws = wall_shear_weights(eps);
   const float* u = u_[0].data();
   const float* v = u_[1].data();
-  body_->prepare(t_);
+  body_->prepare(tl);
   // Each row's sums on its own (rows in parallel, parallel.h), then the rows added in order.
   const long work = long(i1 - i0 + 1) * (j1 - j0 + 1) * kSampleWork;
   for_each_row(threads_, j0, j1 + 1, work, [&](int j, int) {
     double fpx = 0, fpy = 0, fvx = 0, fvy = 0, mz = 0, pw = 0, pwp = 0;
     for (int i = i0; i <= i1; ++i) {
       const Vec2 x = cell_centre(i, j);
-      if (body_->farther_than(part, x, t_, d_max * h_)) continue;  // no delta reaches it: skip the distance
-      const BodySample s = body_->sample_part(part, x, t_);
+      if (body_->farther_than(part, x, tl, d_max * h_)) continue;  // no delta reaches it: skip the distance
+      const BodySample s = body_->sample_part(part, x, tl);
       const double dg = s.d / h_;
       if (!(dg > -1 && dg < d_max)) continue;
       const double w = kern(dg);                          // two-sided delta at the surface
@@ -94,9 +98,9 @@ PartLoads Flow::loads(int part, Vec2 about) const {
       bool mine = true;
       for (int o = 0; o < nparts && mine; ++o) {
         if (o == part) continue;
-        const Box bo = o < 64 ? boxes[o] : body_->bounds_part(o, t_);
+        const Box bo = o < 64 ? boxes[o] : body_->bounds_part(o, tl);
         if (x.x < bo.lo.x - m || x.x > bo.hi.x + m || x.y < bo.lo.y - m || x.y > bo.hi.y + m) continue;
-        const double dog = body_->sample_part(o, x, t_).d / h_;
+        const double dog = body_->sample_part(o, x, tl).d / h_;
         mine = o < part ? dog > dg : dog >= dg;
       }
       if (!mine || (w <= 0 && wv <= 0)) continue;
@@ -113,13 +117,13 @@ PartLoads Flow::loads(int part, Vec2 about) const {
           double a = 0;  // ∂u_t/∂d at the wall, d in cells
           for (int q = 0; q < kWallShearSamples; ++q) {
             const Vec2 xq = xs + ((eps + kWallShearOffsets[q]) * h_) * n;
-            a += ws[q] * dot(velocity_at(xq) - body_->velocity_part(part, xq, t_), tn);
+            a += ws[q] * dot(velocity_at(xq) - body_->velocity_part(part, xq, tl), tn);
           }
           dFv = (prm_.nu * a / h_ * wh) * tn;
         }
         fpx += dFp.x, fpy += dFp.y, fvx += dFv.x, fvy += dFv.y;
         mz += cross(x - about, dFp) + cross(xs - about, dFv);
-        pw -= dot(dFp, s.V) + dot(dFv, body_->velocity_part(part, xs, t_));
+        pw -= dot(dFp, s.V) + dot(dFv, body_->velocity_part(part, xs, tl));
       } else {
         const double sxx = u[k + 1] - u[k], syy = v[k + sx] - v[k];
         const double sxy = 0.5 * (0.25 * (u[k + sx] + u[k + 1 + sx] - u[k - sx] - u[k + 1 - sx]) +

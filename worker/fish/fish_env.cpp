@@ -101,6 +101,7 @@ std::vector<float> FishEnv::reset(uint64_t) {
   fp.integrate_loads = true;
   fp.viscous_stress = cfg_.viscous_stress() == FishConfig::BAND_EDGE ? cfd::ViscousStress::BandEdge
                                                                      : cfd::ViscousStress::WallShear;
+  fp.load_time = cfg_.load_time() == FishConfig::END ? cfd::LoadTime::End : cfd::LoadTime::MidStep;
   fp.threads = runtime_.flow_threads;
   fp.parallel_min_cells = runtime_.flow_parallel_min_cells;
   flow_ = std::make_unique<cfd::Flow>(fp, fish_->body());
