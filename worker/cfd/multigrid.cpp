@@ -236,12 +236,12 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
 // r = b − A x (0 in solid cells); optionally its rms over active cells and max |r| (per-row partials,
 // rows added in order).
 template <class T>
-void MultiLevelPoissonT<T>::residual(Level& lv, double* rms, double* rmax) {
+void MultiLevelPoissonT<T>::residual(Level& lv, double* rms, double* rmax, bool remove_mean, T mean) {
   const Layout& L = lv.lay;
   const int sx = L.sx;
   fill_ghosts(lv, lv.x);
   const T* __restrict x = lv.x;
-  const T* __restrict b = lv.b;
+  T* __restrict b = lv.b;
   const T* __restrict Lx = lv.Lx;
   const T* __restrict Ly = lv.Ly;
   const T* __restrict iD = lv.iD.data();
@@ -251,6 +251,8 @@ void MultiLevelPoissonT<T>::residual(Level& lv, double* rms, double* rmax) {
   for_rows(threads_, 0, ny, long(nx) * ny, [&](int ja, int jb, int) {
     for (int j = ja; j < jb; ++j) {
       const int k0 = L.cell(0, j);
+      if (remove_mean)
+        for (int k = k0; k < k0 + nx; ++k) b[k] = iD[k] != T(0) ? b[k] - mean : T(0);
       for (int k = k0; k < k0 + nx; ++k) {
         const T sum = (Lx[k] + Lx[k + 1]) + (Ly[k] + Ly[k + sx]);
         const T Ax = (Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1]) +
@@ -396,16 +398,9 @@ PoissonResult MultiLevelPoissonT<T>::solve(double tol, int max_cycles, double sc
     }
   });
   const double mean = l0.active > 0 ? row_sum(l0.row_sum.data(), L.ny) / l0.active : 0;
-  const T m = T(mean);
-  for_rows(threads_, 0, L.ny, cells, [&](int ja, int jb, int) {
-    for (int j = ja; j < jb; ++j) {
-      const int k0 = L.cell(0, j);
-      for (int k = k0; k < k0 + L.nx; ++k) l0.b[k] = l0.iD[k] != T(0) ? l0.b[k] - m : T(0);
-    }
-  });
   Result res;
   double rms, rmax;
-  residual(l0, &rms, &rmax);
+  residual(l0, &rms, &rmax, true, T(mean));  // b −= mean on active cells, row by row while it is in cache
   res.r0_rms = rms * scale;
   history_[0] = res.r0_rms;
   auto done = [&] { return rms * scale < tol && rmax * scale < max_ratio * tol; };

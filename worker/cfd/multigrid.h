@@ -76,7 +76,10 @@ class MultiLevelPoissonT {
 
   void fill_ghosts(Level& lv, T* a) const;
   void smooth(Level& lv, int sweeps);
-  void residual(Level& lv, double* rms = nullptr, double* rmax = nullptr);
+  /// r = b − A x on lv (rms, rmax of r if asked). remove_mean: first set b = b − mean on active cells and 0
+  /// elsewhere, in the same pass (solve's first residual: one pass over b fewer).
+  void residual(Level& lv, double* rms = nullptr, double* rmax = nullptr, bool remove_mean = false,
+                T mean = 0);
   void vcycle(int l);
   void coarse_solve(Level& lv);
   void restrict_to(const Level& f, Level& c);
