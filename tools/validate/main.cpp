@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
   app.add_flag("--zero-thrust", zero_thrust, "pitching-foil: A_D of zero thrust over --srs");
   CLI11_PARSE(app, argc, argv);
 
+  auto set_load_time = [&](fishrl::cfd::LoadTime& lt) {
+    if (load_time != "default")
+      lt = load_time == "end" ? fishrl::cfd::LoadTime::End : fishrl::cfd::LoadTime::MidStep;
+  };
   // A bad option value (a grid the multigrid cannot coarsen, say) is a message and exit 2, not an abort.
   try {
     Json out;
@@ -137,8 +141,7 @@ int main(int argc, char** argv) {
       if (frequency > 0) o.frequency = frequency;
       if (cycles > 0) o.cycles = cycles;
       if (viscous_stress == "band-edge") o.viscous_stress = fishrl::cfd::ViscousStress::BandEdge;
-      if (load_time != "default")
-        o.load_time = load_time == "end" ? fishrl::cfd::LoadTime::End : fishrl::cfd::LoadTime::MidStep;
+      set_load_time(o.load_time);
       out = run_heaving_cylinder(o).json;
     } else if (which == "pitching-foil") {
       FoilOptions o;
@@ -149,8 +152,7 @@ int main(int argc, char** argv) {
       if (eps > 0) o.eps = eps;
       if (viscous_stress == "band-edge") o.viscous_stress = fishrl::cfd::ViscousStress::BandEdge;
       if (cycles > 0) o.cycles = cycles;
-      if (load_time != "default")
-        o.load_time = load_time == "end" ? fishrl::cfd::LoadTime::End : fishrl::cfd::LoadTime::MidStep;
+      set_load_time(o.load_time);
       if (poisson_tol > 0) o.poisson_tol = poisson_tol;
       o.sr = sr, o.ad = ad;
       o.output = output;
