@@ -252,7 +252,7 @@ void MultiLevelPoissonT<T>::residual(Level& lv, double* rms, double* rmax, bool 
     for (int j = ja; j < jb; ++j) {
       const int k0 = L.cell(0, j);
       if (remove_mean)
-        for (int k = k0; k < k0 + nx; ++k) b[k] = iD[k] != T(0) ? b[k] - mean : T(0);
+        for (int k = k0; k < k0 + nx; ++k) b[k] = (b[k] - mean) * T(iD[k] != T(0));  // a select stayed scalar
       for (int k = k0; k < k0 + nx; ++k) {
         const T sum = (Lx[k] + Lx[k + 1]) + (Ly[k] + Ly[k + sx]);
         const T Ax = (Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1]) +
@@ -280,10 +280,10 @@ void MultiLevelPoissonT<T>::restrict_to(const Level& f, Level& c) {
   const Layout &F = f.lay, &C = c.lay;
   for_rows(threads_, 0, C.ny, long(F.nx) * F.ny, [&](int ja, int jb, int) {
     for (int j = ja; j < jb; ++j) {
-      const T* r0 = f.r.data() + F.cell(0, 2 * j);
-      const T* r1 = r0 + F.sx;
-      T* bc = c.b + C.cell(0, j);
-      T* xc = c.x + C.cell(0, j);
+      const T* __restrict r0 = f.r.data() + F.cell(0, 2 * j);
+      const T* __restrict r1 = r0 + F.sx;
+      T* __restrict bc = c.b + C.cell(0, j);
+      T* __restrict xc = c.x + C.cell(0, j);
       for (int i = 0; i < C.nx; ++i) {
         bc[i] = (r0[2 * i] + r0[2 * i + 1]) + (r1[2 * i] + r1[2 * i + 1]);
         xc[i] = T(0);
@@ -297,9 +297,15 @@ void MultiLevelPoissonT<T>::prolong_add(const Level& c, Level& f) {
   const Layout &F = f.lay, &C = c.lay;
   for_rows(threads_, 0, F.ny, long(F.nx) * F.ny, [&](int ja, int jb, int) {
     for (int j = ja; j < jb; ++j) {
-      const T* xc = c.x + C.cell(0, j / 2);
-      T* xf = f.x + F.cell(0, j);
-      for (int i = 0; i < F.nx; ++i) xf[i] += xc[i / 2];
+      // Fine cells 2i and 2i+1 take coarse cell i (F.nx = 2 C.nx); restrict-qualified and written per coarse
+      // cell so that GCC vectorises it (xf[i] += xc[i / 2] stayed scalar: 10 % of a moving-body step).
+      const T* __restrict xc = c.x + C.cell(0, j / 2);
+      T* __restrict xf = f.x + F.cell(0, j);
+      for (int i = 0; i < C.nx; ++i) {
+        const T e = xc[i];
+        xf[2 * i] += e;
+        xf[2 * i + 1] += e;
+      }
     }
   });
 }
