@@ -152,8 +152,18 @@ FlowStatus Flow::step(double dt) {
   const double dt_g = dt / h_;
   const double t1 = t_ + dt;
   if (body_ && prm_.remeasure) {
+    // The coefficients change only on the faces of the last band (reset to fluid) and the new one.
+    const int bi0 = band_i0_, bi1 = band_i1_, bj0 = band_j0_, bj1 = band_j1_;
     measure(t1);
-    pois_->update();
+    const bool had = bi1 >= bi0 && bj1 >= bj0, has = band_i1_ >= band_i0_ && band_j1_ >= band_j0_;
+    if (had || has) {
+      const int G = lay_.g;
+      const int i0 = has ? (had ? std::min(bi0, band_i0_) : band_i0_) : bi0;
+      const int i1 = has ? (had ? std::max(bi1, band_i1_) : band_i1_) : bi1;
+      const int j0 = has ? (had ? std::min(bj0, band_j0_) : band_j0_) : bj0;
+      const int j1 = has ? (had ? std::max(bj1, band_j1_) : band_j1_) : bj1;
+      pois_->update(i0 - G, i1 - G, j0 - G, j1 - G);
+    }
   }
   timers_.measure_ns += ns_since(t0);
   for_rows(threads_, 0, lay_.sy, 2 * long(lay_.size()), [&](int ja, int jb, int) {

@@ -72,35 +72,51 @@ void MultiLevelPoissonT<T>::fill_ghosts(Level& lv, T* a) const {
 
 template <class T>
 void MultiLevelPoissonT<T>::update() {
+  const Layout& L = levels_[0].lay;
+  update(0, L.nx, 0, L.ny);
+}
+
+// Only what the changed faces feed: a coarse face (I, J) averages fine faces (2I, 2J..2J+1) or (2I..2I+1,
+// 2J), so the box halves (floor) from level to level; a cell's diagonal reads its four faces, so the cells of
+// a box of faces are the box grown by one towards the lower side. Values outside are unchanged inputs' and
+// stay, so the result is the full update's to the bit.
+template <class T>
+void MultiLevelPoissonT<T>::update(int fi0, int fi1, int fj0, int fj1) {
   for (std::size_t l = 0; l < levels_.size(); ++l) {
     Level& c = levels_[l];
     const Layout& L = c.lay;
-    const long cells = long(L.nx) * L.ny;
+    if (l > 0) fi0 /= 2, fi1 /= 2, fj0 /= 2, fj1 /= 2;
+    fi0 = std::max(fi0, 0), fj0 = std::max(fj0, 0), fi1 = std::min(fi1, L.nx), fj1 = std::min(fj1, L.ny);
+    if (fi1 < fi0 || fj1 < fj0) return;
+    const long box_cells = long(fi1 - fi0 + 1) * (fj1 - fj0 + 1);
     if (l > 0) {
       const Level& f = levels_[l - 1];
       const Layout& F = f.lay;
-      for_rows(threads_, 0, L.ny + 1, cells, [&](int ja, int jb, int) {
+      for_rows(threads_, fj0, fj1 + 1, box_cells, [&](int ja, int jb, int) {
         for (int j = ja; j < jb; ++j) {
           if (j < L.ny)
-            for (int i = 0; i <= L.nx; ++i)
+            for (int i = fi0; i <= fi1; ++i)
               c.Lx[L.cell(i, j)] = T(0.5) * (f.Lx[F.cell(2 * i, 2 * j)] + f.Lx[F.cell(2 * i, 2 * j + 1)]);
-          for (int i = 0; i < L.nx; ++i)
+          for (int i = fi0; i < std::min(fi1 + 1, L.nx); ++i)
             c.Ly[L.cell(i, j)] = T(0.5) * (f.Ly[F.cell(2 * i, 2 * j)] + f.Ly[F.cell(2 * i + 1, 2 * j)]);
         }
       });
     }
     fill_ghosts(c, c.Lx);
     fill_ghosts(c, c.Ly);
-    for_rows(threads_, 0, L.ny, cells, [&](int ja, int jb, int) {
+    // Periodic ghosts tie the first cells to the last: a box at one side changes the other's diagonal too.
+    const int ci0 = px_ ? 0 : std::max(fi0 - 1, 0), ci1 = px_ ? L.nx : std::min(fi1 + 1, L.nx);
+    const int cj0 = py_ ? 0 : std::max(fj0 - 1, 0), cj1 = py_ ? L.ny : std::min(fj1 + 1, L.ny);
+    for_rows(threads_, cj0, cj1, long(ci1 - ci0) * (cj1 - cj0), [&](int ja, int jb, int) {
       for (int j = ja; j < jb; ++j) {
         int n = 0;
-        for (int i = 0; i < L.nx; ++i) {
+        for (int i = ci0; i < ci1; ++i) {
           const int k = L.cell(i, j);
           const T D = -((c.Lx[k] + c.Lx[k + 1]) + (c.Ly[k] + c.Ly[k + L.sx]));
           const bool on = D < -T(1e-5);
           c.iD[k] = on ? T(1) / D : T(0);
-          n += on;
         }
+        for (int i = 0; i < L.nx; ++i) n += c.iD[L.cell(i, j)] != T(0);
         c.row_active[j] = n;
       }
     });
@@ -310,7 +326,11 @@ void MultiLevelPoissonT<T>::prolong_add(const Level& c, Level& f) {
   });
 }
 
-// Conjugate gradients on the (small) coarsest level, from x = 0, mean-free source.
+// Conjugate gradients on the (small) coarsest level, from x = 0, mean-free source, until |r| < 1e-3 |r0|.
+// The V-cycle's factor (~0.1) does not need more: on 288 x 144 and 576 x 288 with an immersed disc the
+// residual history of 8 cycles is the same to 3 digits for |r| < 1e-7 |r0| (67-73 CG iterations per call,
+// float round-off stops it short of that), 1e-4 (43), 1e-3 (36) and 1e-2 (27); 1e-3 keeps a factor 10 in
+// hand. The coarse solve was 7 % of a 48-cell fish episode's CPU and ~2 % at 96 cells with the old bound.
 template <class T>
 void MultiLevelPoissonT<T>::coarse_solve(Level& lv) {
   const Layout& L = lv.lay;
@@ -338,7 +358,7 @@ void MultiLevelPoissonT<T>::coarse_solve(Level& lv) {
   const double rr0 = rr;
   if (rr0 == 0) return;
   const int maxit = std::max(20, 2 * lv.active);
-  for (int it = 0; it < maxit && rr > 1e-14 * rr0; ++it) {
+  for (int it = 0; it < maxit && rr > 1e-6 * rr0; ++it) {  // rr = |r|^2
     fill_ghosts(lv, p);
     double pq = 0;
     for (int j = 0; j < L.ny; ++j)

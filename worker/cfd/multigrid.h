@@ -43,6 +43,9 @@ class MultiLevelPoissonT {
 
   /// update(): recompute every level's diagonal and the coarse coefficients from level-0 L.
   void update();
+  /// update(i0, i1, j0, j1): the same after only the level-0 faces in [i0, i1] x [j0, j1] changed (interior
+  /// indices, inclusive: x-face i is the lower face of cell i); bit-identical to update(), cost of the box.
+  void update(int i0, int i1, int j0, int j1);
 
   /// solve(tol, max_cycles, scale, min_cycles, max_ratio): at least min_cycles, then V-cycles on A x = b from
   /// the current x (warm start) until rms(r)·scale < tol and max|r|·scale < max_ratio·tol. The mean of b over

@@ -372,3 +372,56 @@ TEST(Multigrid, OneCycleCommutesWithTheMirror) {
   EXPECT_GT(r.r_rms / r.r0_rms, 1e-3);  // far from converged
   EXPECT_LT(defect, 1e-6 * xmax);       // yet symmetric to round-off
 }
+
+// A moving body changes μ0 only near itself, so Flow::step updates the coarse coefficients in that box alone:
+// it must give what the whole update gives, to the bit, also where the box wraps a periodic side.
+TEST(Multigrid, BoxUpdateEqualsTheFullUpdate) {
+  for (const bool periodic : {false, true}) {
+    const int nx = 96, ny = 48;
+    Layout L(nx, ny, 2);
+    auto disc = [&](Field& Lx, Field& Ly, double cx, double cy) {
+      auto mu = [&](double X, double Y) {
+        const double d = std::hypot(X - cx, Y - cy) - 5;
+        return float(d <= -1 ? 0.0 : d >= 1 ? 1.0 : 0.5 * (1 + d));
+      };
+      for (int j = 0; j < ny; ++j)
+        for (int i = periodic ? 0 : 1; i < nx; ++i) Lx[L.cell(i, j)] = mu(i, j + 0.5);
+      for (int j = 1; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) Ly[L.cell(i, j)] = mu(i + 0.5, j);
+    };
+    Field Lx0(L.size(), 0.f), Ly0(L.size(), 0.f), b0(L.size(), 0.f);
+    disc(Lx0, Ly0, 30, 20);
+    unsigned s = 777;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        s = s * 1103515245u + 12345u;
+        b0[L.cell(i, j)] = float(int(s >> 16) % 2001 - 1000) / 1000.f;
+      }
+    // Two solvers on equal copies; the disc moves to the domain's left edge (the box then wraps when
+    // periodic).
+    Field Lx1 = Lx0, Ly1 = Ly0, Lx2 = Lx0, Ly2 = Ly0, b1 = b0, b2 = b0, x1(L.size(), 0.f), x2(L.size(), 0.f);
+    MultiLevelPoisson full(L, periodic, false, Lx1.data(), Ly1.data(), x1.data(), b1.data());
+    MultiLevelPoisson boxed(L, periodic, false, Lx2.data(), Ly2.data(), x2.data(), b2.data());
+    for (Field* f : {&Lx1, &Lx2}) std::fill(f->begin(), f->end(), 0.f);
+    for (Field* f : {&Ly1, &Ly2}) std::fill(f->begin(), f->end(), 0.f);
+    disc(Lx1, Ly1, 3, 22);
+    disc(Lx2, Ly2, 3, 22);
+    // Faces changed: the old disc's box and the new one's (radius 5 + the kernel's 1, rounded out).
+    full.update();
+    boxed.update(0, 37, 13, 29);
+    if (periodic) boxed.update(nx - 4, nx, 13, 29);
+    const auto r1 = full.solve(0, 3, 1.0, 3), r2 = boxed.solve(0, 3, 1.0, 3);
+    EXPECT_EQ(r1.r_rms, r2.r_rms) << "periodic " << periodic;
+    int differ = 0;
+    for (std::size_t k = 0; k < x1.size(); ++k) differ += std::memcmp(&x1[k], &x2[k], sizeof(float)) != 0;
+    EXPECT_EQ(differ, 0) << "periodic " << periodic;
+    // And a box that misses the change does not give the full update's answer (the test can fail).
+    Field Lx3 = Lx0, Ly3 = Ly0, b3 = b0, x3(L.size(), 0.f);
+    MultiLevelPoisson stale(L, periodic, false, Lx3.data(), Ly3.data(), x3.data(), b3.data());
+    std::copy(Lx1.begin(), Lx1.end(), Lx3.begin());
+    std::copy(Ly1.begin(), Ly1.end(), Ly3.begin());
+    stale.update(60, 70, 0, 5);
+    const auto r3 = stale.solve(0, 3, 1.0, 3);
+    EXPECT_NE(r3.r_rms, r1.r_rms);
+  }
+}
