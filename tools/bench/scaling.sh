@@ -46,8 +46,8 @@ job {
 }
 CFG
 }
-# cpu_ticks PID: user + system clock ticks of a live process (0 once it is gone)
-cpu_ticks() { awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null || echo 0; }
+# cpu_ticks PID: user + system clock ticks of a live process (-1 once it is gone; a learner just started has 0)
+cpu_ticks() { awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null || echo -1; }
 # run W EPISODES: prints "episodes_per_s learner_cpu_us_per_frame", both measured from the first finished
 # episode to the last (the learner's start, the workers' connection and the first episodes' start-up excluded)
 run() {
@@ -68,7 +68,7 @@ run() {
     rows=$( (tail -n +2 "$dir/episodes.csv" 2>/dev/null || true) | wc -l)
     now=$(date +%s.%N)
     c=$(cpu_ticks "$lpid")
-    ((c > 0)) || break  # gone between the two reads: its last rows are not timed
+    ((c >= 0)) || break  # gone between the two reads: its last rows are not timed
     if ((rows > last)); then
       [[ -z "$t1" ]] && t1=$now c1=$rows cpu1=$c
       t2=$now cpu2=$c last=$rows
