@@ -32,9 +32,15 @@ struct Central {
 template <class S>
 inline float flux(const float* __restrict q, const float* __restrict w, int k, int sd, int sa, float nu) {
   const float vel = 0.5f * (w[k] + w[k - sa]);
-  const float up = S::face(q[k - 2 * sd], q[k - sd], q[k]);
-  const float dn = S::face(q[k + sd], q[k], q[k - sd]);
-  return vel * (vel > 0.f ? up : dn) - nu * (q[k] - q[k - sd]);
+  // The upwind side's three values first, then one face value (selecting the inputs, not the two outputs,
+  // halves the limiter's arithmetic; the same operations on the same values, so the same bits).
+  // (All four loads first: selecting addresses made GCC gather, 3x slower.)
+  const float qm2 = q[k - 2 * sd], qm1 = q[k - sd], q0 = q[k], qp1 = q[k + sd];
+  const bool pos = vel > 0.f;
+  const float a = pos ? qm2 : qp1;
+  const float c = pos ? qm1 : q0;
+  const float d = pos ? q0 : qm1;
+  return vel * S::face(a, c, d) - nu * (q[k] - q[k - sd]);
 }
 
 }  // namespace fishrl::cfd
