@@ -1,6 +1,7 @@
 // NACA 4-digit foil (or a chord-wise section of one) as an exact distance to a fine polyline.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "cfd/body.h"
@@ -64,6 +65,9 @@ NacaFoil::NacaFoil(double chord, double thickness, double pivot, double camber, 
     inv_up_[k] = dot(a, a) > 0 ? 1 / dot(a, a) : 0;
     inv_lo_[k] = dot(b, b) > 0 ? 1 / dot(b, b) : 0;
   }
+  upper_ymin_ = 1e300, lower_ymax_ = -1e300;
+  for (int k = 0; k <= kSegments; ++k)
+    upper_ymin_ = std::min(upper_ymin_, upper_[k].y), lower_ymax_ = std::max(lower_ymax_, lower_[k].y);
   if (cap_r0_ > 0) grow(cap0_, cap_r0_);
   if (cap_r1_ > 0) grow(cap1_, cap_r1_);
 }
@@ -91,7 +95,7 @@ double NacaFoil::distance(Vec2 xi, Vec2& n) const {
   // decreases (unimodal along a smooth outline for points within its curvature radius).
   double d2s[2];
   Vec2 cs[2], segn[2];
-  for (int side = 0; side < 2; ++side) {
+  auto walk = [&](int side) __attribute__((always_inline)) {
     const std::vector<Vec2>& line = side == 0 ? upper_ : lower_;
     const std::vector<double>& inv = side == 0 ? inv_up_ : inv_lo_;
     auto seg = [&](int k, Vec2& c) {
@@ -118,6 +122,20 @@ double NacaFoil::distance(Vec2 xi, Vec2& n) const {
     const Vec2 ab = line[k + 1] - line[k];
     d2s[side] = d2, cs[side] = c;
     segn[side] = side == 0 ? Vec2{-ab.y, ab.x} : Vec2{ab.y, -ab.x};  // outward: left of upper, right of lower
+  };
+  // The side facing the point first. Every point of the lower polyline lies at or below lower_ymax_, so its
+  // distance is at least y − lower_ymax_ (and the upper's at least upper_ymin_ − y). Where that bound clears
+  // the first side's distance by more than the tie tolerance below, the other side can neither win nor tie:
+  // it is not walked (that walk ran to the leading edge from above the foil: 19 segments a call on average),
+  // and the result is the one both walks gave, to the bit.
+  const int first = xi.y >= 0.5 * (yu + yl) ? 0 : 1;
+  walk(first);
+  const double bound = first == 0 ? xi.y - lower_ymax_ : upper_ymin_ - xi.y;
+  if (bound > std::sqrt(d2s[first]) + 1e-8 * chord_) {
+    d2s[1 - first] = std::numeric_limits<double>::infinity();
+    cs[1 - first] = segn[1 - first] = Vec2{0, 0};
+  } else {
+    walk(1 - first);
   }
   // Outward unit normal from the nearest point of one side (the segment's normal if ξ is on it).
   auto normal_of = [&](int side) {

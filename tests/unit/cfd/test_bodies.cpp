@@ -111,6 +111,34 @@ TEST(Naca, DistanceMatchesTheAnalyticOutline) {
   EXPECT_NEAR(n.x, -1.0, 1e-6);
 }
 
+// Over the band around the whole outline, inside and out, on both sides: the distance is the nearer side's.
+// (The walk skips the far side where a bound says it cannot win; a wrong skip would be off by the thickness.)
+TEST(Naca, DistanceInTheBandIsTheNearerSidesEverywhere) {
+  NacaFoil foil(1.0, 0.12, 0.0);
+  auto brute = [](Vec2 x) {  // the analytic outline, clustered at the leading edge like the polyline
+    const int n = 20000;
+    double best = 1e300;
+    for (int i = 0; i <= n; ++i) {
+      const double u = double(i) / n, s = u * u;
+      const double yt = 5 * 0.12 *
+                        (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s -
+                         0.1036 * s * s * s * s);
+      best = std::min(best, std::min(std::hypot(x.x - s, x.y - yt), std::hypot(x.x - s, x.y + yt)));
+    }
+    return best;
+  };
+  int checked = 0;
+  for (double x = -0.05; x < 1.05; x += 0.0113)
+    for (double y : {-0.08, -0.05, -0.03, -0.01, -0.001, 0.001, 0.01, 0.03, 0.05, 0.08}) {
+      Vec2 n;
+      const double d = foil.distance({x, y}, n), ref = brute({x, y});
+      if (ref > 0.08) continue;
+      EXPECT_NEAR(std::abs(d), ref, 3e-5) << x << "," << y;
+      ++checked;
+    }
+  EXPECT_GT(checked, 500);
+}
+
 // A symmetric foil's distance and normal are mirror-symmetric, ξ_y → −ξ_y, to the last bit, also on the
 // chord line, where both sides are equally near and the normal is their mean (n_y = 0): were it either
 // side's, the BDIM first moment μ1 n·∇f would push the flow across a thin foil one way (the straight fish
