@@ -166,8 +166,8 @@ class NacaFoil : public Shape {
   int nseg_ = 0;
   std::vector<Vec2> upper_, lower_;      // body-frame polylines (leading edge to trailing edge)
   std::vector<double> inv_up_, inv_lo_;  // 1/|segment|²
-  double upper_ymin_ = 0,
-         lower_ymax_ = 0;  // the lowest upper vertex, the highest lower one (distance bounds)
+  // The lowest vertex of the upper polyline and the highest of the lower one: bounds on each side's distance.
+  double upper_ymin_ = 0, lower_ymax_ = 0;
   Vec2 cap0_{}, cap1_{};
   double cap_r0_ = 0, cap_r1_ = 0;
   double radius_ = 0;
