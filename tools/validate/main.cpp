@@ -84,6 +84,12 @@ int main(int argc, char** argv) {
   app.add_flag("--zero-thrust", zero_thrust, "pitching-foil: A_D of zero thrust over --srs");
   CLI11_PARSE(app, argc, argv);
 
+  // The overrides every grid case takes (threads, and --resolution / --re when given).
+  auto set_common = [&](auto& o) {
+    o.threads = threads;
+    if (resolution > 0) o.resolution = resolution;
+    if (re > 0) o.re = re;
+  };
   auto set_load_time = [&](fishrl::cfd::LoadTime& lt) {
     if (load_time != "default")
       lt = load_time == "end" ? fishrl::cfd::LoadTime::End : fishrl::cfd::LoadTime::MidStep;
@@ -111,9 +117,7 @@ int main(int argc, char** argv) {
       out = run_poisson(o).json;
     } else if (which == "cylinder") {
       CylinderOptions o;
-      o.threads = threads;
-      if (resolution > 0) o.resolution = resolution;
-      if (re > 0) o.re = re;
+      set_common(o);
       if (t_end > 0) o.t_end = t_end;
       if (t_stats >= 0) o.t_stats = t_stats;
       if (domain_x > 0) o.domain_x = domain_x;
@@ -127,15 +131,11 @@ int main(int argc, char** argv) {
       out = run_cylinder(o).json;
     } else if (which == "added-mass") {
       AddedMassOptions o;
-      o.threads = threads;
-      if (resolution > 0) o.resolution = resolution;
-      if (re > 0) o.re = re;
+      set_common(o);
       out = run_added_mass(o).json;
     } else if (which == "heaving-cylinder") {
       HeaveOptions o;
-      o.threads = threads;
-      if (resolution > 0) o.resolution = resolution;
-      if (re > 0) o.re = re;
+      set_common(o);
       if (steps_per_period > 0) o.steps_per_period = steps_per_period;
       if (amplitude > 0) o.amplitude = amplitude;
       if (frequency > 0) o.frequency = frequency;
@@ -145,9 +145,7 @@ int main(int argc, char** argv) {
       out = run_heaving_cylinder(o).json;
     } else if (which == "pitching-foil") {
       FoilOptions o;
-      o.threads = threads;
-      if (resolution > 0) o.resolution = resolution;
-      if (re > 0) o.re = re;
+      set_common(o);
       if (cfl > 0) o.cfl = cfl;
       if (eps > 0) o.eps = eps;
       if (viscous_stress == "band-edge") o.viscous_stress = fishrl::cfd::ViscousStress::BandEdge;

@@ -120,9 +120,9 @@ TEST(Naca, DistanceInTheBandIsTheNearerSidesEverywhere) {
     double best = 1e300;
     for (int i = 0; i <= n; ++i) {
       const double u = double(i) / n, s = u * u;
-      const double yt = 5 * 0.12 *
-                        (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s -
-                         0.1036 * s * s * s * s);
+      const double yt =
+          5 * 0.12 *
+          (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
       best = std::min(best, std::min(std::hypot(x.x - s, x.y - yt), std::hypot(x.x - s, x.y + yt)));
     }
     return best;
