@@ -181,9 +181,13 @@ std::string text_with_defaults(const google::protobuf::Message& msg) {
 // Defaults too: a saved config must say what the run used, not what the user typed.
 std::string config_to_text(const RunConfig& cfg) { return text_with_defaults(cfg); }
 
+// The network section (endpoints, heartbeats, keys) says where a run listens, not what it computes: a resume
+// on another port (run-local.sh picks a free one each start) is the same run.
 std::string config_hash(const RunConfig& cfg) {
+  RunConfig what = cfg;
+  what.clear_network();
   std::ostringstream s;
-  s << std::hex << std::setw(8) << std::setfill('0') << crc32c(config_to_text(cfg));
+  s << std::hex << std::setw(8) << std::setfill('0') << crc32c(config_to_text(what));
   return s.str();
 }
 

@@ -31,7 +31,8 @@ std::string config_to_text(const RunConfig& cfg);
 // loaded back from a run directory (hashes of configs use it).
 std::string text_with_defaults(const google::protobuf::Message& msg);
 
-// A stable hash of the config text, for checkpoints: resuming with another config is refused.
+// A stable hash of the config text without its network section, for checkpoints: a resume with another
+// config is warned about, one on another endpoint is not.
 std::string config_hash(const RunConfig& cfg);
 
 }  // namespace fishrl

@@ -79,6 +79,18 @@ TEST(Config, ResolvedTextRoundTripsWithDefaults) {
   EXPECT_EQ(fishrl::config_hash(c), fishrl::config_hash(d));
 }
 
+// A resume on another port (run-local.sh picks a free one) is the same run; a changed seed is not.
+TEST(Config, HashIgnoresWhereTheRunListensButNotWhatItComputes) {
+  auto a =
+      parse_config_text("seed: 9\nenv { pendulum {} }\nnetwork { bind: \"tcp://127.0.0.1:20178\" }", "a");
+  auto b =
+      parse_config_text("seed: 9\nenv { pendulum {} }\nnetwork { bind: \"tcp://127.0.0.1:25208\" }", "b");
+  auto c =
+      parse_config_text("seed: 10\nenv { pendulum {} }\nnetwork { bind: \"tcp://127.0.0.1:20178\" }", "c");
+  EXPECT_EQ(fishrl::config_hash(a), fishrl::config_hash(b));
+  EXPECT_NE(fishrl::config_hash(a), fishrl::config_hash(c));
+}
+
 // A run dir's config.pbtxt loads back meaning what was given: a gait or gait search that was not given stays
 // absent (the pipeline and ROLLOUT ask has_gait()), one that was given comes back with its defaults.
 TEST(Config, ResolvedTextKeepsAbsentPresenceMessagesAbsent) {
