@@ -68,12 +68,12 @@ TEST(Motion, ProgrammedPoseMovesAtTheGivenRates) {
 }
 
 namespace {
-// Brute-force distance to the analytic NACA00xx outline (closed TE), sampled densely.
-double brute_naca(double t, Vec2 x) {
-  const int n = 200000;
+// Brute-force distance to the analytic NACA00xx outline (closed TE), n samples clustered at the leading edge
+// (s = u²), where the outline curves most.
+double brute_naca(double t, Vec2 x, int n = 200000) {
   double best = 1e300;
   for (int i = 0; i <= n; ++i) {
-    const double s = double(i) / n;
+    const double u = double(i) / n, s = u * u;
     const double yt =
         5 * t *
         (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
@@ -115,23 +115,11 @@ TEST(Naca, DistanceMatchesTheAnalyticOutline) {
 // (The walk skips the far side where a bound says it cannot win; a wrong skip would be off by the thickness.)
 TEST(Naca, DistanceInTheBandIsTheNearerSidesEverywhere) {
   NacaFoil foil(1.0, 0.12, 0.0);
-  auto brute = [](Vec2 x) {  // the analytic outline, clustered at the leading edge like the polyline
-    const int n = 20000;
-    double best = 1e300;
-    for (int i = 0; i <= n; ++i) {
-      const double u = double(i) / n, s = u * u;
-      const double yt =
-          5 * 0.12 *
-          (0.2969 * std::sqrt(s) - 0.1260 * s - 0.3516 * s * s + 0.2843 * s * s * s - 0.1036 * s * s * s * s);
-      best = std::min(best, std::min(std::hypot(x.x - s, x.y - yt), std::hypot(x.x - s, x.y + yt)));
-    }
-    return best;
-  };
   int checked = 0;
   for (double x = -0.05; x < 1.05; x += 0.0113)
     for (double y : {-0.08, -0.05, -0.03, -0.01, -0.001, 0.001, 0.01, 0.03, 0.05, 0.08}) {
       Vec2 n;
-      const double d = foil.distance({x, y}, n), ref = brute({x, y});
+      const double d = foil.distance({x, y}, n), ref = brute_naca(0.12, {x, y}, 20000);
       if (ref > 0.08) continue;
       EXPECT_NEAR(std::abs(d), ref, 3e-5) << x << "," << y;
       ++checked;
