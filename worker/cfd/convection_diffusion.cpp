@@ -75,8 +75,11 @@ void Flow::bdim_blend(bool corrector, double dt_g) {
   const int sx = lay_.sx, G = lay_.g;
   // A step longer than the cap (a caller's fixed dt) takes the full update, stable at any dt: over-relaxing
   // by 1.5 at dt >> τ made the heaving cylinder's mean power negative at 25 steps a period.
+  // The cap is compared with a relative tolerance: advance_to's sub-step is the CFL step to rounding, and a
+  // step one rounding above the cap took the full update (the wall of τ = dt; test
+  // Flow.ABlendRateStepAtTheCapUpToRoundingKeepsTheBlendRate).
   const double ratio = prm_.blend_tau > 0 ? dt_g / prm_.blend_tau : 1.0;
-  const double theta = ratio <= kMaxBlendTheta ? ratio : 1.0;
+  const double theta = ratio <= kMaxBlendTheta * (1 + 1e-6) ? ratio : 1.0;
   const bool partial = theta != 1 && band_i1_ >= band_i0_;
   const float keep = float(1 - theta);
   if (partial)  // f −= (1 − θ) g over the band's box first: the ∂n f stencil reads the neighbour rows

@@ -104,6 +104,26 @@ TEST(Flow, AFixedBlendTimeMakesTheSteadyDragIndependentOfTheTimeStep) {
   EXPECT_GT(std::abs(full_fine / full_coarse - 1.0), 1e-2) << "tau = 0: the wall should move with dt";
 }
 
+// A fixed-dt caller at the longest blend-rate step, 1.5 τ: a step one rounding above it once fell back to the
+// full update (θ = 1), so a run whose dt landed on the cap by rounding had the wall of τ = dt, not τ (the
+// D = 24 cylinder at cfl 0.8, τ 0.1: C_D 1.400 against 1.3825 at cfl 0.4, fixed by a relative tolerance).
+double steady_cylinder_drag_at_fixed_dt(double dt_over_cap) {
+  FlowParams p = small_channel();
+  p.nu = 0.5 / 40;
+  p.blend_tau = 0.1;
+  Flow flow(p, moving_circle({2.0, 2.0}, 0.5, {0.0, 0.0}));
+  const double dt = kMaxBlendTheta * p.blend_tau / p.cells_per_length * dt_over_cap;
+  while (flow.time() < 20.0) EXPECT_EQ(flow.step(dt), FlowStatus::Ok);
+  return flow.total_loads({2.0, 2.0}).force().x / (0.5 * 0.5);
+}
+
+TEST(Flow, ABlendRateStepAtTheCapUpToRoundingKeepsTheBlendRate) {
+  const double below = steady_cylinder_drag_at_fixed_dt(1 - 1e-12),
+               above = steady_cylinder_drag_at_fixed_dt(1 + 1e-12);
+  std::printf("C_D at dt = 1.5 tau (1 -/+ 1e-12): %.6f / %.6f\n", below, above);
+  EXPECT_NEAR(above / below, 1.0, 1e-5);
+}
+
 TEST(Flow, RejectsANegativeBlendTime) {
   FlowParams p = small_channel();
   p.blend_tau = -0.1;
