@@ -112,6 +112,13 @@ TEST_F(SpinUpCache, CorruptFileIsReplacedAndOtherPhysicsGetsItsOwnFlow) {
   EXPECT_EQ(run(other).source, "computed");
   EXPECT_EQ(files().size(), 2u);
   EXPECT_NE(fish::spin_up_key(other), fish::spin_up_key(test_config()));
+  // The blend rate and the band sweeps change the developed flow too.
+  FishConfig blend = test_config();
+  blend.set_blend_tau(blend.blend_tau() + 0.05);
+  EXPECT_NE(fish::spin_up_key(blend), fish::spin_up_key(test_config()));
+  FishConfig sweeps = test_config();
+  sweeps.set_poisson_band_sweeps(sweeps.poisson_band_sweeps() + 1);
+  EXPECT_NE(fish::spin_up_key(sweeps), fish::spin_up_key(test_config()));
   // Fields that do not change the developed flow (reward, limits, control step) share it.
   FishConfig reward_only = test_config();
   reward_only.set_alpha(0.3);

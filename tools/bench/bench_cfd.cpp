@@ -73,9 +73,12 @@ std::vector<Case> make_cases() {
     p.nu = 1.0 / 6000;
     auto body = make_three_section_foil({1.5, 1.5}, 1.0);
     cases.push_back({"moving 3-part foil 576x288", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
-    // The same with the convergence bound before issue 12 (max |r| < 10 tol): the baseline in the same run.
+    // Baselines in the same run: without the band sweeps after each V-cycle (session 12), and also with the
+    // convergence bound before issue 12 (max |r| < 10 tol).
+    p.poisson_band_sweeps = 0;
+    cases.push_back({"moving, no band sweeps", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
     p.poisson_max_ratio = 10;
-    cases.push_back({"moving, max|r| < 10 tol", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
+    cases.push_back({"moving, max|r| < 10 tol, no bs", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
   }
   return cases;
 }

@@ -175,6 +175,7 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
   p.cfl = o.cfl;
   p.eps = o.eps;
   p.blend_tau = o.blend_tau;
+  p.poisson_band_sweeps = o.band_sweeps;
   p.viscous_stress = o.viscous_stress;
   p.remeasure = false;
   const Vec2 c{o.x_centre, 0.5 * o.domain_y};
@@ -279,6 +280,7 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
       .add("cfl", o.cfl)
       .add("eps", o.eps)
       .add("blend_tau", o.blend_tau)
+      .add("band_sweeps", o.band_sweeps)
       .add("cd_mean", res.cd_mean)
       .add("cd_pressure", res.cd_pressure)
       .add("viscous_stress", o.viscous_stress == ViscousStress::BandEdge ? "band-edge" : "wall-shear")
@@ -359,6 +361,7 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
   p.cfl = o.cfl;
   p.eps = o.eps;
   p.blend_tau = o.blend_tau;
+  p.poisson_band_sweeps = o.band_sweeps;
   p.viscous_stress = o.viscous_stress;
   p.load_time = o.load_time;
   p.poisson_tol = o.poisson_tol;
@@ -406,6 +409,7 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
       .add("load_time", o.load_time == LoadTime::MidStep ? "mid-step" : "end")
       .add("cfl", o.cfl)
       .add("blend_tau", o.blend_tau)
+      .add("band_sweeps", o.band_sweeps)
       .add("poisson_tol", o.poisson_tol)
       .add("re", o.re)
       .add("sr", o.sr)

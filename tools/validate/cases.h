@@ -52,6 +52,7 @@ struct CylinderOptions {
   double cfl = 0.8;
   double eps = 1.0;
   double blend_tau = cfd::FlowParams{}.blend_tau;                     ///< FlowParams::blend_tau (h/U)
+  int band_sweeps = cfd::FlowParams{}.poisson_band_sweeps;            ///< FlowParams::poisson_band_sweeps
   cfd::ViscousStress viscous_stress = cfd::ViscousStress::WallShear;  ///< FlowParams::viscous_stress
   double cv_box = 2.0;  ///< control volume: [-b, 2b] x [-b, b] D about the centre (control_volume.h)
   std::string series;   ///< if set, write "t cd cl cycles" lines to this file
@@ -98,6 +99,7 @@ struct FoilOptions {
   double cycles = 6, avg_cycles = 3;
   double cfl = 0.8, eps = 1.0;
   double blend_tau = cfd::FlowParams{}.blend_tau;                     ///< FlowParams::blend_tau (h/U)
+  int band_sweeps = cfd::FlowParams{}.poisson_band_sweeps;            ///< FlowParams::poisson_band_sweeps
   cfd::ViscousStress viscous_stress = cfd::ViscousStress::WallShear;  ///< FlowParams::viscous_stress
   cfd::LoadTime load_time = cfd::FlowParams{}.load_time;              ///< FlowParams::load_time
   double poisson_tol = cfd::FlowParams{}.poisson_tol;                 ///< FlowParams::poisson_tol

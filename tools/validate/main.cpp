@@ -48,6 +48,11 @@ int main(int argc, char** argv) {
          "cylinder, pitching-foil: BDIM band relaxation time in h/U (FlowParams::blend_tau; 0: a full "
          "relaxation every step)")
       ->check(CLI::Range(0.0, 100.0));
+  int band_sweeps = -1;
+  app.add_option("--band-sweeps", band_sweeps,
+                 "cylinder, pitching-foil: smoother sweeps over the body's band after each V-cycle "
+                 "(FlowParams::poisson_band_sweeps; 0: none, as before session 12)")
+      ->check(CLI::Range(0, 64));
   app.add_option("--sr", sr, "pitching-foil: Sr = f D / U");
   app.add_option("--ad", ad, "pitching-foil: A_D = peak-to-peak TE excursion / D");
   app.add_option("--cycles", cycles, "pitching-foil: pitching cycles simulated");
@@ -131,6 +136,7 @@ int main(int argc, char** argv) {
       if (cfl > 0) o.cfl = cfl;
       if (eps > 0) o.eps = eps;
       if (blend_tau >= 0) o.blend_tau = blend_tau;
+      if (band_sweeps >= 0) o.band_sweeps = band_sweeps;
       if (viscous_stress == "band-edge") o.viscous_stress = fishrl::cfd::ViscousStress::BandEdge;
       if (cv_box > 0) o.cv_box = cv_box;
       o.series = series;
@@ -156,6 +162,7 @@ int main(int argc, char** argv) {
       if (cfl > 0) o.cfl = cfl;
       if (eps > 0) o.eps = eps;
       if (blend_tau >= 0) o.blend_tau = blend_tau;
+      if (band_sweeps >= 0) o.band_sweeps = band_sweeps;
       if (viscous_stress == "band-edge") o.viscous_stress = fishrl::cfd::ViscousStress::BandEdge;
       if (cycles > 0) o.cycles = cycles;
       set_load_time(o.load_time);

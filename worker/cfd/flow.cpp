@@ -46,9 +46,10 @@ const char* to_string(FlowStatus s) {
 Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
     : prm_(params), body_(std::move(body)), lay_(params.nx, params.ny, 2) {
   if (prm_.nx < 8 || prm_.ny < 8 || prm_.cells_per_length <= 0 || prm_.nu < 0 || prm_.cfl <= 0 ||
-      prm_.eps <= 0 || !(prm_.blend_tau >= 0))
+      prm_.eps <= 0 || !(prm_.blend_tau >= 0) || prm_.poisson_band_sweeps < 0)
     throw std::invalid_argument(
-        "FlowParams: need nx, ny >= 8, cells_per_length > 0, nu >= 0, cfl > 0, eps > 0, blend_tau >= 0");
+        "FlowParams: need nx, ny >= 8, cells_per_length > 0, nu >= 0, cfl > 0, eps > 0, blend_tau >= 0, "
+        "poisson_band_sweeps >= 0");
   if (prm_.threads < 1 || prm_.threads > kMaxThreads || prm_.parallel_min_cells < 0)
     throw std::invalid_argument("FlowParams: threads must be 1.." + std::to_string(kMaxThreads) + " (got " +
                                 std::to_string(prm_.threads) + ") and parallel_min_cells >= 0");
@@ -77,6 +78,7 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
   load_rows_.assign(std::size_t(lay_.ny), {});
   pois_ = std::make_unique<MultiLevelPoisson>(lay_, px_, py_, mu0_[0].data(), mu0_[1].data(), p_.data(),
                                               sigma_.data(), threads_);
+  pois_->band_sweeps = prm_.poisson_band_sweeps;
   if (pois_->levels() < 3)
     throw std::invalid_argument(
         "FlowParams: nx and ny must be a·2^n with at least 3 multigrid levels (e.g. 576 x 288)");

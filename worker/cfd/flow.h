@@ -66,9 +66,12 @@ struct FlowParams {
   double poisson_max_ratio = 100;  ///< and max |residual| < this · poisson_tol (a guard against local errors)
   int poisson_max_cycles = 32;     ///< V-cycles per projection at most
   int poisson_min_cycles = 1;      ///< V-cycles per projection at least (0 lets p lag a step: noisy forces)
-  Vec2 origin{0, 0};               ///< position of the lower-left domain corner
-  bool remeasure = true;           ///< re-measure the body every step (false: static body)
-  bool integrate_loads = false;    ///< accumulate ∫F dt, ∫M dt, ∫P dt per part over every sub-step
+  /// Red–black sweeps over the body's band box after each V-cycle (MultiLevelPoisson::set_focus): the
+  /// slowest error of a moving body's solve sits in the band, 8 cut its V-cycles by 23-30 % (docs/cfd.md).
+  int poisson_band_sweeps = 8;
+  Vec2 origin{0, 0};             ///< position of the lower-left domain corner
+  bool remeasure = true;         ///< re-measure the body every step (false: static body)
+  bool integrate_loads = false;  ///< accumulate ∫F dt, ∫M dt, ∫P dt per part over every sub-step
   ViscousStress viscous_stress = ViscousStress::WallShear;  ///< how loads() measures the viscous traction
   LoadTime load_time = LoadTime::MidStep;                   ///< the body's time in loads()
   /// Threads of this flow's row loops, 1..256 (OpenMP; the results are bit-identical for every count).

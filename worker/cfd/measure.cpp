@@ -70,7 +70,10 @@ void Flow::measure(double t) {
     ui0 = std::min(ui0, ib.i0), ui1 = std::max(ui1, ib.i1), uj0 = std::min(uj0, ib.j0),
     uj1 = std::max(uj1, ib.j1);
   }
-  if (ui1 < ui0 || uj1 < uj0) return;
+  const bool any = ui1 >= ui0 && uj1 >= uj0;
+  // The projection's band sweeps (MultiLevelPoisson::set_focus): the cells beside these faces and one more.
+  if (pois_) pois_->set_focus(ui0 - G - 2, ui1 - G + 2, uj0 - G - 2, uj1 - G + 2);
+  if (!any) return;
   band_i0_ = ui0, band_i1_ = ui1, band_j0_ = uj0, band_j1_ = uj1;
   // 3. Row by row of the union box (rows are independent; their costs differ, so they are dealt out one at
   // a time): first the distance scratch, then every part on its faces in this row, in part order, the

@@ -146,8 +146,15 @@ void MultiLevelPoissonT<T>::update(int fi0, int fi1, int fj0, int fj1) {
 // the last bit. The other rows of one colour are independent, so their order does not matter.
 template <class T>
 void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
+  smooth(lv, sweeps, CellBox{0, lv.lay.nx, 0, lv.lay.ny});
+}
+
+// The same sweeps over the cells of a box only (rows [j0, j1), columns [i0, i1)); the box must hold both rows
+// of the centre pair or neither (set_focus makes it so).
+template <class T>
+void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps, const CellBox& box) {
   const Layout& L = lv.lay;
-  const int sx = L.sx, nx = L.nx, ny = L.ny;
+  const int sx = L.sx, ny = L.ny, bi0 = box.i0, bi1 = box.i1;
   T* __restrict x = lv.x;
   const T* __restrict b = lv.b;
   const T* __restrict Lx = lv.Lx;
@@ -159,7 +166,7 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
   const bool exact_pair = &lv == &levels_.front();
   auto compute = [&](int j, T* __restrict out) {
     const int k0 = L.cell(0, j);
-    for (int i = 0; i < nx; ++i) {
+    for (int i = bi0; i < bi1; ++i) {
       const int k = k0 + i;
       const T off = (Lx[k] * x[k - 1] + Lx[k + 1] * x[k + 1]) + (Ly[k] * x[k - sx] + Ly[k + sx] * x[k + sx]);
       out[i] = iD[k] * (b[k] - off);
@@ -167,7 +174,7 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
   };
   auto compute_pair = [&](T* __restrict out0, T* __restrict out1) {
     const int ka0 = L.cell(0, jc - 1), kb0 = ka0 + sx;
-    for (int i = 0; i < nx; ++i) {
+    for (int i = bi0; i < bi1; ++i) {
       const int ka = ka0 + i, kb = kb0 + i;
       const T c = Ly[kb];
       const T ra = b[ka] - ((Lx[ka] * x[ka - 1] + Lx[ka + 1] * x[ka + 1]) + Ly[ka] * x[ka - sx]);
@@ -189,8 +196,9 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
   auto store = [&](int j, int colour, const T* __restrict in) {
     const int k0 = L.cell(0, j);
     const int first = (j + (j >= jc) + colour) & 1;
-    for (int i = 0; i < nx; ++i) x[k0 + i] = ((i & 1) == first) ? in[i] : x[k0 + i];
+    for (int i = bi0; i < bi1; ++i) x[k0 + i] = ((i & 1) == first) ? in[i] : x[k0 + i];
     if (px_) {  // periodic ghost columns of this row
+      const int nx = L.nx;
       T* r = x + (j + L.g) * sx;
       for (int g = 0; g < L.g; ++g) r[g] = r[g + nx];
       for (int g = L.g + nx; g < sx; ++g) r[g] = r[g - nx];
@@ -219,14 +227,16 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps) {
   // its other-colour cells with their own values (a vector blend) and the rows beside it read them, so a
   // thread's last unit waits until every thread's other units are done (phase 2): no row is then read while
   // another thread writes it.
-  const int units = split ? ny - 1 : ny;
-  auto unit_row = [&](int u) { return split && u >= jc ? u + 1 : u; };
-  const int team = team_size(threads_, units, long(nx) * ny, 2);
+  // Units of the box's rows: row u of the box is box.j0 + u, past the centre pair one more.
+  const bool has_pair = split && box.j0 <= jc - 1 && box.j1 >= jc + 1;
+  const int units = (box.j1 - box.j0) - (has_pair ? 1 : 0);
+  auto unit_row = [&](int u) { return box.j0 + u + (has_pair && box.j0 + u >= jc ? 1 : 0); };
+  const int team = team_size(threads_, units, long(bi1 - bi0) * (box.j1 - box.j0), 2);
   if (team <= 1) {
     for (int s = 0; s < sweeps; ++s)
       for (int colour = 0; colour < 2; ++colour) {
         fill_ghosts(lv, x);  // periodic ghost rows hold the old values across the wrap (a Jacobi pair)
-        run_body(relax, 0, ny, colour, 0);
+        run_body(relax, box.j0, box.j1, colour, 0);
       }
     return;
   }
@@ -436,6 +446,7 @@ PoissonResult MultiLevelPoissonT<T>::solve(double tol, int max_cycles, double sc
       residual(l0);
     }
     vcycle(0);
+    if (band_sweeps > 0 && focus_.i1 > focus_.i0 && focus_.j1 > focus_.j0) smooth(l0, band_sweeps, focus_);
     residual(l0, &rms, &rmax);
     ++res.cycles;
     if (res.cycles < int(history_.size())) history_[res.cycles] = rms * scale;
@@ -445,6 +456,25 @@ PoissonResult MultiLevelPoissonT<T>::solve(double tol, int max_cycles, double sc
   res.r_max = rmax * scale;
   res.converged = done();
   return res;
+}
+
+template <class T>
+void MultiLevelPoissonT<T>::set_focus(int i0, int i1, int j0, int j1) {
+  const Layout& L = levels_[0].lay;
+  CellBox b{std::max(i0, 0), std::min(i1, L.nx), std::max(j0, 0), std::min(j1, L.ny)};
+  if (b.i1 <= b.i0 || b.j1 <= b.j0) {
+    focus_ = {};
+    return;
+  }
+  // A box within two rows of mirror-symmetric is made symmetric, so that a symmetric body's flow stays so.
+  if (std::abs(b.j0 - (L.ny - b.j1)) <= 2) b.j0 = std::min(b.j0, L.ny - b.j1), b.j1 = L.ny - b.j0;
+  // Both rows of the smoother's centre pair or neither.
+  const int jc = L.ny / 2;
+  if (L.ny % 2 == 0) {
+    if (b.j0 == jc) b.j0 = jc - 1;
+    if (b.j1 == jc) b.j1 = jc + 1;
+  }
+  focus_ = b;
 }
 
 template class MultiLevelPoissonT<float>;

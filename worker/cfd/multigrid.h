@@ -61,6 +61,12 @@ class MultiLevelPoissonT {
   int post_smooth = 2;      ///< RBGS sweeps after the coarse correction
   int pre_smooth = 1;       ///< RBGS sweeps before restriction on coarse levels
   int pre_smooth_fine = 0;  ///< RBGS sweeps before restriction on level 0 (0: start from r)
+  int band_sweeps = 0;      ///< RBGS sweeps over the focus box after each V-cycle (set_focus)
+
+  /// set_focus(i0, i1, j0, j1): the level-0 cells [i0, i1) x [j0, j1) (interior indices) that band_sweeps
+  /// relax again after each V-cycle: an immersed body's band, where the coarse levels' averaged coefficients
+  /// leave the slowest error (docs/cfd.md, "Band sweeps"). An empty box turns them off.
+  void set_focus(int i0, int i1, int j0, int j1);
 
  private:
   struct Level {
@@ -72,13 +78,18 @@ class MultiLevelPoissonT {
     T *Lx = nullptr, *Ly = nullptr, *x = nullptr, *b = nullptr;
     int active = 0;
   };
+  struct CellBox {
+    int i0 = 0, i1 = 0, j0 = 0, j1 = 0;
+  };
   std::vector<Level> levels_;
+  CellBox focus_;
   bool px_, py_;
   ThreadPolicy threads_;
   std::array<double, 65> history_{};
 
   void fill_ghosts(Level& lv, T* a) const;
   void smooth(Level& lv, int sweeps);
+  void smooth(Level& lv, int sweeps, const CellBox& box);
   /// r = b − A x on lv (rms, rmax of r if asked). remove_mean: first set b = b − mean on active cells and 0
   /// elsewhere, in the same pass (solve's first residual: one pass over b fewer).
   void residual(Level& lv, double* rms = nullptr, double* rmax = nullptr, bool remove_mean = false,

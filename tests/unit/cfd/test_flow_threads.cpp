@@ -179,6 +179,8 @@ TEST(FlowThreads, MultigridSolveIsBitIdenticalOnOneAndThreeThreads) {
         b[L.cell(i, j)] = float(int(s >> 16) % 2001 - 1000) / 1000.f;
       }
     MultiLevelPoisson mg(L, true, false, Lx.data(), Ly.data(), x.data(), b.data(), {threads, 0});
+    mg.band_sweeps = 3;  // the band box's sweeps too: rows about the centre pair (31, 32), split over threads
+    mg.set_focus(28, 53, 18, 43);
     const PoissonResult r = mg.solve(0, 4, 1.0, 4);
     EXPECT_EQ(r.cycles, 4);
     return std::make_pair(std::vector<float>(x.begin(), x.end()), r.r_rms);

@@ -388,7 +388,7 @@ TEST(Flow, SymmetricFoilOnTheCentreLineKeepsAMirrorSymmetricFlow) {
 
 // One multigrid solve commutes with the mirror: a symmetric source and symmetric coefficients (a body on
 // the centre line) give a symmetric pressure after one V-cycle, to float round-off (measured 8e-11 of
-// max |x|; the bound, 1e-6, is 16 float ulps), although the residual is still 0.11 of the source. A plain
+// max |x|), although the residual is still 0.11 of the source. A plain
 // red-black chequerboard on an even number of rows maps red onto black under the mirror: its defect here
 // was 1.9e-5.
 TEST(Multigrid, OneCycleCommutesWithTheMirror) {
@@ -411,18 +411,61 @@ TEST(Multigrid, OneCycleCommutesWithTheMirror) {
       s = s * 1103515245u + 12345u;
       b[L.cell(i, j)] = b[L.cell(i, ny - 1 - j)] = float(int(s >> 16) % 2001 - 1000) / 1000.f;
     }
-  MultiLevelPoisson mg(L, false, false, Lx.data(), Ly.data(), x.data(), b.data());
-  const auto r = mg.solve(0, 1, 1.0, 1);
-  double xmax = 0, defect = 0;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      xmax = std::max(xmax, double(std::abs(x[L.cell(i, j)])));
-      defect = std::max(defect, double(std::abs(x[L.cell(i, j)] - x[L.cell(i, ny - 1 - j)])));
+  // Also with band sweeps over a box about the disc: set_focus is given a box one row off symmetric (rows
+  // 23-40 against 24-39 mirrored) and makes it symmetric.
+  for (const int sweeps : {0, 8}) {
+    std::fill(x.begin(), x.end(), 0.f);
+    Field bs = b;
+    MultiLevelPoisson mg(L, false, false, Lx.data(), Ly.data(), x.data(), bs.data());
+    mg.band_sweeps = sweeps;
+    mg.set_focus(30, 51, 23, 40);
+    const auto r = mg.solve(0, 1, 1.0, 1);
+    double xmax = 0, defect = 0;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        xmax = std::max(xmax, double(std::abs(x[L.cell(i, j)])));
+        defect = std::max(defect, double(std::abs(x[L.cell(i, j)] - x[L.cell(i, ny - 1 - j)])));
+      }
+    std::printf("one V-cycle, %d band sweeps: residual %.3g of the source, mirror defect %.3g of max |x|\n",
+                sweeps, r.r_rms / r.r0_rms, defect / xmax);
+    EXPECT_GT(r.r_rms / r.r0_rms, 1e-3);  // far from converged
+    // Yet symmetric to round-off: 1e-7 is under 2 float ulps (measured 6.5e-11 both ways); the sweeps over
+    // the box as given, one row off symmetric, leave 9.8e-7.
+    EXPECT_LT(defect, 1e-7 * xmax);
+  }
+}
+
+// A moving body's solve leaves its slowest error in the band, where the coarse levels' averaged coefficients
+// miss it; sweeps over the band's box after each V-cycle remove it for a fraction of a cycle's cost. The
+// answer is the same to the solver's tolerance: the heaving circle's lateral force agrees to 1 % (the
+// tolerance's own effect on forces, docs/cfd.md: ~1 % of C_T from 1e-4 to 1e-6).
+TEST(Flow, BandSweepsCutTheVCyclesOfAMovingBodyAndKeepItsForce) {
+  auto run = [](int sweeps) {
+    FlowParams p = small_channel();
+    p.nu = 1.0 / 1000;
+    p.poisson_band_sweeps = sweeps;
+    Flow f(p, moving_circle({2.0, 2.0}, 0.5, {0.0, 0.0}, 0.25, 1.0));
+    double fy = 0;
+    long cycles = 0;
+    for (int n = 1; n <= 20; ++n) {
+      EXPECT_EQ(f.advance_to(0.05 * n), FlowStatus::Ok);
+      fy += std::abs(f.loads(0, {2.0, 2.0}).force().y);
     }
-  std::printf("one V-cycle: residual %.3g of the source, mirror defect %.3g of max |x|\n", r.r_rms / r.r0_rms,
-              defect / xmax);
-  EXPECT_GT(r.r_rms / r.r0_rms, 1e-3);  // far from converged
-  EXPECT_LT(defect, 1e-6 * xmax);       // yet symmetric to round-off
+    cycles = f.timers().vcycles;
+    return std::make_pair(fy / 20, cycles);
+  };
+  const auto [fy0, c0] = run(0);
+  const auto [fy8, c8] = run(8);
+  std::printf("heaving circle: mean |F_y| %.5f / %.5f, V-cycles %ld / %ld without / with 8 band sweeps\n",
+              fy0, fy8, c0, c8);
+  EXPECT_LT(double(c8), 0.9 * double(c0));
+  EXPECT_NEAR(fy8 / fy0, 1.0, 1e-2);
+}
+
+TEST(Flow, RejectsNegativeBandSweeps) {
+  FlowParams p = small_channel();
+  p.poisson_band_sweeps = -1;
+  EXPECT_THROW(Flow{p}, std::invalid_argument);
 }
 
 // A moving body changes μ0 only near itself, so Flow::step updates the coarse coefficients in that box alone:
