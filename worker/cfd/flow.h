@@ -53,11 +53,11 @@ struct FlowParams {
   double inflow_u = 1.0;         ///< inflow speed U (also the convective exit speed)
   double cfl = 0.8;              ///< dt = cfl / (max_cell Σ outflow velocity + 5 ν_g), grid units
   double eps = 1.0;              ///< BDIM kernel half-width ε in cells
-  /// BDIM band relaxation time τ in grid units (h/U); 0: the band relaxes fully every step (Weymouth & Yue's
-  /// update, whose wall moves with dt). τ > 0: a step of dt relaxes the band's slip by θ = dt/τ (at most
+  /// BDIM band relaxation time τ in grid units (h/U; 0.1 since session 12, docs/cfd.md "Blend rate"); 0: the
+  /// band relaxes fully every step (Weymouth & Yue's update, whose wall moves with dt). τ > 0: a step of dt relaxes the band's slip by θ = dt/τ (at most
   /// kMaxBlendTheta), so a steady slip, i.e. the effective wall, does not depend on dt (docs/cfd.md "Blend
   /// rate").
-  double blend_tau = 0;
+  double blend_tau = 0.1;
   Convection convection = Convection::Quick;
   BoundaryX bx = BoundaryX::InflowOutflow;
   BoundaryY by = BoundaryY::FreeSlip;

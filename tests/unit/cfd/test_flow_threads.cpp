@@ -125,11 +125,12 @@ TEST(FlowThreads, MovingFoilIsBitIdenticalOnOneTwoAndThreeThreads) {
   expect_identical(one, run(channel(), three_part_foil, 3, kSteps), "3 threads");
 }
 
-// A blend rate (FlowParams::blend_tau) relaxes the band by θ = dt/τ ≠ 1 (an extra pass
-// over the band's box before the blend); the default full relaxation skips that pass. Both are row-local.
-TEST(FlowThreads, MovingFoilWithABlendRateIsBitIdenticalOnOneAndTwoThreads) {
+// The default blend rate (FlowParams::blend_tau = 0.1) relaxes the band by θ = dt/τ ≠ 1 (an extra pass over
+// the band's box before the blend), which the tests above run; the full relaxation (τ = 0, the scheme before
+// session 12) skips that pass. Both are row-local.
+TEST(FlowThreads, MovingFoilWithTheFullRelaxationIsBitIdenticalOnOneAndTwoThreads) {
   FlowParams p = channel();
-  p.blend_tau = 0.15;
+  p.blend_tau = 0;
   const Outcome one = run(p, three_part_foil, 1, kSteps);
   expect_identical(one, run(p, three_part_foil, 2, kSteps), "2 threads");
 }
