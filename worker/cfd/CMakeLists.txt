@@ -6,6 +6,7 @@ add_library(fishrl_cfd STATIC
   body_union.cpp
   measure.cpp
   convection_diffusion.cpp
+  blend.cpp
   boundary.cpp
   multigrid.cpp
   projection.cpp

@@ -63,6 +63,7 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
     u_[a].assign(n, 0.f), u0_[a].assign(n, 0.f), f_[a].assign(n, 0.f), V_[a].assign(n, 0.f);
     mu0_[a].assign(n, 1.f);
     mu1_[a][0].assign(n, 0.f), mu1_[a][1].assign(n, 0.f);
+    if (prm_.blend_tau > 0) slip_[a].assign(n, 0.f), slip_arg_[a].assign(n, 0.f);
   }
   p_.assign(n, 0.f), sigma_.assign(n, 0.f);
   // Non-periodic domain faces carry no pressure coupling (Neumann for p).
@@ -246,7 +247,7 @@ FlowStatus Flow::check_and_cfl() {
   }
   if (!std::isfinite(fmax)) return FlowStatus::NonFinite;
   dt_cfl_g_ = prm_.cfl / (double(fmax) + 5 * nu_g_ + 1e-12);
-  if (prm_.blend_tau > 0) dt_cfl_g_ = std::min(dt_cfl_g_, kMaxBlendTheta * prm_.blend_tau);
+  if (prm_.blend_tau > 0) dt_cfl_g_ = std::min(dt_cfl_g_, kMaxBlendMaps * prm_.blend_tau);
   return FlowStatus::Ok;
 }
 
@@ -254,7 +255,7 @@ std::size_t Flow::bytes() const {
   std::size_t b = 0;
   for (int a = 0; a < 2; ++a) {
     b += (u_[a].capacity() + u0_[a].capacity() + f_[a].capacity() + V_[a].capacity() + mu0_[a].capacity() +
-          mu1_[a][0].capacity() + mu1_[a][1].capacity()) *
+          mu1_[a][0].capacity() + mu1_[a][1].capacity() + slip_[a].capacity() + slip_arg_[a].capacity()) *
          sizeof(float);
   }
   b += (p_.capacity() + sigma_.capacity()) * sizeof(float);

@@ -41,10 +41,14 @@ enum class ViscousStress { WallShear, BandEdge };
 /// (before issue 12: the power and the pressure force's direction a half step late, first order in dt).
 enum class LoadTime { MidStep, End };
 
-/// The largest band relaxation per step, θ = dt/τ (FlowParams::blend_tau). θ > 1 over-relaxes (the solid's
-/// slip is multiplied by 1 − θ a step), so θ must stay below 2; at 1.5 it still halves a step. cfl_dt()
-/// keeps dt ≤ 1.5 τ; a step() given a longer dt (a fixed-dt caller) takes the full update, θ = 1.
-inline constexpr double kMaxBlendTheta = 1.5;
+/// blend_substeps(dt_g, τ) = how many relaxation maps a step of dt_g applies to the band with a blend rate τ
+/// (both in grid units): ⌈dt/τ⌉, so that each relaxes by θ' = dt/(m τ) ≤ 1 (blend.cpp); 1 for τ = 0.
+/// 0 (the full update) when that is more than kMaxBlendMaps: the maps carry the last projection's pressure,
+/// which lags by a step; at 25 steps a period of the heaving cylinder (dt = 26 τ) that lag showed in the
+/// added-mass force's phase (test Physics.HeavingCylinderPowerIsReadWhereThePressureActs), so cfl_dt() keeps
+/// dt ≤ 4 τ.
+int blend_substeps(double dt_g, double blend_tau);
+inline constexpr int kMaxBlendMaps = 4;
 
 struct FlowParams {
   int nx = 576, ny = 288;        ///< interior cells; each a·2ⁿ with ≥ 4 multigrid levels
@@ -54,9 +58,9 @@ struct FlowParams {
   double cfl = 0.8;              ///< dt = cfl / (max_cell Σ outflow velocity + 5 ν_g), grid units
   double eps = 1.0;              ///< BDIM kernel half-width ε in cells
   /// BDIM band relaxation time τ in grid units (h/U; 0.1 since session 12, docs/cfd.md "Blend rate"); 0: the
-  /// band relaxes fully every step (Weymouth & Yue's update, whose wall moves with dt). τ > 0: a step of dt relaxes the band's slip by θ = dt/τ (at most
-  /// kMaxBlendTheta), so a steady slip, i.e. the effective wall, does not depend on dt (docs/cfd.md "Blend
-  /// rate").
+  /// band relaxes fully every step (Weymouth & Yue's update, whose wall moves with dt). τ > 0: a step of dt
+  /// relaxes the band's slip by θ = dt/τ (in ⌈dt/τ⌉ maps of θ' ≤ 1 when dt > τ), so a steady slip, i.e. the
+  /// effective wall, does not depend on dt (docs/cfd.md "Blend rate").
   double blend_tau = 0.1;
   Convection convection = Convection::Quick;
   BoundaryX bx = BoundaryX::InflowOutflow;
@@ -213,6 +217,7 @@ class Flow {
   double dt_last_ = 0;  // the last step's dt (0 before the first and after a restore or set_body)
   std::array<Field, 2> u_, u0_, f_, V_, mu0_;
   std::array<std::array<Field, 2>, 2> mu1_;
+  std::array<Field, 2> slip_, slip_arg_;  // the blend rate's band slip s and map argument (blend.cpp; τ > 0)
   Field p_, sigma_;  // p_ is the multigrid solution: each projection warm-starts from the last
   std::unique_ptr<MultiLevelPoisson> pois_;
   MultiLevelPoisson::Result last_pois_;
@@ -235,8 +240,10 @@ class Flow {
   void measure(double t);
   // convection_diffusion.cpp: f_a = u0_a + dt R_a(q) − V_a over the interior faces of component a
   void conv_diff(const std::array<Field, 2>& q, double dt_g);
-  // The BDIM blend, in convection_diffusion.cpp: u = V + μ0 f + μ1·∂n f (or the corrector average)
+  // blend.cpp: the BDIM blend u = V + μ0 f + μ1·∂n f (or the corrector average); with a blend rate the
+  // band's box takes V + slip_, which blend_rate relaxes from uⁿ − V
   void bdim_blend(bool corrector, double dt_g);
+  void blend_rate(double dt_g);
   // boundary.cpp
   void apply_bc(std::array<Field, 2>& q) const;
   void exit_bc(double dt_g);

@@ -104,23 +104,62 @@ TEST(Flow, AFixedBlendTimeMakesTheSteadyDragIndependentOfTheTimeStep) {
   EXPECT_GT(std::abs(full_fine / full_coarse - 1.0), 1e-2) << "tau = 0: the wall should move with dt";
 }
 
-// A fixed-dt caller at the longest blend-rate step, 1.5 τ: a step one rounding above it once fell back to the
-// full update (θ = 1), so a run whose dt landed on the cap by rounding had the wall of τ = dt, not τ (the
-// D = 24 cylinder at cfl 0.8, τ 0.1: C_D 1.400 against 1.3825 at cfl 0.4, fixed by a relative tolerance).
-double steady_cylinder_drag_at_fixed_dt(double dt_over_cap) {
+// A step longer than τ relaxes the band in ⌈dt/τ⌉ maps of θ' ≤ 1, with the last projection's pressure inside
+// the maps, so the steady drag does not move when dt is several τ. (Without the pressure in the maps: 1.6814
+// against 1.7073, since the projection's correction then enters the fixed point with a weight set by the
+// number of maps; session 11 capped dt at 1.5 τ instead, over-relaxing by up to 1.5.)
+TEST(Flow, ABlendRateStepOfSeveralTausKeepsTheSteadyDrag) {
+  const double long_steps = steady_cylinder_drag(0.6, 0.1), short_steps = steady_cylinder_drag(0.15, 0.1);
+  std::printf("C_D with tau 0.1 at cfl 0.6 (about 3 maps a step) / 0.15 (one): %.5f / %.5f\n", long_steps,
+              short_steps);
+  EXPECT_NEAR(long_steps / short_steps, 1.0, 2e-3);
+}
+
+// A fixed-dt caller on a whole number of τ: a step one rounding above it must not take one map more (the
+// first version compared dt with its 1.5 τ cap exactly and fell back to the full update one rounding above:
+// the D = 24 cylinder at τ 0.1, cfl 0.8 read C_D 1.400 against 1.3825 at cfl 0.4).
+double steady_cylinder_drag_at_fixed_dt(double dt_over_tau) {
   FlowParams p = small_channel();
   p.nu = 0.5 / 40;
   p.blend_tau = 0.1;
   Flow flow(p, moving_circle({2.0, 2.0}, 0.5, {0.0, 0.0}));
-  const double dt = kMaxBlendTheta * p.blend_tau / p.cells_per_length * dt_over_cap;
+  const double dt = p.blend_tau / p.cells_per_length * dt_over_tau;
   while (flow.time() < 20.0) EXPECT_EQ(flow.step(dt), FlowStatus::Ok);
   return flow.total_loads({2.0, 2.0}).force().x / (0.5 * 0.5);
 }
 
-TEST(Flow, ABlendRateStepAtTheCapUpToRoundingKeepsTheBlendRate) {
-  const double below = steady_cylinder_drag_at_fixed_dt(1 - 1e-12),
-               above = steady_cylinder_drag_at_fixed_dt(1 + 1e-12);
-  std::printf("C_D at dt = 1.5 tau (1 -/+ 1e-12): %.6f / %.6f\n", below, above);
+// A moving body too: the heaving circle's mean lateral force with τ = 0.1 at cfl 0.8 (about 3 maps a step)
+// and 0.2 (one). The first version, one map over-relaxing up to θ = 1.5, read the 96-cell fish's slow gait 17
+// % higher at θ 1.37 than at 0.58.
+TEST(Flow, ABlendRateKeepsAMovingBodysForceAtLongSteps) {
+  auto mean_fy = [](double cfl) {
+    FlowParams p = small_channel();
+    p.nu = 1.0 / 1000;
+    p.cfl = cfl;
+    p.blend_tau = 0.1;
+    Flow f(p, moving_circle({2.0, 2.0}, 0.5, {0.0, 0.0}, 0.25, 1.0));
+    double fy = 0;
+    for (int n = 1; n <= 40; ++n) {
+      EXPECT_EQ(f.advance_to(0.05 * n), FlowStatus::Ok);
+      fy += std::abs(f.loads(0, {2.0, 2.0}).force().y);
+    }
+    return fy / 40;
+  };
+  const double coarse = mean_fy(0.8), fine = mean_fy(0.2);
+  std::printf("heaving circle, tau 0.1: mean |F_y| %.5f at cfl 0.8, %.5f at 0.2\n", coarse, fine);
+  EXPECT_NEAR(coarse / fine, 1.0, 1e-2);
+}
+
+TEST(Flow, ABlendRateStepOnAWholeNumberOfTausUpToRoundingTakesThatManyMaps) {
+  EXPECT_EQ(blend_substeps(0.2 * (1 + 1e-12), 0.1), 2);
+  EXPECT_EQ(blend_substeps(0.2 * (1 - 1e-12), 0.1), 2);
+  EXPECT_EQ(blend_substeps(0.05, 0.1), 1);
+  EXPECT_EQ(blend_substeps(5.0, 0.0), 1);
+  EXPECT_EQ(blend_substeps(0.4 * (1 + 1e-12), 0.1), kMaxBlendMaps);
+  EXPECT_EQ(blend_substeps(0.41, 0.1), 0);  // beyond the maps: the full update
+  const double below = steady_cylinder_drag_at_fixed_dt(2 * (1 - 1e-12)),
+               above = steady_cylinder_drag_at_fixed_dt(2 * (1 + 1e-12));
+  std::printf("C_D at dt = 2 tau (1 -/+ 1e-12): %.6f / %.6f\n", below, above);
   EXPECT_NEAR(above / below, 1.0, 1e-5);
 }
 

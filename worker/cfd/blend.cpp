@@ -1,0 +1,144 @@
+// The BDIM blend: u = V + μ0 f + μ1·∂n f with f = u* − V (predictor); corrector: u = ½(u + that).
+//
+// That full update sets the band's slip g = u − V to B(g + dt R), B = μ0 + μ1·∂n: a relaxation towards the
+// body at a rate the step sets, so the effective wall moves with dt. With a relaxation time τ
+// (FlowParams::blend_tau > 0) a step removes the fraction θ = dt/τ of the slip instead. Together with the
+// projection that follows (u −= dt μ0 ∇p), one step is
+//   s ← (1 − θ) s + B(θ s + dt R) − dt μ0 ∇p,   s = g at the start, u = V + s at the end,
+// whose fixed point (1 − B) s = τ (B R − μ0 ∇p) does not depend on dt. θ > 1 would over-relax (the solid's
+// slip times 1 − θ a step; unstable at θ ≥ 2), so a step with dt > τ applies that map m = ⌈dt/τ⌉ times with
+// θ' = dt/(m τ) and dt/m each (m ≤ kMaxBlendMaps), with the pressure of the last projection (the projection's
+// warm start) inside the maps; that pressure's dt μ0 ∇p is then added back, so the projection still solves
+// for the whole pressure and at m = 1 the step is the single map above. Without the pressure inside the maps
+// the step's fixed point depends on m (the steady Re 40 cylinder moved 1.5 %). Outside the band (μ0 = 1, μ1 =
+// 0, V = 0) every form gives uⁿ + dt R, so only the band's box (grown by one face for the ∂n stencil) is
+// touched: 2m short passes over it a stage.
+#include <algorithm>
+#include <cmath>
+
+#include "cfd/flow.h"
+#include "cfd/parallel.h"
+
+namespace fishrl::cfd {
+
+int blend_substeps(double dt_g, double blend_tau) {
+  if (!(blend_tau > 0)) return 1;
+  // A relative tolerance: advance_to's sub-step is the CFL step to rounding, and dt = m τ must not take one
+  // map more.
+  const int m = std::max(1, int(std::ceil(dt_g / blend_tau * (1 - 1e-9))));
+  return m <= kMaxBlendMaps ? m : 0;
+}
+
+void Flow::bdim_blend(bool corrector, double dt_g) {
+  const int sx = lay_.sx, G = lay_.g;
+  const bool has_band = band_i1_ >= band_i0_ && band_j1_ >= band_j0_;
+  // A step longer than kMaxBlendMaps τ (a fixed-dt caller; cfl_dt() stays below it) takes the full update.
+  const bool rate = prm_.blend_tau > 0 && has_band && blend_substeps(dt_g, prm_.blend_tau) > 0;
+  if (rate) blend_rate(dt_g);
+  // Row by row: the zeroth-moment update, then (in the band) the first-moment term; with a blend rate the
+  // band's box (grown by one) takes s from blend_rate instead. f is only read, so rows are independent.
+  for_rows(threads_, G, G + lay_.ny, long(lay_.nx) * lay_.ny * 2, [&](int ja, int jb, int) {
+    for (int a = 0; a < 2; ++a) {
+      int i0, i1, j0, j1;
+      face_range(a, 0, i0, i1);
+      face_range(a, 1, j0, j1);
+      const float* __restrict f = f_[a].data();
+      const float* __restrict V = V_[a].data();
+      const float* __restrict m0 = mu0_[a].data();
+      const float* __restrict m1x = mu1_[a][0].data();
+      const float* __restrict m1y = mu1_[a][1].data();
+      const float* __restrict sl = slip_[a].data();
+      float* __restrict u = u_[a].data();
+      // μ1 is zero outside the band: add the first-moment term there only.
+      const int bi0 = std::max(i0, band_i0_), bi1 = std::min(i1, band_i1_ + 1);
+      const int bj0 = std::max(j0, band_j0_), bj1 = std::min(j1, band_j1_ + 1);
+      const int wi0 = std::max(i0, band_i0_ - 1), wi1 = std::min(i1, band_i1_ + 2);
+      const int wj0 = std::max(j0, band_j0_ - 1), wj1 = std::min(j1, band_j1_ + 2);
+      const float w = corrector ? 0.25f : 0.5f;  // ½ of the central difference, times ½ in the corrector
+      for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j) {
+        const int r = j * sx;
+        const bool in_box = rate && j >= wj0 && j < wj1;
+        // Columns of the box are written from the slip; the loops beside them skip them.
+        const int c0 = in_box ? wi0 : i1, c1 = in_box ? wi1 : i1;
+        if (corrector) {
+          for (int k = r + i0; k < r + c0; ++k) u[k] = 0.5f * (u[k] + V[k] + m0[k] * f[k]);
+          for (int k = r + c0; k < r + c1; ++k) u[k] = 0.5f * (u[k] + V[k] + sl[k]);
+          for (int k = r + c1; k < r + i1; ++k) u[k] = 0.5f * (u[k] + V[k] + m0[k] * f[k]);
+        } else {
+          for (int k = r + i0; k < r + c0; ++k) u[k] = V[k] + m0[k] * f[k];
+          for (int k = r + c0; k < r + c1; ++k) u[k] = V[k] + sl[k];
+          for (int k = r + c1; k < r + i1; ++k) u[k] = V[k] + m0[k] * f[k];
+        }
+        if (rate || j < bj0 || j >= bj1) continue;
+        for (int k = r + bi0; k < r + bi1; ++k)
+          u[k] += w * (m1x[k] * (f[k + 1] - f[k - 1]) + m1y[k] * (f[k + sx] - f[k - sx]));
+      }
+    }
+  });
+}
+
+// slip_ = s after m maps s ← (1 − θ') s + B(θ' s + dt R / m) − (dt/m) μ0 ∇p from s = g = uⁿ − V, then + dt μ0
+// ∇p (p the last projection's), over the band's box grown by one face (the ∂n stencil of a band face reads
+// its neighbours' argument), with dt R = f − g.
+void Flow::blend_rate(double dt_g) {
+  const int sx = lay_.sx;
+  const int m = blend_substeps(dt_g, prm_.blend_tau);
+  const float theta = float(dt_g / (m * prm_.blend_tau)), keep = 1.f - theta, per = 1.f / float(m);
+  const float dtp = float(dt_g) / float(m);
+  const long work = long(band_i1_ - band_i0_ + 3) * (band_j1_ - band_j0_ + 3) * 2;
+  const float* __restrict p = p_.data();
+  for (int it = 0; it < m; ++it) {
+    // The map's argument q = θ' s + dt R / m on the grown box.
+    for_rows(threads_, band_j0_ - 1, band_j1_ + 2, work, [&](int ja, int jb, int) {
+      for (int a = 0; a < 2; ++a) {
+        int i0, i1, j0, j1;
+        face_range(a, 0, i0, i1);
+        face_range(a, 1, j0, j1);
+        const int wi0 = std::max(i0, band_i0_ - 1), wi1 = std::min(i1, band_i1_ + 2);
+        const float* __restrict f = f_[a].data();
+        const float* __restrict V = V_[a].data();
+        const float* __restrict u0 = u0_[a].data();
+        float* __restrict s = slip_[a].data();
+        float* __restrict q = slip_arg_[a].data();
+        for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j)
+          for (int k = j * sx + wi0; k < j * sx + wi1; ++k) {
+            const float g = u0[k] - V[k];
+            if (it == 0) s[k] = g;
+            q[k] = theta * s[k] + per * (f[k] - g);
+          }
+      }
+    });
+    // s ← (1 − θ') s + μ0 q + μ1·∂n q − (dt/m) μ0 ∇p (the first-moment term on band faces only, as in the
+    // full update); after the last map, + dt μ0 ∇p back.
+    const bool last = it + 1 == m;
+    for_rows(threads_, band_j0_ - 1, band_j1_ + 2, work, [&](int ja, int jb, int) {
+      for (int a = 0; a < 2; ++a) {
+        int i0, i1, j0, j1;
+        face_range(a, 0, i0, i1);
+        face_range(a, 1, j0, j1);
+        const int sa = a == 0 ? 1 : sx;
+        const int wi0 = std::max(i0, band_i0_ - 1), wi1 = std::min(i1, band_i1_ + 2);
+        const int bi0 = std::max(i0, band_i0_), bi1 = std::min(i1, band_i1_ + 1);
+        const int bj0 = std::max(j0, band_j0_), bj1 = std::min(j1, band_j1_ + 1);
+        const float* __restrict m0 = mu0_[a].data();
+        const float* __restrict m1x = mu1_[a][0].data();
+        const float* __restrict m1y = mu1_[a][1].data();
+        const float* __restrict q = slip_arg_[a].data();
+        float* __restrict s = slip_[a].data();
+        const float back = last ? float(dt_g) : 0.f;
+        for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j) {
+          const int r = j * sx;
+          for (int k = r + wi0; k < r + wi1; ++k)
+            s[k] = keep * s[k] + m0[k] * q[k] - dtp * m0[k] * (p[k] - p[k - sa]);
+          if (j >= bj0 && j < bj1)
+            for (int k = r + bi0; k < r + bi1; ++k)
+              s[k] += 0.5f * (m1x[k] * (q[k + 1] - q[k - 1]) + m1y[k] * (q[k + sx] - q[k - sx]));
+          if (last)
+            for (int k = r + wi0; k < r + wi1; ++k) s[k] += back * m0[k] * (p[k] - p[k - sa]);
+        }
+      }
+    });
+  }
+}
+
+}  // namespace fishrl::cfd
