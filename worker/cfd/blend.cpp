@@ -20,6 +20,27 @@
 #include "cfd/parallel.h"
 
 namespace fishrl::cfd {
+namespace {
+// A component's updated faces [i0, i1) x [j0, j1) (Flow::face_range), their part in the band's box (b: the
+// first-moment term's faces) and in the box grown by one face (w: where the blend rate keeps its slip).
+struct BandFaces {
+  int i0, i1, j0, j1, bi0, bi1, bj0, bj1, wi0, wi1, wj0, wj1;
+};
+BandFaces band_faces(int i0, int i1, int j0, int j1, int band_i0, int band_i1, int band_j0, int band_j1) {
+  return {i0,
+          i1,
+          j0,
+          j1,
+          std::max(i0, band_i0),
+          std::min(i1, band_i1 + 1),
+          std::max(j0, band_j0),
+          std::min(j1, band_j1 + 1),
+          std::max(i0, band_i0 - 1),
+          std::min(i1, band_i1 + 2),
+          std::max(j0, band_j0 - 1),
+          std::min(j1, band_j1 + 2)};
+}
+}  // namespace
 
 int blend_substeps(double dt_g, double blend_tau) {
   if (!(blend_tau > 0)) return 1;
@@ -50,10 +71,9 @@ void Flow::bdim_blend(bool corrector, double dt_g) {
       const float* __restrict sl = slip_[a].data();
       float* __restrict u = u_[a].data();
       // μ1 is zero outside the band: add the first-moment term there only.
-      const int bi0 = std::max(i0, band_i0_), bi1 = std::min(i1, band_i1_ + 1);
-      const int bj0 = std::max(j0, band_j0_), bj1 = std::min(j1, band_j1_ + 1);
-      const int wi0 = std::max(i0, band_i0_ - 1), wi1 = std::min(i1, band_i1_ + 2);
-      const int wj0 = std::max(j0, band_j0_ - 1), wj1 = std::min(j1, band_j1_ + 2);
+      const BandFaces bf = band_faces(i0, i1, j0, j1, band_i0_, band_i1_, band_j0_, band_j1_);
+      const int bi0 = bf.bi0, bi1 = bf.bi1, bj0 = bf.bj0, bj1 = bf.bj1;
+      const int wi0 = bf.wi0, wi1 = bf.wi1, wj0 = bf.wj0, wj1 = bf.wj1;
       const float w = corrector ? 0.25f : 0.5f;  // ½ of the central difference, times ½ in the corrector
       for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j) {
         const int r = j * sx;
@@ -94,7 +114,8 @@ void Flow::blend_rate(double dt_g) {
         int i0, i1, j0, j1;
         face_range(a, 0, i0, i1);
         face_range(a, 1, j0, j1);
-        const int wi0 = std::max(i0, band_i0_ - 1), wi1 = std::min(i1, band_i1_ + 2);
+        const BandFaces bf = band_faces(i0, i1, j0, j1, band_i0_, band_i1_, band_j0_, band_j1_);
+        const int wi0 = bf.wi0, wi1 = bf.wi1;
         const float* __restrict f = f_[a].data();
         const float* __restrict V = V_[a].data();
         const float* __restrict u0 = u0_[a].data();
@@ -109,32 +130,31 @@ void Flow::blend_rate(double dt_g) {
       }
     });
     // s ← (1 − θ') s + μ0 q + μ1·∂n q − (dt/m) μ0 ∇p (the first-moment term on band faces only, as in the
-    // full update); after the last map, + dt μ0 ∇p back.
-    const bool last = it + 1 == m;
+    // full update); the last map also adds dt μ0 ∇p back, so its pressure weight is dt − dt/m (0 at m = 1).
+    const float wp = it + 1 == m ? float(dt_g) - dtp : -dtp;
     for_rows(threads_, band_j0_ - 1, band_j1_ + 2, work, [&](int ja, int jb, int) {
       for (int a = 0; a < 2; ++a) {
         int i0, i1, j0, j1;
         face_range(a, 0, i0, i1);
         face_range(a, 1, j0, j1);
         const int sa = a == 0 ? 1 : sx;
-        const int wi0 = std::max(i0, band_i0_ - 1), wi1 = std::min(i1, band_i1_ + 2);
-        const int bi0 = std::max(i0, band_i0_), bi1 = std::min(i1, band_i1_ + 1);
-        const int bj0 = std::max(j0, band_j0_), bj1 = std::min(j1, band_j1_ + 1);
+        const BandFaces bf = band_faces(i0, i1, j0, j1, band_i0_, band_i1_, band_j0_, band_j1_);
+        const int wi0 = bf.wi0, wi1 = bf.wi1, bi0 = bf.bi0, bi1 = bf.bi1, bj0 = bf.bj0, bj1 = bf.bj1;
         const float* __restrict m0 = mu0_[a].data();
         const float* __restrict m1x = mu1_[a][0].data();
         const float* __restrict m1y = mu1_[a][1].data();
         const float* __restrict q = slip_arg_[a].data();
         float* __restrict s = slip_[a].data();
-        const float back = last ? float(dt_g) : 0.f;
         for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j) {
           const int r = j * sx;
-          for (int k = r + wi0; k < r + wi1; ++k)
-            s[k] = keep * s[k] + m0[k] * q[k] - dtp * m0[k] * (p[k] - p[k - sa]);
+          if (wp != 0)
+            for (int k = r + wi0; k < r + wi1; ++k)
+              s[k] = keep * s[k] + m0[k] * q[k] + wp * m0[k] * (p[k] - p[k - sa]);
+          else
+            for (int k = r + wi0; k < r + wi1; ++k) s[k] = keep * s[k] + m0[k] * q[k];
           if (j >= bj0 && j < bj1)
             for (int k = r + bi0; k < r + bi1; ++k)
               s[k] += 0.5f * (m1x[k] * (q[k + 1] - q[k - 1]) + m1y[k] * (q[k + sx] - q[k - sx]));
-          if (last)
-            for (int k = r + wi0; k < r + wi1; ++k) s[k] += back * m0[k] * (p[k] - p[k - sa]);
         }
       }
     });
