@@ -119,6 +119,12 @@ TEST_F(SpinUpCache, CorruptFileIsReplacedAndOtherPhysicsGetsItsOwnFlow) {
   FishConfig sweeps = test_config();
   sweeps.set_poisson_band_sweeps(sweeps.poisson_band_sweeps() + 1);
   EXPECT_NE(fish::spin_up_key(sweeps), fish::spin_up_key(test_config()));
+  FishConfig tol = test_config();
+  tol.set_poisson_tol(tol.poisson_tol() * 2);
+  EXPECT_NE(fish::spin_up_key(tol), fish::spin_up_key(test_config()));
+  FishConfig plain = test_config();
+  plain.set_poisson_krylov(!plain.poisson_krylov());
+  EXPECT_NE(fish::spin_up_key(plain), fish::spin_up_key(test_config()));
   // Fields that do not change the developed flow (reward, limits, control step) share it.
   FishConfig reward_only = test_config();
   reward_only.set_alpha(0.3);

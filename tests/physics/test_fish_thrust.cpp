@@ -26,14 +26,25 @@ TrigGait thrust_gait() {
   return g;
 }
 
-std::map<std::string, double> swim(int resolution, int periods) {
-  FishConfig c;
+// The benchmarks' slow gait (tools/bench/thrust_gait.h): tail at 0.03, trunk at 0.01, f = 1.5. Its thrust is
+// a small difference of pressure thrust and drag, so an error of the flow shows in it first.
+TrigGait slow_gait() {
+  TrigGait g;
+  for (double a : {0.0, 0.01, 0.03, 0.0}) g.add_amplitude(a);
+  for (int i = 0; i < 4; ++i) g.add_phase(0.0);
+  g.set_omega(2 * std::numbers::pi * 1.5);
+  return g;
+}
+
+std::map<std::string, double> swim(int resolution, int periods, const TrigGait& trig = thrust_gait(),
+                                   FishConfig c = {}) {
   c.set_resolution(resolution);
   c.set_spin_up_time(1.0);
-  const auto steps = uint32_t(100 * (periods + 1));  // f = 1, dt = 0.01: 100 steps a period, 1 transient
+  const double f = trig.omega() / (2 * std::numbers::pi);
+  const auto steps = uint32_t(std::lround((periods + 1) / f / 0.01));  // dt = 0.01, 1 transient period
   fish::FishEnv env(c, steps);
   auto obs = env.reset(1);
-  auto gait = make_trig_gait(thrust_gait(), 4, env.action_low(), env.action_high());
+  auto gait = make_trig_gait(trig, 4, env.action_low(), env.action_high());
   for (uint32_t n = 0; n < steps; ++n) {
     const StepResult r = env.step(gait->act(obs, n, n * 0.01).action);
     EXPECT_FALSE(r.terminated) << r.early_stop;
@@ -55,6 +66,26 @@ TEST(FishPhysics, ThrustGaitSwimsAndKeepsTheSignFrom48To96Cells) {
     EXPECT_NEAR(m["st"], 1.0, 0.01);      // the gait's own frequency, found from the motion
     EXPECT_EQ(m["window_periods"], 2.0);  // 3 periods recorded, the first left out
   }
+}
+
+// The pressure solve stops at a tolerance; what it leaves must not bias the thrust. Session 12's solve (plain
+// V-cycles to an rms residual of 1e-4) left it in the BDIM band and read this gait's C_T 7.7 % low at 48
+// cells (11 % at 96); the default (Krylov to 2e-5) is within 0.1 % of a solve to 1e-6 (docs/cfd.md, "The
+// solve's tolerance and its bias"). 1 % is a tenth of the 48 -> 96 cells refinement step of this gait.
+TEST(FishPhysics, TheDefaultPressureSolveGivesTheConvergedThrust) {
+  FishConfig tight, old;
+  tight.set_poisson_tol(1e-6);
+  old.set_poisson_tol(1e-4);
+  old.set_poisson_krylov(false);
+  auto d = swim(48, 3, slow_gait());
+  auto t = swim(48, 3, slow_gait(), tight);
+  auto o = swim(48, 3, slow_gait(), old);
+  std::printf(
+      "slow gait, 48 cells: C_T %.4f (default) %.4f (tol 1e-6) %.4f (V-cycles, 1e-4); eta %.4f %.4f %.4f\n",
+      d["ct"], t["ct"], o["ct"], d["eta"], t["eta"], o["eta"]);
+  EXPECT_NEAR(d["ct"] / t["ct"], 1.0, 0.01);
+  EXPECT_NEAR(d["eta"] / t["eta"], 1.0, 0.01);
+  EXPECT_GT(std::abs(o["ct"] / t["ct"] - 1.0), 0.03);  // the test sees the bias it guards against
 }
 
 // r_thrust = alpha s_I symlog(I n^2 / s_I), r_work = -beta s_W symlog(W n^2 / s_W) with n =

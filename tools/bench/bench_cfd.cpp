@@ -73,12 +73,14 @@ std::vector<Case> make_cases() {
     p.nu = 1.0 / 6000;
     auto body = make_three_section_foil({1.5, 1.5}, 1.0);
     cases.push_back({"moving 3-part foil 576x288", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
-    // Baselines in the same run: without the band sweeps after each V-cycle (session 12), and also with the
-    // convergence bound before issue 12 (max |r| < 10 tol).
+    // Baselines in the same run: plain V-cycles at the same tolerance, session 12's solve (plain V-cycles
+    // at 1e-4, whose leftover biased the thrust), and that without the band sweeps after each V-cycle.
+    p.poisson_krylov = false;
+    cases.push_back({"moving, V-cycles, same tol", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
+    p.poisson_tol = 1e-4;
+    cases.push_back({"moving, V-cycles, tol 1e-4", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
     p.poisson_band_sweeps = 0;
-    cases.push_back({"moving, no band sweeps", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
-    p.poisson_max_ratio = 10;
-    cases.push_back({"moving, max|r| < 10 tol, no bs", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
+    cases.push_back({"moving, 1e-4, no band sweeps", p, body, [](Vec2) { return Vec2{1.0, 0.0}; }, 100});
   }
   return cases;
 }

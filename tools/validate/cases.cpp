@@ -176,6 +176,8 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
   p.eps = o.eps;
   p.blend_tau = o.blend_tau;
   p.poisson_band_sweeps = o.band_sweeps;
+  p.poisson_tol = o.poisson_tol;
+  p.poisson_krylov = o.krylov;
   p.viscous_stress = o.viscous_stress;
   p.remeasure = false;
   const Vec2 c{o.x_centre, 0.5 * o.domain_y};
@@ -281,6 +283,8 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
       .add("eps", o.eps)
       .add("blend_tau", o.blend_tau)
       .add("band_sweeps", o.band_sweeps)
+      .add("poisson_tol", o.poisson_tol)
+      .add("poisson_solver", o.krylov ? "krylov" : "vcycles")
       .add("cd_mean", res.cd_mean)
       .add("cd_pressure", res.cd_pressure)
       .add("viscous_stress", o.viscous_stress == ViscousStress::BandEdge ? "band-edge" : "wall-shear")
@@ -365,6 +369,7 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
   p.viscous_stress = o.viscous_stress;
   p.load_time = o.load_time;
   p.poisson_tol = o.poisson_tol;
+  p.poisson_krylov = o.krylov;
   auto body = std::make_shared<RigidBody>();
   auto motion = std::make_shared<HarmonicMotion>();
   motion->pivot0 = {2.0, 2.0 + 0.25 / o.resolution};
@@ -411,6 +416,7 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
       .add("blend_tau", o.blend_tau)
       .add("band_sweeps", o.band_sweeps)
       .add("poisson_tol", o.poisson_tol)
+      .add("poisson_solver", o.krylov ? "krylov" : "vcycles")
       .add("re", o.re)
       .add("sr", o.sr)
       .add("ad", o.ad)

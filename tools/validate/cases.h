@@ -53,6 +53,8 @@ struct CylinderOptions {
   double eps = 1.0;
   double blend_tau = cfd::FlowParams{}.blend_tau;                     ///< FlowParams::blend_tau (h/U)
   int band_sweeps = cfd::FlowParams{}.poisson_band_sweeps;            ///< FlowParams::poisson_band_sweeps
+  double poisson_tol = cfd::FlowParams{}.poisson_tol;                 ///< FlowParams::poisson_tol
+  bool krylov = cfd::FlowParams{}.poisson_krylov;                     ///< FlowParams::poisson_krylov
   cfd::ViscousStress viscous_stress = cfd::ViscousStress::WallShear;  ///< FlowParams::viscous_stress
   double cv_box = 2.0;  ///< control volume: [-b, 2b] x [-b, b] D about the centre (control_volume.h)
   std::string series;   ///< if set, write "t cd cl cycles" lines to this file
@@ -103,6 +105,7 @@ struct FoilOptions {
   cfd::ViscousStress viscous_stress = cfd::ViscousStress::WallShear;  ///< FlowParams::viscous_stress
   cfd::LoadTime load_time = cfd::FlowParams{}.load_time;              ///< FlowParams::load_time
   double poisson_tol = cfd::FlowParams{}.poisson_tol;                 ///< FlowParams::poisson_tol
+  bool krylov = cfd::FlowParams{}.poisson_krylov;                     ///< FlowParams::poisson_krylov
   std::string output;  ///< if set, write OUTPUT.vti and OUTPUT.png (vorticity) at the end
   int threads = 1;     ///< flow-solver threads (FlowParams::threads: the same figures for any count)
 };

@@ -73,8 +73,15 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"wall-shear", "band-edge"}));
   double poisson_tol = 0;
   app.add_option("--poisson-tol", poisson_tol,
-                 "pitching-foil: rms divergence residual per cell the projection stops at (FlowParams)")
+                 "cylinder, pitching-foil: rms divergence residual per cell the projection stops at "
+                 "(FlowParams::poisson_tol)")
       ->check(CLI::Range(1e-12, 1.0));
+  std::string poisson_solver = "default";
+  app.add_option(
+         "--poisson-solver", poisson_solver,
+         "cylinder, pitching-foil: krylov (the default: conjugate gradients preconditioned by a V-cycle) "
+         "or vcycles (plain V-cycles, as before session 13; FlowParams::poisson_krylov)")
+      ->check(CLI::IsMember({"default", "krylov", "vcycles"}));
   std::string load_time = "default";
   app.add_option("--load-time", load_time,
                  "pitching-foil, heaving-cylinder: the body's time in the loads, mid-step or end "
@@ -137,6 +144,8 @@ int main(int argc, char** argv) {
       if (eps > 0) o.eps = eps;
       if (blend_tau >= 0) o.blend_tau = blend_tau;
       if (band_sweeps >= 0) o.band_sweeps = band_sweeps;
+      if (poisson_tol > 0) o.poisson_tol = poisson_tol;
+      if (poisson_solver != "default") o.krylov = poisson_solver == "krylov";
       if (viscous_stress == "band-edge") o.viscous_stress = fishrl::cfd::ViscousStress::BandEdge;
       if (cv_box > 0) o.cv_box = cv_box;
       o.series = series;
@@ -167,6 +176,7 @@ int main(int argc, char** argv) {
       if (cycles > 0) o.cycles = cycles;
       set_load_time(o.load_time);
       if (poisson_tol > 0) o.poisson_tol = poisson_tol;
+      if (poisson_solver != "default") o.krylov = poisson_solver == "krylov";
       o.sr = sr, o.ad = ad;
       o.output = output;
       if (convergence) {

@@ -80,6 +80,7 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
   pois_ = std::make_unique<MultiLevelPoisson>(lay_, px_, py_, mu0_[0].data(), mu0_[1].data(), p_.data(),
                                               sigma_.data(), threads_);
   pois_->band_sweeps = prm_.poisson_band_sweeps;
+  pois_->krylov = prm_.poisson_krylov;
   if (pois_->levels() < 3)
     throw std::invalid_argument(
         "FlowParams: nx and ny must be a·2^n with at least 3 multigrid levels (e.g. 576 x 288)");

@@ -65,11 +65,17 @@ struct FlowParams {
   Convection convection = Convection::Quick;
   BoundaryX bx = BoundaryX::InflowOutflow;
   BoundaryY by = BoundaryY::FreeSlip;
-  double velocity_limit = 20.0;    ///< a run whose |u| exceeds this (in U) stops with VelocityLimit
-  double poisson_tol = 1e-4;       ///< rms divergence residual per cell (U)
+  double velocity_limit = 20.0;  ///< a run whose |u| exceeds this (in U) stops with VelocityLimit
+  /// rms divergence residual per cell (U). 2e-5 since session 13: at 1e-4 the solve's leftover sits in the
+  /// band and biased a moving body's thrust (the 96-cell bench gait's C_T −11 %, the strong gait's −1.5 %;
+  /// docs/cfd.md, "The solve's tolerance and its bias").
+  double poisson_tol = 2e-5;
   double poisson_max_ratio = 100;  ///< and max |residual| < this · poisson_tol (a guard against local errors)
-  int poisson_max_cycles = 32;     ///< V-cycles per projection at most
-  int poisson_min_cycles = 1;      ///< V-cycles per projection at least (0 lets p lag a step: noisy forces)
+  /// Flexible conjugate gradients preconditioned by one V-cycle and the band sweeps (since session 13), or
+  /// plain V-cycles: at the same tolerance the Krylov solve leaves the error spread instead of in the band.
+  bool poisson_krylov = true;
+  int poisson_max_cycles = 32;  ///< V-cycles per projection at most
+  int poisson_min_cycles = 1;   ///< V-cycles per projection at least (0 lets p lag a step: noisy forces)
   /// Red–black sweeps over the body's band box after each V-cycle (MultiLevelPoisson::set_focus): the
   /// slowest error of a moving body's solve sits in the band, 8 cut its V-cycles by 23-30 % (docs/cfd.md).
   int poisson_band_sweeps = 8;

@@ -26,6 +26,7 @@ MultiLevelPoissonT<T>::MultiLevelPoissonT(const Layout& fine, bool periodic_x, b
   l0.Lx = Lx, l0.Ly = Ly, l0.x = x, l0.b = b;
   l0.iD.assign(fine.size(), T(0));
   l0.r.assign(fine.size(), T(0));
+  l0.kz.assign(fine.size(), T(0)), l0.kd.assign(fine.size(), T(0)), l0.kq.assign(fine.size(), T(0));
   per_row(l0);
   levels_.push_back(std::move(l0));
   int nx = fine.nx, ny = fine.ny;
@@ -440,6 +441,8 @@ PoissonResult MultiLevelPoissonT<T>::solve(double tol, int max_cycles, double sc
   res.r0_rms = rms * scale;
   history_[0] = res.r0_rms;
   auto done = [&] { return rms * scale < tol && rmax * scale < max_ratio * tol; };
+  if (krylov && levels_.size() > 1)
+    return solve_krylov(tol, max_cycles, scale, min_cycles, max_ratio, rms, rmax, res);
   while ((res.cycles < min_cycles || !done()) && res.cycles < max_cycles && levels_.size() > 1) {
     if (pre_smooth_fine > 0) {
       smooth(l0, pre_smooth_fine);
@@ -451,6 +454,120 @@ PoissonResult MultiLevelPoissonT<T>::solve(double tol, int max_cycles, double sc
     ++res.cycles;
     if (res.cycles < int(history_.size())) history_[res.cycles] = rms * scale;
     if (!std::isfinite(rms)) break;
+  }
+  res.r_rms = rms * scale;
+  res.r_max = rmax * scale;
+  res.converged = done();
+  return res;
+}
+
+// q = A d on active cells (0 elsewhere), the residual's arithmetic; returns d·q, and d·r in *dr.
+template <class T>
+double MultiLevelPoissonT<T>::apply(Level& lv, T* d, T* q, double* dr) {
+  const Layout& L = lv.lay;
+  const int sx = L.sx, nx = L.nx, ny = L.ny;
+  fill_ghosts(lv, d);
+  const T* __restrict Lx = lv.Lx;
+  const T* __restrict Ly = lv.Ly;
+  const T* __restrict iD = lv.iD.data();
+  const T* __restrict r = lv.r.data();
+  for_rows(threads_, 0, ny, long(nx) * ny, [&](int ja, int jb, int) {
+    for (int j = ja; j < jb; ++j) {
+      const int k0 = L.cell(0, j);
+      for (int k = k0; k < k0 + nx; ++k) {
+        const T sum = (Lx[k] + Lx[k + 1]) + (Ly[k] + Ly[k + sx]);
+        const T Ad = (Lx[k] * d[k - 1] + Lx[k + 1] * d[k + 1]) +
+                     (Ly[k] * d[k - sx] + Ly[k + sx] * d[k + sx]) - sum * d[k];
+        q[k] = Ad * T(iD[k] != T(0));
+      }
+      DotSum<T> dq, dr_;
+      dq.add(d + k0, q + k0, nx);
+      dr_.add(d + k0, r + k0, nx);
+      lv.row_sum[j] = dq.sum();
+      lv.row_max[j] = dr_.sum();
+    }
+  });
+  *dr = row_sum(lv.row_max.data(), ny);
+  return row_sum(lv.row_sum.data(), ny);
+}
+
+// Flexible conjugate gradients (one direction kept: d = z − (z·q_prev / d_prev·q_prev) d_prev), z = M r one
+// V-cycle on A z = r from z = 0 followed by the band sweeps. M is linear but not symmetric (V(0,2) cycles),
+// which the flexible form tolerates. r is updated recursively; a solve ends only when the residual
+// recomputed from x meets the bounds.
+template <class T>
+PoissonResult MultiLevelPoissonT<T>::solve_krylov(double tol, int max_cycles, double scale, int min_cycles,
+                                                  double max_ratio, double rms, double rmax, Result res) {
+  Level& l0 = levels_[0];
+  const Layout& L = l0.lay;
+  const long cells = long(L.nx) * L.ny;
+  T* __restrict z = l0.kz.data();
+  T* __restrict d = l0.kd.data();
+  T* __restrict q = l0.kq.data();
+  const T* __restrict iD = l0.iD.data();
+  auto done = [&] { return rms * scale < tol && rmax * scale < max_ratio * tol; };
+  double dq_prev = 0;
+  int since_restart = 0;
+  while ((res.cycles < min_cycles || !done()) && res.cycles < max_cycles) {
+    std::fill(l0.kz.begin(), l0.kz.end(), T(0));
+    T* const x_keep = l0.x;
+    T* const b_keep = l0.b;
+    l0.x = z, l0.b = l0.r.data();  // the V-cycle reads r as level 0's residual and right-hand side
+    vcycle(0);
+    if (band_sweeps > 0 && focus_.i1 > focus_.i0 && focus_.j1 > focus_.j0) smooth(l0, band_sweeps, focus_);
+    l0.x = x_keep, l0.b = b_keep;
+    // z·q_prev for the direction, and z's mean over active cells: A ignores a constant, so a constant in d
+    // would only move x's level, step after step, until float cannot resolve its gradient.
+    for_rows(threads_, 0, L.ny, cells, [&](int ja, int jb, int) {
+      for (int j = ja; j < jb; ++j) {
+        DotSum<T> zq;
+        MaskedSum<T> zs;
+        zq.add(z + L.cell(0, j), q + L.cell(0, j), L.nx);
+        zs.add(z + L.cell(0, j), iD + L.cell(0, j), L.nx);
+        l0.row_sum[j] = zq.sum();
+        l0.row_max[j] = zs.sum();
+      }
+    });
+    const double zq = row_sum(l0.row_sum.data(), L.ny);
+    const T zmean = T(l0.active > 0 ? row_sum(l0.row_max.data(), L.ny) / l0.active : 0.0);
+    const T tb = T(since_restart > 0 && dq_prev != 0 ? -zq / dq_prev : 0.0);
+    for_rows(threads_, 0, L.ny, cells, [&](int ja, int jb, int) {
+      for (int j = ja; j < jb; ++j)
+        for (int k = L.cell(0, j); k < L.cell(0, j) + L.nx; ++k)
+          d[k] = ((z[k] - zmean) + tb * d[k]) * T(iD[k] != T(0));
+    });
+    double dr = 0;
+    const double dq = apply(l0, d, q, &dr);
+    if (!(dq < 0)) break;  // A is negative definite on active cells: no descent left (round-off)
+    const T alpha = T(dr / dq);
+    T* __restrict x = l0.x;
+    T* __restrict r = l0.r.data();
+    for_rows(threads_, 0, L.ny, cells, [&](int ja, int jb, int) {
+      for (int j = ja; j < jb; ++j) {
+        const int k0 = L.cell(0, j);
+        for (int k = k0; k < k0 + L.nx; ++k) {
+          x[k] += alpha * d[k];
+          r[k] -= alpha * q[k];
+        }
+        SumSqMax<T> acc;
+        acc.add(r + k0, L.nx);
+        l0.row_sum[j] = acc.sum();
+        l0.row_max[j] = acc.max();
+      }
+    });
+    const double s2 = row_sum(l0.row_sum.data(), L.ny);
+    rmax = 0;
+    for (int j = 0; j < L.ny; ++j) rmax = l0.row_max[j] > rmax ? l0.row_max[j] : rmax;
+    rms = l0.active > 0 ? std::sqrt(s2 / l0.active) : 0.0;
+    dq_prev = dq;
+    ++since_restart;
+    ++res.cycles;
+    if (res.cycles < int(history_.size())) history_[res.cycles] = rms * scale;
+    if (!std::isfinite(rms)) break;
+    if (done()) {  // confirm on the true residual; restart from it if the recursion drifted
+      residual(l0, &rms, &rmax);
+      since_restart = 0;
+    }
   }
   res.r_rms = rms * scale;
   res.r_max = rmax * scale;

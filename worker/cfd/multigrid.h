@@ -8,10 +8,12 @@
 // Levels halve both directions while they stay even and ≥ 4; coarse coefficients are the
 // sum of the two fine faces over 2 (rediscretisation), residuals restrict by the sum of the four
 // children, corrections prolong piecewise-constant. V(1,2) cycles with red–black Gauss–Seidel;
-// conjugate gradients solve the coarsest level. Convergence: rms(r)·s < tol and max|r|·s < max_ratio·tol
-// over active cells, s a caller scale (grid-independent: no sum over cells). Row loops of levels with at
-// least ThreadPolicy::min_cells cells run on the policy's threads; sums over cells are per-row sums added
-// in row order, so the solution is bit-identical for every thread count (parallel.h).
+// conjugate gradients solve the coarsest level. With `krylov`, the V-cycle (and the band sweeps) is instead
+// the preconditioner of flexible conjugate gradients on level 0, which leave the error spread rather than in
+// a body's band (docs/cfd.md, "The solve's tolerance and its bias"). Convergence: rms(r)·s < tol and max|r|·s
+// < max_ratio·tol over active cells, s a caller scale (grid-independent: no sum over cells). Row loops of
+// levels with at least ThreadPolicy::min_cells cells run on the policy's threads; sums over cells are per-row
+// sums added in row order, so the solution is bit-identical for every thread count (parallel.h).
 #pragma once
 #include <array>
 #include <vector>
@@ -62,6 +64,7 @@ class MultiLevelPoissonT {
   int pre_smooth = 1;       ///< RBGS sweeps before restriction on coarse levels
   int pre_smooth_fine = 0;  ///< RBGS sweeps before restriction on level 0 (0: start from r)
   int band_sweeps = 0;      ///< RBGS sweeps over the focus box after each V-cycle (set_focus)
+  bool krylov = false;  ///< flexible conjugate gradients preconditioned by one V-cycle (and the band sweeps)
 
   /// set_focus(i0, i1, j0, j1): the level-0 cells [i0, i1) x [j0, j1) (interior indices) that band_sweeps
   /// relax again after each V-cycle: an immersed body's band, where the coarse levels' averaged coefficients
@@ -71,8 +74,9 @@ class MultiLevelPoissonT {
  private:
   struct Level {
     Layout lay;
-    Array own_Lx, own_Ly, own_x, own_b;    // storage on coarse levels
-    Array iD, r, cg_p, cg_q, row;          // row: the smoother's two row buffers per thread
+    Array own_Lx, own_Ly, own_x, own_b;  // storage on coarse levels
+    Array iD, r, cg_p, cg_q, row;        // row: the smoother's two row buffers per thread
+    Array kz, kd, kq;  // level 0: the Krylov solve's preconditioned residual, direction, A d
     std::vector<double> row_sum, row_max;  // per-row partial sums and maxima (rows added in order)
     std::vector<int> row_active;           // per-row active-cell counts
     T *Lx = nullptr, *Ly = nullptr, *x = nullptr, *b = nullptr;
@@ -95,6 +99,9 @@ class MultiLevelPoissonT {
   void residual(Level& lv, double* rms = nullptr, double* rmax = nullptr, bool remove_mean = false,
                 T mean = 0);
   void vcycle(int l);
+  Result solve_krylov(double tol, int max_cycles, double scale, int min_cycles, double max_ratio, double rms,
+                      double rmax, Result res);
+  double apply(Level& lv, T* d, T* q, double* dr);
   void coarse_solve(Level& lv);
   void restrict_to(const Level& f, Level& c);
   void prolong_add(const Level& c, Level& f);

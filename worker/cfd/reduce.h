@@ -51,6 +51,30 @@ struct SumSqMax {
   }
 };
 
+/// Sum of a[i] * b[i] over a row (lane-wise, then over the lanes).
+template <class T>
+struct DotSum {
+  using V = typename Vec32<T>::type;
+  static constexpr int W = int(32 / sizeof(T));
+  V s{};
+  T s_tail = 0;
+  void add(const T* a, const T* b, int n) {
+    int i = 0;
+    for (; i + W <= n; i += W) {
+      V va, vb;
+      std::memcpy(&va, a + i, sizeof va);
+      std::memcpy(&vb, b + i, sizeof vb);
+      s += va * vb;
+    }
+    for (; i < n; ++i) s_tail += a[i] * b[i];
+  }
+  double sum() const {
+    double t = s_tail;
+    for (int l = 0; l < W; ++l) t += s[l];
+    return t;
+  }
+};
+
 /// Sum of a[i] where mask[i] != 0.
 template <class T>
 struct MaskedSum {

@@ -99,6 +99,8 @@ std::vector<float> FishEnv::reset(uint64_t) {
   fp.eps = cfg_.eps();
   fp.blend_tau = cfg_.blend_tau();
   fp.poisson_band_sweeps = int(cfg_.poisson_band_sweeps());
+  fp.poisson_tol = cfg_.poisson_tol();
+  fp.poisson_krylov = cfg_.poisson_krylov();
   fp.velocity_limit = cfg_.velocity_limit();
   fp.integrate_loads = true;
   fp.viscous_stress = cfg_.viscous_stress() == FishConfig::BAND_EDGE ? cfd::ViscousStress::BandEdge

@@ -167,28 +167,33 @@ TEST(FlowThreads, TheDefaultThresholdKeepsSmallGridsOnOneThreadWithTheSameBits) 
 TEST(FlowThreads, MultigridSolveIsBitIdenticalOnOneAndThreeThreads) {
   const int nx = 128, ny = 64;
   Layout L(nx, ny, 2);
-  auto solve = [&](int threads) {
-    Field Lx(L.size(), 0.f), Ly(L.size(), 0.f), x(L.size(), 0.f), b(L.size(), 0.f);
-    for (int j = 0; j < ny; ++j)
-      for (int i = 1; i < nx; ++i) Lx[L.cell(i, j)] = std::hypot(i - 40.0, j + 0.5 - 30.0) < 8 ? 0.f : 1.f;
-    for (int j = 1; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) Ly[L.cell(i, j)] = std::hypot(i + 0.5 - 40.0, j - 30.0) < 8 ? 0.f : 1.f;
-    unsigned s = 12345;
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        s = s * 1103515245u + 12345u;
-        b[L.cell(i, j)] = float(int(s >> 16) % 2001 - 1000) / 1000.f;
-      }
-    MultiLevelPoisson mg(L, true, false, Lx.data(), Ly.data(), x.data(), b.data(), {threads, 0});
-    mg.band_sweeps = 3;  // the band box's sweeps too: rows about the centre pair (31, 32), split over threads
-    mg.set_focus(28, 53, 18, 43);
-    const PoissonResult r = mg.solve(0, 4, 1.0, 4);
-    EXPECT_EQ(r.cycles, 4);
-    return std::make_pair(std::vector<float>(x.begin(), x.end()), r.r_rms);
-  };
-  const auto one = solve(1), three = solve(3);
-  EXPECT_TRUE(same_bits(one.first, three.first));
-  EXPECT_EQ(one.second, three.second);
+  // Plain V-cycles and the Krylov solve (whose dot products are per-row sums added in row order).
+  for (const bool krylov : {false, true}) {
+    auto solve = [&](int threads) {
+      Field Lx(L.size(), 0.f), Ly(L.size(), 0.f), x(L.size(), 0.f), b(L.size(), 0.f);
+      for (int j = 0; j < ny; ++j)
+        for (int i = 1; i < nx; ++i) Lx[L.cell(i, j)] = std::hypot(i - 40.0, j + 0.5 - 30.0) < 8 ? 0.f : 1.f;
+      for (int j = 1; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) Ly[L.cell(i, j)] = std::hypot(i + 0.5 - 40.0, j - 30.0) < 8 ? 0.f : 1.f;
+      unsigned s = 12345;
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          s = s * 1103515245u + 12345u;
+          b[L.cell(i, j)] = float(int(s >> 16) % 2001 - 1000) / 1000.f;
+        }
+      MultiLevelPoisson mg(L, true, false, Lx.data(), Ly.data(), x.data(), b.data(), {threads, 0});
+      mg.band_sweeps =
+          3;  // the band box's sweeps too: rows about the centre pair (31, 32), split over threads
+      mg.set_focus(28, 53, 18, 43);
+      mg.krylov = krylov;
+      const PoissonResult r = mg.solve(0, 4, 1.0, 4);
+      EXPECT_EQ(r.cycles, 4);
+      return std::make_pair(std::vector<float>(x.begin(), x.end()), r.r_rms);
+    };
+    const auto one = solve(1), three = solve(3);
+    EXPECT_TRUE(same_bits(one.first, three.first)) << (krylov ? "krylov" : "V-cycles");
+    EXPECT_EQ(one.second, three.second);
+  }
 }
 
 TEST(FlowThreads, BadThreadCountsAreRefused) {

@@ -452,11 +452,13 @@ TEST(Multigrid, OneCycleCommutesWithTheMirror) {
     }
   // Also with band sweeps over a box about the disc: set_focus is given a box one row off symmetric (rows
   // 23-40 against 24-39 mirrored) and makes it symmetric.
-  for (const int sweeps : {0, 8}) {
+  // And one iteration of the Krylov solve (its scalars are sums over mirrored fields: the same either way).
+  for (const int sweeps : {0, 8, -8}) {
     std::fill(x.begin(), x.end(), 0.f);
     Field bs = b;
     MultiLevelPoisson mg(L, false, false, Lx.data(), Ly.data(), x.data(), bs.data());
-    mg.band_sweeps = sweeps;
+    mg.band_sweeps = std::abs(sweeps);
+    mg.krylov = sweeps < 0;
     mg.set_focus(30, 51, 23, 40);
     const auto r = mg.solve(0, 1, 1.0, 1);
     double xmax = 0, defect = 0;
@@ -465,13 +467,116 @@ TEST(Multigrid, OneCycleCommutesWithTheMirror) {
         xmax = std::max(xmax, double(std::abs(x[L.cell(i, j)])));
         defect = std::max(defect, double(std::abs(x[L.cell(i, j)] - x[L.cell(i, ny - 1 - j)])));
       }
-    std::printf("one V-cycle, %d band sweeps: residual %.3g of the source, mirror defect %.3g of max |x|\n",
-                sweeps, r.r_rms / r.r0_rms, defect / xmax);
+    std::printf("one %s, %d band sweeps: residual %.3g of the source, mirror defect %.3g of max |x|\n",
+                sweeps < 0 ? "Krylov iteration" : "V-cycle", std::abs(sweeps), r.r_rms / r.r0_rms,
+                defect / xmax);
     EXPECT_GT(r.r_rms / r.r0_rms, 1e-3);  // far from converged
     // Yet symmetric to round-off: 1e-7 is under 2 float ulps (measured 6.5e-11 both ways); the sweeps over
     // the box as given, one row off symmetric, leave 9.8e-7.
     EXPECT_LT(defect, 1e-7 * xmax);
   }
+}
+
+namespace {
+// An ellipse of BDIM coefficients (μ0 = kern0 of an approximate distance, semi-axes ax x ay cells about
+// (40, 30)) and a random source on the fluid cells (zero where a face is covered: a body's divergence), for
+// the solver's own tests. A slender one (25 x 1.5) is a foil's tail: its interior and the thin band are
+// what the coarse levels cannot represent.
+template <class T>
+struct EllipseProblem {
+  using Arr = std::vector<T, AlignedAllocator<T>>;
+  Layout L{128, 64, 2};
+  Arr Lx, Ly, x, b;
+  EllipseProblem(double ax, double ay, unsigned seed)
+      : Lx(L.size(), T(0)), Ly(L.size(), T(0)), x(L.size(), T(0)), b(L.size(), T(0)) {
+    auto mu = [&](double X, double Y) {
+      const double d = (std::hypot((X - 40) / ax, (Y - 30) / ay) - 1) * std::min(ax, ay);
+      return T(d <= -1  ? 0.0
+               : d >= 1 ? 1.0
+                        : 0.5 * (1 + d + std::sin(std::numbers::pi * d) / std::numbers::pi));
+    };
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 1; i < L.nx; ++i) Lx[L.cell(i, j)] = mu(i, j + 0.5);
+    for (int j = 1; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i) Ly[L.cell(i, j)] = mu(i + 0.5, j);
+    source(seed);
+  }
+  /// A fluid cell: all four faces open (the domain's own walls count as open).
+  bool fluid(int i, int j) const {
+    const int k = L.cell(i, j);
+    return (i == 0 || Lx[k] == T(1)) && (i + 1 == L.nx || Lx[k + 1] == T(1)) && (j == 0 || Ly[k] == T(1)) &&
+           (j + 1 == L.ny || Ly[k + L.sx] == T(1));
+  }
+  void source(unsigned s) {
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i) {
+        s = s * 1103515245u + 12345u;
+        b[L.cell(i, j)] = fluid(i, j) ? T(int(s >> 16) % 2001 - 1000) / T(1000) : T(0);
+      }
+  }
+  /// The mean of x over fluid cells, and max |x − mean| there.
+  std::pair<double, double> spread_and_mean() const {
+    double m = 0;
+    int n = 0;
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i)
+        if (fluid(i, j)) m += x[L.cell(i, j)], ++n;
+    m /= n;
+    double s = 0;
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i)
+        if (fluid(i, j)) s = std::max(s, std::abs(double(x[L.cell(i, j)]) - m));
+    return {s, m};
+  }
+};
+}  // namespace
+
+// The Krylov solve (flexible CG, one V-cycle and the band sweeps as its preconditioner) converges to the
+// V-cycles' solution, in fewer cycles: a slender body leaves a few slow modes that the V-cycle alone reduces
+// slowly and the conjugate directions remove. Double precision, to 1e-10.
+TEST(Multigrid, KrylovReachesTheVCyclesSolutionInFewerCycles) {
+  EllipseProblem<double> plain(25, 1.5, 7), kry(25, 1.5, 7);
+  MultiLevelPoissonT<double> a(plain.L, false, false, plain.Lx.data(), plain.Ly.data(), plain.x.data(),
+                               plain.b.data());
+  MultiLevelPoissonT<double> k(kry.L, false, false, kry.Lx.data(), kry.Ly.data(), kry.x.data(), kry.b.data());
+  for (auto* mg : {&a, &k}) mg->band_sweeps = 8, mg->set_focus(12, 69, 25, 36);
+  k.krylov = true;
+  const auto ra = a.solve(1e-10, 300, 1.0, 1), rk = k.solve(1e-10, 300, 1.0, 1);
+  const auto [sa, ma] = plain.spread_and_mean();
+  const auto [sk, mk] = kry.spread_and_mean();
+  double diff = 0;
+  for (int j = 0; j < plain.L.ny; ++j)
+    for (int i = 0; i < plain.L.nx; ++i)
+      if (plain.fluid(i, j))
+        diff = std::max(diff, std::abs((plain.x[plain.L.cell(i, j)] - ma) - (kry.x[kry.L.cell(i, j)] - mk)));
+  std::printf("to 1e-10: V-cycles %d cycles, Krylov %d; solutions differ by %.2g of their spread\n",
+              ra.cycles, rk.cycles, diff / sa);
+  ASSERT_TRUE(ra.converged);
+  ASSERT_TRUE(rk.converged);
+  EXPECT_LT(2 * rk.cycles, ra.cycles);
+  EXPECT_LT(diff, 1e-8 * sa);  // both at a residual of 1e-10 on an O(1) source
+}
+
+// A constant is in A's null space, so a Krylov direction with a mean would move x's level without changing
+// the residual, iteration after iteration, until float no longer resolved the pressure's gradient (found as a
+// fish's C_T of 0.10 instead of 0.14 at a tolerance under float's floor). Many warm-started solves that
+// stall at the floor keep the level within the solution's own spread.
+TEST(Multigrid, KrylovKeepsThePressureLevelAtTheFloatFloor) {
+  EllipseProblem<float> p(25, 1.5, 3);
+  MultiLevelPoisson mg(p.L, false, false, p.Lx.data(), p.Ly.data(), p.x.data(), p.b.data());
+  mg.band_sweeps = 8;
+  mg.set_focus(12, 69, 25, 36);
+  mg.krylov = true;
+  int cycles = 0;
+  for (unsigned n = 0; n < 20; ++n) {
+    p.source(3 + n % 2);  // two sources in turn: every solve starts away from its answer
+    cycles += mg.solve(1e-12, 32, 1.0, 1).cycles;
+  }
+  const auto [spread, mean] = p.spread_and_mean();
+  std::printf("20 solves stalled at float's floor (%d cycles): level %.3g, spread %.3g\n", cycles, mean,
+              spread);
+  EXPECT_EQ(cycles, 20 * 32);
+  EXPECT_LT(std::abs(mean), 0.1 * spread);
 }
 
 // A moving body's solve leaves its slowest error in the band, where the coarse levels' averaged coefficients
@@ -483,6 +588,8 @@ TEST(Flow, BandSweepsCutTheVCyclesOfAMovingBodyAndKeepItsForce) {
     FlowParams p = small_channel();
     p.nu = 1.0 / 1000;
     p.poisson_band_sweeps = sweeps;
+    p.poisson_krylov = false;  // the plain V-cycles at session 12's tolerance, which the sweeps were made for
+    p.poisson_tol = 1e-4;
     Flow f(p, moving_circle({2.0, 2.0}, 0.5, {0.0, 0.0}, 0.25, 1.0));
     double fy = 0;
     long cycles = 0;
