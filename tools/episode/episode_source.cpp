@@ -17,8 +17,10 @@ void add_episode_options(CLI::App& app, EpisodeOptions& o) {
   app.add_option("--config", o.config, "RunConfig with env { fish { ... } }")->required();
   app.add_option("--resolution", o.resolution, "cells per fish length (overrides env.fish.resolution)")
       ->check(CLI::Range(8u, 512u));
-  app.add_option("--cfl", o.cfl,
-                 "sub-step CFL number (overrides env.fish.cfl; C_T is first order in it, docs/cfd.md)")
+  app.add_option(
+         "--cfl", o.cfl,
+         "sub-step CFL number (overrides env.fish.cfl; the default 0.8 is the largest that keeps a jerky "
+         "motion's C_T within 2 % of half the step, docs/cfd.md)")
       ->check(CLI::Range(0.05, 2.0));
   app.add_option("--blend-tau", o.blend_tau,
                  "BDIM band relaxation time in h/U (overrides env.fish.blend_tau; 0: a full relaxation every "
