@@ -319,8 +319,10 @@ void MultiLevelPoissonT<T>::restrict_to(const Level& f, Level& c) {
   });
 }
 
+// assign: f.x = the prolonged correction instead of f.x += it (the Krylov preconditioner's z starts from 0,
+// and 0 + e is e to the bit, so this only saves the pass that zeroes z).
 template <class T>
-void MultiLevelPoissonT<T>::prolong_add(const Level& c, Level& f) {
+void MultiLevelPoissonT<T>::prolong_add(const Level& c, Level& f, bool assign) {
   const Layout &F = f.lay, &C = c.lay;
   for_rows(threads_, 0, F.ny, long(F.nx) * F.ny, [&](int ja, int jb, int) {
     for (int j = ja; j < jb; ++j) {
@@ -328,10 +330,18 @@ void MultiLevelPoissonT<T>::prolong_add(const Level& c, Level& f) {
       // cell so that GCC vectorises it (xf[i] += xc[i / 2] stayed scalar: 10 % of a moving-body step).
       const T* __restrict xc = c.x + C.cell(0, j / 2);
       T* __restrict xf = f.x + F.cell(0, j);
-      for (int i = 0; i < C.nx; ++i) {
-        const T e = xc[i];
-        xf[2 * i] += e;
-        xf[2 * i + 1] += e;
+      if (assign) {
+        for (int i = 0; i < C.nx; ++i) {
+          const T e = xc[i];
+          xf[2 * i] = e;
+          xf[2 * i + 1] = e;
+        }
+      } else {
+        for (int i = 0; i < C.nx; ++i) {
+          const T e = xc[i];
+          xf[2 * i] += e;
+          xf[2 * i + 1] += e;
+        }
       }
     }
   });
@@ -404,7 +414,7 @@ void MultiLevelPoissonT<T>::coarse_solve(Level& lv) {
 }
 
 template <class T>
-void MultiLevelPoissonT<T>::vcycle(int l) {
+void MultiLevelPoissonT<T>::vcycle(int l, bool assign_fine) {
   Level& f = levels_[l];
   Level& c = levels_[l + 1];
   restrict_to(f, c);
@@ -415,7 +425,7 @@ void MultiLevelPoissonT<T>::vcycle(int l) {
     residual(c);
     vcycle(l + 1);
   }
-  prolong_add(c, f);
+  prolong_add(c, f, l == 0 && assign_fine);
   smooth(f, post_smooth);
 }
 
@@ -509,11 +519,10 @@ PoissonResult MultiLevelPoissonT<T>::solve_krylov(double tol, int max_cycles, do
   double dq_prev = 0;
   int since_restart = 0;
   while ((res.cycles < min_cycles || !done()) && res.cycles < max_cycles) {
-    std::fill(l0.kz.begin(), l0.kz.end(), T(0));
     T* const x_keep = l0.x;
     T* const b_keep = l0.b;
     l0.x = z, l0.b = l0.r.data();  // the V-cycle reads r as level 0's residual and right-hand side
-    vcycle(0);
+    vcycle(0, true);               // z = the prolonged correction: no pass to zero it first
     if (band_sweeps > 0 && focus_.i1 > focus_.i0 && focus_.j1 > focus_.j0) smooth(l0, band_sweeps, focus_);
     l0.x = x_keep, l0.b = b_keep;
     // z·q_prev for the direction, and z's mean over active cells: A ignores a constant, so a constant in d

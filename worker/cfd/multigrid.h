@@ -98,13 +98,13 @@ class MultiLevelPoissonT {
   /// elsewhere, in the same pass (solve's first residual: one pass over b fewer).
   void residual(Level& lv, double* rms = nullptr, double* rmax = nullptr, bool remove_mean = false,
                 T mean = 0);
-  void vcycle(int l);
+  void vcycle(int l, bool assign_fine = false);
   Result solve_krylov(double tol, int max_cycles, double scale, int min_cycles, double max_ratio, double rms,
                       double rmax, Result res);
   double apply(Level& lv, T* d, T* q, double* dr);
   void coarse_solve(Level& lv);
   void restrict_to(const Level& f, Level& c);
-  void prolong_add(const Level& c, Level& f);
+  void prolong_add(const Level& c, Level& f, bool assign = false);
 };
 
 using MultiLevelPoisson = MultiLevelPoissonT<float>;
