@@ -8,6 +8,12 @@
 #include "cfd/reduce.h"
 
 namespace fishrl::cfd {
+namespace {
+// The stop: rms(r)·scale < tol and max|r|·scale < max_ratio·tol.
+inline bool meets(double rms, double rmax, double scale, double tol, double max_ratio) {
+  return rms * scale < tol && rmax * scale < max_ratio * tol;
+}
+}  // namespace
 
 template <class T>
 MultiLevelPoissonT<T>::MultiLevelPoissonT(const Layout& fine, bool periodic_x, bool periodic_y, T* Lx, T* Ly,
@@ -18,6 +24,7 @@ MultiLevelPoissonT<T>::MultiLevelPoissonT(const Layout& fine, bool periodic_x, b
   auto per_row = [&](Level& lv) {
     lv.row.assign(2 * nt * std::size_t(lv.lay.sx), T(0));  // two row buffers per thread for the smoother
     lv.row_sum.assign(std::size_t(lv.lay.ny), 0.0);
+    lv.row_sum2.assign(std::size_t(lv.lay.ny), 0.0);
     lv.row_max.assign(std::size_t(lv.lay.ny), 0.0);
     lv.row_active.assign(std::size_t(lv.lay.ny + 1), 0);
   };
@@ -450,7 +457,7 @@ PoissonResult MultiLevelPoissonT<T>::solve(double tol, int max_cycles, double sc
   residual(l0, &rms, &rmax, true, T(mean));  // b −= mean on active cells, row by row while it is in cache
   res.r0_rms = rms * scale;
   history_[0] = res.r0_rms;
-  auto done = [&] { return rms * scale < tol && rmax * scale < max_ratio * tol; };
+  auto done = [&] { return meets(rms, rmax, scale, tol, max_ratio); };
   if (krylov && levels_.size() > 1)
     return solve_krylov(tol, max_cycles, scale, min_cycles, max_ratio, rms, rmax, res);
   while ((res.cycles < min_cycles || !done()) && res.cycles < max_cycles && levels_.size() > 1) {
@@ -484,7 +491,7 @@ double MultiLevelPoissonT<T>::apply(Level& lv, T* d, T* q, double* dr) {
   for_rows(threads_, 0, ny, long(nx) * ny, [&](int ja, int jb, int) {
     for (int j = ja; j < jb; ++j) {
       const int k0 = L.cell(0, j);
-      for (int k = k0; k < k0 + nx; ++k) {
+      for (int k = k0; k < k0 + nx; ++k) {  // the residual's arithmetic, so the two agree to the bit
         const T sum = (Lx[k] + Lx[k + 1]) + (Ly[k] + Ly[k + sx]);
         const T Ad = (Lx[k] * d[k - 1] + Lx[k + 1] * d[k + 1]) +
                      (Ly[k] * d[k - sx] + Ly[k + sx] * d[k + sx]) - sum * d[k];
@@ -494,10 +501,10 @@ double MultiLevelPoissonT<T>::apply(Level& lv, T* d, T* q, double* dr) {
       dq.add(d + k0, q + k0, nx);
       dr_.add(d + k0, r + k0, nx);
       lv.row_sum[j] = dq.sum();
-      lv.row_max[j] = dr_.sum();
+      lv.row_sum2[j] = dr_.sum();
     }
   });
-  *dr = row_sum(lv.row_max.data(), ny);
+  *dr = row_sum(lv.row_sum2.data(), ny);
   return row_sum(lv.row_sum.data(), ny);
 }
 
@@ -515,7 +522,7 @@ PoissonResult MultiLevelPoissonT<T>::solve_krylov(double tol, int max_cycles, do
   T* __restrict d = l0.kd.data();
   T* __restrict q = l0.kq.data();
   const T* __restrict iD = l0.iD.data();
-  auto done = [&] { return rms * scale < tol && rmax * scale < max_ratio * tol; };
+  auto done = [&] { return meets(rms, rmax, scale, tol, max_ratio); };
   double dq_prev = 0;
   int since_restart = 0;
   while ((res.cycles < min_cycles || !done()) && res.cycles < max_cycles) {
@@ -534,11 +541,11 @@ PoissonResult MultiLevelPoissonT<T>::solve_krylov(double tol, int max_cycles, do
         zq.add(z + L.cell(0, j), q + L.cell(0, j), L.nx);
         zs.add(z + L.cell(0, j), iD + L.cell(0, j), L.nx);
         l0.row_sum[j] = zq.sum();
-        l0.row_max[j] = zs.sum();
+        l0.row_sum2[j] = zs.sum();
       }
     });
     const double zq = row_sum(l0.row_sum.data(), L.ny);
-    const T zmean = T(l0.active > 0 ? row_sum(l0.row_max.data(), L.ny) / l0.active : 0.0);
+    const T zmean = T(l0.active > 0 ? row_sum(l0.row_sum2.data(), L.ny) / l0.active : 0.0);
     const T tb = T(since_restart > 0 && dq_prev != 0 ? -zq / dq_prev : 0.0);
     for_rows(threads_, 0, L.ny, cells, [&](int ja, int jb, int) {
       for (int j = ja; j < jb; ++j)

@@ -77,8 +77,8 @@ class MultiLevelPoissonT {
     Array own_Lx, own_Ly, own_x, own_b;  // storage on coarse levels
     Array iD, r, cg_p, cg_q, row;        // row: the smoother's two row buffers per thread
     Array kz, kd, kq;  // level 0: the Krylov solve's preconditioned residual, direction, A d
-    std::vector<double> row_sum, row_max;  // per-row partial sums and maxima (rows added in order)
-    std::vector<int> row_active;           // per-row active-cell counts
+    std::vector<double> row_sum, row_sum2, row_max;  // per-row partial sums (two at once) and maxima
+    std::vector<int> row_active;                     // per-row active-cell counts
     T *Lx = nullptr, *Ly = nullptr, *x = nullptr, *b = nullptr;
     int active = 0;
   };
