@@ -26,6 +26,7 @@ add_library(fishrl_service STATIC
   rollout_job.cpp
   gaits_job.cpp
   run_summary.cpp
+  refined_config.cpp
   eval_report.cpp
   curve_auth.cpp
   status_file.cpp)

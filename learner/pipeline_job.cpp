@@ -16,6 +16,7 @@
 #include "gaits_job.h"
 #include "pareto.h"
 #include "ppo_job.h"
+#include "refined_config.h"
 #include "run_summary.h"
 
 namespace fishrl {
@@ -299,9 +300,8 @@ class PipelineJob final : public Job {
     if (!gait_dir_.empty()) factors.push_back(1);
     factors.insert(factors.end(), cfg_.job().refine_factors().begin(), cfg_.job().refine_factors().end());
     for (uint32_t f : factors) {
-      RunConfig fine = cfg_;
-      const uint32_t res = f * cfg_.env().fish().resolution();
-      fine.mutable_env()->mutable_fish()->set_resolution(res);
+      const RunConfig fine = refined_config(cfg_, f);
+      const uint32_t res = fine.env().fish().resolution();
       auto keep = [this, res](const std::string& label, const std::string& what) {
         return [this, res, label, what](auto& eps, auto& failure) {
           EvalResult r = from_summary(label, what, eps, failure);

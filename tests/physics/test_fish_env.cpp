@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "fish/fish_env.h"
 #include "fish/fish_geometry.h"
@@ -243,4 +244,27 @@ TEST(FishEnv, TheLateralPenaltyCountsYInItsUnit) {
   in_links.reset(1);
   for (int i = 0; i < 6; ++i) r = in_links.step(heave);
   EXPECT_EQ(r.reward_terms.at("lateral"), 0.f);
+}
+
+// env.fish.min_substeps: a control step takes at least that many sub-steps; with the default 1 the CFL limit
+// alone decides (on the 16-cell grid, 1 or 2 per control step of 0.01 for this small motion).
+TEST(FishEnv, MinSubstepsSetsTheSubStepsOfEveryControlStep) {
+  const float a[4] = {0.01f, -0.01f, 0.01f, 0.0f};
+  auto substeps = [&](unsigned min_substeps) {
+    FishConfig c = test_config();
+    c.set_spin_up_time(0.2);
+    c.set_min_substeps(min_substeps);
+    fish::FishEnv env(c, 10);
+    env.reset(1);
+    std::vector<long> per_step;
+    for (int i = 0; i < 4; ++i) {
+      const long before = env.flow().steps();
+      const StepResult r = env.step(a);
+      EXPECT_FALSE(r.terminated) << r.early_stop;
+      per_step.push_back(env.flow().steps() - before);
+    }
+    return per_step;
+  };
+  for (long n : substeps(1)) EXPECT_LT(n, 6);
+  for (long n : substeps(6)) EXPECT_EQ(n, 6);
 }

@@ -30,6 +30,7 @@ fishrl_test(test_run_summary SOURCES test_run_summary.cpp LIBS fishrl_service nl
 fishrl_test(test_eval_report SOURCES test_eval_report.cpp LIBS fishrl_service nlohmann_json::nlohmann_json
   LABEL unit)
 fishrl_test(test_episode_specs SOURCES test_episode_specs.cpp LIBS fishrl_service LABEL unit)
+fishrl_test(test_refined_config SOURCES test_refined_config.cpp LIBS fishrl_service LABEL unit)
 fishrl_test(test_job_abandon SOURCES test_job_abandon.cpp LIBS fishrl_learner_lib LABEL unit)
 fishrl_test(test_worker_network SOURCES test_worker_network.cpp LIBS fishrl_common LABEL unit)
 fishrl_test(test_worker_status SOURCES test_worker_status.cpp LIBS fishrl_worker_lib LABEL unit)

@@ -19,9 +19,14 @@ void add_episode_options(CLI::App& app, EpisodeOptions& o) {
       ->check(CLI::Range(8u, 512u));
   app.add_option(
          "--cfl", o.cfl,
-         "sub-step CFL number (overrides env.fish.cfl; the default 0.8 is the largest that keeps a jerky "
-         "motion's C_T within 2 % of half the step, docs/cfd.md)")
+         "sub-step CFL number (overrides env.fish.cfl; at the default 0.8 halving the step moves a smooth "
+         "gait's C_T by < 2 %, while a jerky motion on a coarse grid also needs --min-substeps, docs/cfd.md)")
       ->check(CLI::Range(0.05, 2.0));
+  app.add_option(
+         "--min-substeps", o.min_substeps,
+         "sub-steps per control step at least (overrides env.fish.min_substeps; the CFL limit may ask "
+         "for more)")
+      ->check(CLI::Range(1u, 64u));
   app.add_option("--blend-tau", o.blend_tau,
                  "BDIM band relaxation time in h/U (overrides env.fish.blend_tau; 0: a full relaxation every "
                  "step)")
@@ -69,6 +74,7 @@ EpisodeSource make_episode_source(const EpisodeOptions& o) {
   if (o.resolution) s.cfg.mutable_env()->mutable_fish()->set_resolution(o.resolution);
   if (o.cfl > 0) s.cfg.mutable_env()->mutable_fish()->set_cfl(o.cfl);
   if (o.blend_tau >= 0) s.cfg.mutable_env()->mutable_fish()->set_blend_tau(o.blend_tau);
+  if (o.min_substeps) s.cfg.mutable_env()->mutable_fish()->set_min_substeps(o.min_substeps);
   try {
     EnvRuntime runtime;
     runtime.flow_threads = o.threads;

@@ -153,6 +153,7 @@ int main(int argc, char** argv) {
         {"wall_s", std::round(wall * 1000) / 1000},
         {"resolution", src.cfg.env().fish().resolution()},
         {"cfl", src.cfg.env().fish().cfl()},
+        {"min_substeps", src.cfg.env().fish().min_substeps()},
         {"metrics", m},
         {"reward_terms", terms_json(terms)}};
     if (!snapshots_text.empty()) line["snapshots"] = written;

@@ -201,11 +201,11 @@ FlowStatus Flow::step(double dt) {
   return s;
 }
 
-FlowStatus Flow::advance_to(double t_end) {
+FlowStatus Flow::advance_to(double t_end, double max_dt) {
   const double tol = 1e-12 * std::max(1.0, std::abs(t_end));
   while (t_ < t_end - tol) {
     const double remaining = t_end - t_;
-    const double n = std::ceil(remaining / cfl_dt() - 1e-9);
+    const double n = std::ceil(remaining / std::min(cfl_dt(), max_dt) - 1e-9);
     const double dt = n <= 1 ? remaining : remaining / n;
     const FlowStatus s = step(dt);
     if (n <= 1) t_ = t_end;

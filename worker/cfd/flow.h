@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -139,8 +140,9 @@ class Flow {
   ///   B(u*) = V + μ0 (u* − V) + μ1 ∂n(u* − V), P_w the μ0-weighted projection with step w·dt.
   /// Returns NonFinite / VelocityLimit instead of aborting; the state is then undefined.
   FlowStatus step(double dt);
-  /// advance_to(t_end): equal CFL-limited sub-steps until time() == t_end (exactly).
-  FlowStatus advance_to(double t_end);
+  /// advance_to(t_end, max_dt): equal sub-steps, each within the CFL limit and at most max_dt long, until
+  /// time() == t_end (exactly).
+  FlowStatus advance_to(double t_end, double max_dt = std::numeric_limits<double>::infinity());
   /// advance(dt_max): advance_to(time() + dt_max); dt_max is the caller's control interval.
   FlowStatus advance(double dt_max) { return advance_to(t_ + dt_max); }
   /// cfl_dt() = the CFL time step for the current velocity (physical time units).

@@ -137,7 +137,7 @@ StepResult FishEnv::step(std::span<const float> action) {
   fish_->set(t0, q_, rates_);
   flow_->remeasure();
   flow_->reset_load_integrals();
-  const cfd::FlowStatus st = flow_->advance_to(t0 + dt);
+  const cfd::FlowStatus st = flow_->advance_to(t0 + dt, dt / cfg_.min_substeps());
   // Power each link puts into the fluid over the step, split by the rigid motion of its frame: P = -F.v_o -
   // M_o omega (F, M_o the fluid's load on the link about its moving origin o). v_o and omega are held over
   // the step, so the x and y parts are the solver's impulse times -v_o exactly, and the rotation part is the

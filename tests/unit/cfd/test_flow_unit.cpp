@@ -69,6 +69,20 @@ TEST(Flow, FreeStreamStaysUniform) {
   EXPECT_LT(max_abs_diff(flow.v(), 0.0, flow.layout()), 1e-5);
 }
 
+// advance_to(t_end, max_dt): equal sub-steps, as many as the CFL limit or max_dt asks, whichever is more,
+// landing on t_end exactly. The free stream keeps its step limit all along: here the blend's 4 τ = 0.4 grid
+// units (0.025), tighter than the CFL number's 0.8 / (1 + 5ν).
+TEST(Flow, AMaximumSubStepTakesAtLeastThatManyEqualSubSteps) {
+  const long by_cfl = long(std::ceil(0.2 / Flow(small_channel()).cfl_dt() - 1e-9));
+  ASSERT_EQ(by_cfl, 8);
+  for (const auto& [max_dt, want] : {std::pair{1e300, by_cfl}, {0.1, by_cfl}, {0.02, 10L}, {0.015, 14L}}) {
+    Flow flow(small_channel());
+    ASSERT_EQ(flow.advance_to(0.2, max_dt), FlowStatus::Ok);
+    EXPECT_EQ(flow.steps(), want) << "max_dt " << max_dt;
+    EXPECT_EQ(flow.time(), 0.2) << "max_dt " << max_dt;
+  }
+}
+
 TEST(Flow, BodyMovingWithTheStreamLeavesItUniform) {
   // A circle translating at the free-stream velocity is invisible: u ≡ U (WaterLily's invariant).
   FlowParams p = small_channel();
