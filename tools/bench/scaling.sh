@@ -50,9 +50,10 @@ job {
 }
 CFG
 }
-# The watch loop below runs beside the workers and must not take their CPU: with W workers on W cores, a loop
-# that forks (tail, wc, date, awk and sleep, 20 times a second) took ~10 % of a core from them, which showed
-# only in the rows that had no idle core (2 workers: 1.83x with it). So it uses bash builtins only.
+# The watch loop below runs beside the workers and must not take their CPU. A loop that forks (tail, wc, date,
+# awk and sleep, 20 times a second) used 1.79 s of CPU in 9.5 s, 19 % of a core, against 0.08 s for this one
+# with bash builtins only. On W workers and W cores there is no idle core to absorb it: 2 workers read 1.83x
+# with the forking loop and 1.97-1.99x (medians of 5 rounds) without it.
 # cpu_ticks PID VAR: VAR = user + system clock ticks of a live process (-1 once it is gone; a learner just
 # started has 0). The stat line's fields after the command name: the name holds no spaces here.
 cpu_ticks() {
