@@ -72,3 +72,11 @@ fishrl_test(test_flow_tools SOURCES test_flow_tools.cpp LIBS fishrl_flow_analysi
 add_test(NAME integration.curve_auth
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/curve_auth.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.curve_auth PROPERTIES LABELS integration TIMEOUT 200 RUN_SERIAL ON)
+# The scaling benchmark's harness (tools/bench/scaling.sh) end to end on the 16-cell grid: both worker counts
+# time their episodes and the median table comes out (its numbers are the benchmark's business, not a test's).
+add_test(NAME integration.scaling_bench
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tools/bench/scaling.sh --bin ${CMAKE_BINARY_DIR}/bin --resolution 16
+                 --episodes-per-worker 3 --rounds 1 --workers 2)
+set_tests_properties(integration.scaling_bench PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL ON
+  PASS_REGULAR_EXPRESSION "\\| 2 \\| [0-9.]+ \\| [0-9.]+ \\| [0-9]+ \\|"
+  FAIL_REGULAR_EXPRESSION "scaling.sh: ")
