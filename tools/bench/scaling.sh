@@ -60,11 +60,12 @@ cpu_ticks() {
   local -a st
   if read -r -a st <"/proc/$1/stat" 2>/dev/null; then printf -v "$2" '%d' $((st[13] + st[14])); else printf -v "$2" '%d' -1; fi
 }
-# read_rows FILE: CSV = the lines of FILE (empty while it does not exist yet); CSV[0] is the header
+# read_rows FILE: CSV = the lines of FILE (empty while it does not exist yet), CSV[0] the header; NROWS = the
+# rows after it
 read_rows() {
   CSV=()
   [[ -f "$1" ]] && mapfile -t CSV <"$1" 2>/dev/null
-  return 0
+  NROWS=$((${#CSV[@]} > 0 ? ${#CSV[@]} - 1 : 0))
 }
 exec {NAP_FD}<> <(:)  # nap S: sleep S seconds without a fork (a read that times out on a pipe nobody writes)
 nap() { read -r -t "$1" -u "$NAP_FD" _ || true; }
@@ -87,17 +88,17 @@ run() {
   # Each worker's rate from its own first finished episode to its last, summed over the workers: a window from
   # the first episode any worker finished to the last one would count the other workers' first episodes
   # inside it, a bias of up to +1/(E-1) that depends on how the workers' finishing times interleave.
-  local rows=0 last=0 t1="" c1=0 cpu1=0 t2=0 cpu2=0 now c i row rest wk
+  local rows=0 last=0 c1=0 cpu1=0 cpu2=0 now c i row rest wk
   local -A wn=() wfirst=() wlast=()
   while kill -0 "$lpid" 2>/dev/null; do
     read_rows "$dir/episodes.csv"
-    rows=$((${#CSV[@]} > 0 ? ${#CSV[@]} - 1 : 0))
+    rows=$NROWS
     now=$EPOCHREALTIME
     cpu_ticks "$lpid" c
     ((c >= 0)) || break  # gone between the two reads: its last rows are not timed
     if ((rows > last)); then
-      [[ -z "$t1" ]] && t1=$now c1=$rows cpu1=$c
-      t2=$now cpu2=$c
+      ((c1 > 0)) || c1=$rows cpu1=$c  # the first finished episodes: the learner's CPU is counted from here
+      cpu2=$c
       for ((i = last + 1; i <= rows; ++i)); do  # the worker column: the third
         row=${CSV[i]} rest=${row#*,} rest=${rest#*,} wk=${rest%%,*}
         wn[$wk]=$((${wn[$wk]:-0} + 1)) wlast[$wk]=$now
@@ -110,7 +111,8 @@ run() {
   wait "$lpid" || { echo "scaling.sh: the learner failed (run of $w workers):" >&2; tail -5 "$WORK/learner.log" >&2; exit 1; }
   kill "${pids[@]}" 2>/dev/null || true
   wait "${pids[@]}" 2>/dev/null || true
-  rows=$(($(tail -n +2 "$dir/episodes.csv" | wc -l)))
+  read_rows "$dir/episodes.csv"
+  rows=$NROWS
   ((rows == n)) || { echo "scaling.sh: the learner ended with $rows of $n episodes" >&2; exit 1; }
   [[ "${3:-}" == warm ]] && return 0
   local spans=""

@@ -337,18 +337,10 @@ void MultiLevelPoissonT<T>::prolong_add(const Level& c, Level& f, bool assign) {
       // cell so that GCC vectorises it (xf[i] += xc[i / 2] stayed scalar: 10 % of a moving-body step).
       const T* __restrict xc = c.x + C.cell(0, j / 2);
       T* __restrict xf = f.x + F.cell(0, j);
-      if (assign) {
-        for (int i = 0; i < C.nx; ++i) {
-          const T e = xc[i];
-          xf[2 * i] = e;
-          xf[2 * i + 1] = e;
-        }
-      } else {
-        for (int i = 0; i < C.nx; ++i) {
-          const T e = xc[i];
-          xf[2 * i] += e;
-          xf[2 * i + 1] += e;
-        }
+      for (int i = 0; i < C.nx; ++i) {  // GCC unswitches the loop on assign
+        const T e = xc[i];
+        xf[2 * i] = assign ? e : xf[2 * i] + e;
+        xf[2 * i + 1] = assign ? e : xf[2 * i + 1] + e;
       }
     }
   });
