@@ -125,6 +125,9 @@ TEST_F(SpinUpCache, CorruptFileIsReplacedAndOtherPhysicsGetsItsOwnFlow) {
   FishConfig plain = test_config();
   plain.set_poisson_krylov(!plain.poisson_krylov());
   EXPECT_NE(fish::spin_up_key(plain), fish::spin_up_key(test_config()));
+  FishConfig integrator = test_config();
+  integrator.set_blend_integrator(FishConfig::EXPONENTIAL);
+  EXPECT_NE(fish::spin_up_key(integrator), fish::spin_up_key(test_config()));
   // Fields that do not change the developed flow (reward, limits, control step) share it.
   FishConfig reward_only = test_config();
   reward_only.set_alpha(0.3);

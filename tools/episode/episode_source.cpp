@@ -31,6 +31,10 @@ void add_episode_options(CLI::App& app, EpisodeOptions& o) {
                  "BDIM band relaxation time in h/U (overrides env.fish.blend_tau; 0: a full relaxation every "
                  "step)")
       ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--blend-integrator", o.blend_integrator,
+                 "euler or exponential (overrides env.fish.blend_integrator: how each map relaxes the band; "
+                 "exponential converges monotonically in the sub-step)")
+      ->check(CLI::IsMember({"euler", "exponential"}));
   app.add_option(
          "--threads", o.threads,
          "flow-solver threads, 1..256 (default 1); the numbers are bit-identical for every count, the "
@@ -75,6 +79,9 @@ EpisodeSource make_episode_source(const EpisodeOptions& o) {
   if (o.cfl > 0) s.cfg.mutable_env()->mutable_fish()->set_cfl(o.cfl);
   if (o.blend_tau >= 0) s.cfg.mutable_env()->mutable_fish()->set_blend_tau(o.blend_tau);
   if (o.min_substeps) s.cfg.mutable_env()->mutable_fish()->set_min_substeps(o.min_substeps);
+  if (!o.blend_integrator.empty())
+    s.cfg.mutable_env()->mutable_fish()->set_blend_integrator(
+        o.blend_integrator == "exponential" ? FishConfig::EXPONENTIAL : FishConfig::EULER);
   try {
     EnvRuntime runtime;
     runtime.flow_threads = o.threads;

@@ -15,14 +15,15 @@ namespace fishrl::tools {
 
 struct EpisodeOptions {
   std::string config;
-  uint32_t resolution = 0;    // 0: keep env.fish.resolution
-  double cfl = 0;             // 0: keep env.fish.cfl (a time-step refinement check halves it)
-  double blend_tau = -1;      // < 0: keep env.fish.blend_tau
-  unsigned min_substeps = 0;  // 0: keep env.fish.min_substeps
-  std::string gait;           // A1,A2,A3,A4,OMEGA,P1,P2,P3,P4
-  std::string checkpoint;     // checkpoint file, run directory or weights blob
-  std::string actions;        // an action file (action_file.h)
-  int threads = 1;            // flow-solver threads (the policy stays on one: policy::set_torch_threads)
+  uint32_t resolution = 0;       // 0: keep env.fish.resolution
+  double cfl = 0;                // 0: keep env.fish.cfl (a time-step refinement check halves it)
+  double blend_tau = -1;         // < 0: keep env.fish.blend_tau
+  std::string blend_integrator;  // empty: keep env.fish.blend_integrator
+  unsigned min_substeps = 0;     // 0: keep env.fish.min_substeps
+  std::string gait;              // A1,A2,A3,A4,OMEGA,P1,P2,P3,P4
+  std::string checkpoint;        // checkpoint file, run directory or weights blob
+  std::string actions;           // an action file (action_file.h)
+  int threads = 1;               // flow-solver threads (the policy stays on one: policy::set_torch_threads)
 };
 
 // Adds --config, --resolution, --cfl, --min-substeps, --blend-tau, --threads, --gait, --checkpoint and

@@ -154,6 +154,9 @@ int main(int argc, char** argv) {
         {"resolution", src.cfg.env().fish().resolution()},
         {"cfl", src.cfg.env().fish().cfl()},
         {"min_substeps", src.cfg.env().fish().min_substeps()},
+        {"blend_integrator", src.cfg.env().fish().blend_integrator() == fishrl::FishConfig::EXPONENTIAL
+                                 ? "exponential"
+                                 : "euler"},
         {"metrics", m},
         {"reward_terms", terms_json(terms)}};
     if (!snapshots_text.empty()) line["snapshots"] = written;

@@ -175,6 +175,7 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
   p.cfl = o.cfl;
   p.eps = o.eps;
   p.blend_tau = o.blend_tau;
+  p.blend_integrator = o.blend_integrator;
   p.poisson_band_sweeps = o.band_sweeps;
   p.poisson_tol = o.poisson_tol;
   p.poisson_krylov = o.krylov;
@@ -282,6 +283,7 @@ CylinderResult run_cylinder(const CylinderOptions& o) {
       .add("cfl", o.cfl)
       .add("eps", o.eps)
       .add("blend_tau", o.blend_tau)
+      .add("blend_integrator", o.blend_integrator == BlendIntegrator::Exponential ? "exponential" : "euler")
       .add("band_sweeps", o.band_sweeps)
       .add("poisson_tol", o.poisson_tol)
       .add("poisson_solver", o.krylov ? "krylov" : "vcycles")
@@ -365,6 +367,7 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
   p.cfl = o.cfl;
   p.eps = o.eps;
   p.blend_tau = o.blend_tau;
+  p.blend_integrator = o.blend_integrator;
   p.poisson_band_sweeps = o.band_sweeps;
   p.viscous_stress = o.viscous_stress;
   p.load_time = o.load_time;
@@ -414,6 +417,7 @@ FoilResult run_pitching_foil(const FoilOptions& o) {
       .add("load_time", o.load_time == LoadTime::MidStep ? "mid-step" : "end")
       .add("cfl", o.cfl)
       .add("blend_tau", o.blend_tau)
+      .add("blend_integrator", o.blend_integrator == BlendIntegrator::Exponential ? "exponential" : "euler")
       .add("band_sweeps", o.band_sweeps)
       .add("poisson_tol", o.poisson_tol)
       .add("poisson_solver", o.krylov ? "krylov" : "vcycles")

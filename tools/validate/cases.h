@@ -51,7 +51,9 @@ struct CylinderOptions {
   double t_end = 150, t_stats = 80;     ///< statistics over [t_stats, t_end] in D/U
   double cfl = 0.8;
   double eps = 1.0;
-  double blend_tau = cfd::FlowParams{}.blend_tau;                     ///< FlowParams::blend_tau (h/U)
+  double blend_tau = cfd::FlowParams{}.blend_tau;  ///< FlowParams::blend_tau (h/U)
+  cfd::BlendIntegrator blend_integrator =
+      cfd::FlowParams{}.blend_integrator;                             ///< FlowParams::blend_integrator
   int band_sweeps = cfd::FlowParams{}.poisson_band_sweeps;            ///< FlowParams::poisson_band_sweeps
   double poisson_tol = cfd::FlowParams{}.poisson_tol;                 ///< FlowParams::poisson_tol
   bool krylov = cfd::FlowParams{}.poisson_krylov;                     ///< FlowParams::poisson_krylov
@@ -100,7 +102,9 @@ struct FoilOptions {
   double sr = 0.3, ad = 2.0;
   double cycles = 6, avg_cycles = 3;
   double cfl = 0.8, eps = 1.0;
-  double blend_tau = cfd::FlowParams{}.blend_tau;                     ///< FlowParams::blend_tau (h/U)
+  double blend_tau = cfd::FlowParams{}.blend_tau;  ///< FlowParams::blend_tau (h/U)
+  cfd::BlendIntegrator blend_integrator =
+      cfd::FlowParams{}.blend_integrator;                             ///< FlowParams::blend_integrator
   int band_sweeps = cfd::FlowParams{}.poisson_band_sweeps;            ///< FlowParams::poisson_band_sweeps
   cfd::ViscousStress viscous_stress = cfd::ViscousStress::WallShear;  ///< FlowParams::viscous_stress
   cfd::LoadTime load_time = cfd::FlowParams{}.load_time;              ///< FlowParams::load_time

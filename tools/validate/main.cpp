@@ -48,6 +48,11 @@ int main(int argc, char** argv) {
          "cylinder, pitching-foil: BDIM band relaxation time in h/U (FlowParams::blend_tau; 0: a full "
          "relaxation every step)")
       ->check(CLI::Range(0.0, 100.0));
+  std::string blend_integrator = "default";
+  app.add_option("--blend-integrator", blend_integrator,
+                 "cylinder, pitching-foil: how the band's relaxation is integrated, euler (the default) or "
+                 "exponential (FlowParams::blend_integrator; the same steady flow)")
+      ->check(CLI::IsMember({"default", "euler", "exponential"}));
   int band_sweeps = -1;
   app.add_option("--band-sweeps", band_sweeps,
                  "cylinder, pitching-foil: smoother sweeps over the body's band after each V-cycle "
@@ -108,6 +113,11 @@ int main(int argc, char** argv) {
     if (resolution > 0) o.resolution = resolution;
     if (re > 0) o.re = re;
   };
+  auto set_blend_integrator = [&](fishrl::cfd::BlendIntegrator& b) {
+    if (blend_integrator != "default")
+      b = blend_integrator == "exponential" ? fishrl::cfd::BlendIntegrator::Exponential
+                                            : fishrl::cfd::BlendIntegrator::Euler;
+  };
   auto set_load_time = [&](fishrl::cfd::LoadTime& lt) {
     if (load_time != "default")
       lt = load_time == "end" ? fishrl::cfd::LoadTime::End : fishrl::cfd::LoadTime::MidStep;
@@ -143,6 +153,7 @@ int main(int argc, char** argv) {
       if (cfl > 0) o.cfl = cfl;
       if (eps > 0) o.eps = eps;
       if (blend_tau >= 0) o.blend_tau = blend_tau;
+      set_blend_integrator(o.blend_integrator);
       if (band_sweeps >= 0) o.band_sweeps = band_sweeps;
       if (poisson_tol > 0) o.poisson_tol = poisson_tol;
       if (poisson_solver != "default") o.krylov = poisson_solver == "krylov";
@@ -171,6 +182,7 @@ int main(int argc, char** argv) {
       if (cfl > 0) o.cfl = cfl;
       if (eps > 0) o.eps = eps;
       if (blend_tau >= 0) o.blend_tau = blend_tau;
+      set_blend_integrator(o.blend_integrator);
       if (band_sweeps >= 0) o.band_sweeps = band_sweeps;
       if (viscous_stress == "band-edge") o.viscous_stress = fishrl::cfd::ViscousStress::BandEdge;
       if (cycles > 0) o.cycles = cycles;

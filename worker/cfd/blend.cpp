@@ -13,6 +13,12 @@
 // the step's fixed point depends on m (the steady Re 40 cylinder moved 1.5 %). Outside the band (μ0 = 1, μ1 =
 // 0, V = 0) every form gives uⁿ + dt R, so only the band's box (grown by one face for the ∂n stencil) is
 // touched: 2m short passes over it a stage.
+//
+// Each map is an explicit Euler step of ds/dt = −(1 − μ0) s/τ + F (F = μ0 R + μ1·∂n(s/τ + R) − μ0 ∇p). Its
+// slip left after a jump of the body's velocity is (1 − θ')ᵐ of the jump: 0 at dt = τ, ¼ just above, where m
+// becomes 2, so a jerky motion's loads move non-monotonically with dt (docs/cfd.md, "A jerky motion's time
+// step and the blend's maps"). BlendIntegrator::Exponential integrates the decay exactly instead, e^(−a) with
+// a = θ'(1 − μ0), and weighs F by its mean over the map, (1 − e^(−a))/a: the fixed point is the same.
 #include <algorithm>
 #include <cmath>
 
@@ -39,6 +45,17 @@ BandFaces band_faces(int i0, int i1, int j0, int j1, int band_i0, int band_i1, i
           std::min(i1, band_i1 + 2),
           std::max(j0, band_j0 - 1),
           std::min(j1, band_j1 + 2)};
+}
+// One map's relaxation by its exact solution (BlendIntegrator::Exponential): the slip's decay e^(−a) over the
+// map, a = θ'(1 − μ0), and the weight φ = (1 − e^(−a))/a of the forcing, its mean over the map (1 − a/2 +
+// a²/6 near a = 0, where the quotient loses float's digits; fluid faces have a = 0 and get the Euler map).
+struct Relaxation {
+  float decay, weight;
+};
+inline Relaxation relaxation(float a) {
+  if (a < 1e-3f) return {1.f - a + 0.5f * a * a, 1.f - 0.5f * a + a * a / 6.f};
+  const float e = std::exp(-a);
+  return {e, (1.f - e) / a};
 }
 }  // namespace
 
@@ -132,6 +149,8 @@ void Flow::blend_rate(double dt_g) {
     // s ← (1 − θ') s + μ0 q + μ1·∂n q − (dt/m) μ0 ∇p (the first-moment term on band faces only, as in the
     // full update); the last map also adds dt μ0 ∇p back, so its pressure weight is dt − dt/m (0 at m = 1).
     const float wp = it + 1 == m ? float(dt_g) - dtp : -dtp;
+    const float back = it + 1 == m ? float(dt_g) : 0.f;  // the pressure added back by the last map
+    const bool exponential = prm_.blend_integrator == BlendIntegrator::Exponential;
     for_rows(threads_, band_j0_ - 1, band_j1_ + 2, work, [&](int ja, int jb, int) {
       for (int a = 0; a < 2; ++a) {
         int i0, i1, j0, j1;
@@ -147,6 +166,21 @@ void Flow::blend_rate(double dt_g) {
         float* __restrict s = slip_[a].data();
         for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j) {
           const int r = j * sx;
+          if (exponential) {
+            // s ← e^(−a) s + φ (μ0 dt R / m + μ1·∂n q − (dt/m) μ0 ∇p), a = θ'(1 − μ0), with μ0 dt R / m =
+            // μ0 (q − θ' s); the last map adds dt μ0 ∇p back as above.
+            for (int k = r + wi0; k < r + wi1; ++k) {
+              const Relaxation e = relaxation(theta * (1.f - m0[k]));
+              const float s0 = s[k], gp = p[k] - p[k - sa];
+              s[k] = e.decay * s0 + e.weight * (m0[k] * (q[k] - theta * s0) - dtp * m0[k] * gp) +
+                     back * m0[k] * gp;
+            }
+            if (j >= bj0 && j < bj1)
+              for (int k = r + bi0; k < r + bi1; ++k)
+                s[k] += relaxation(theta * (1.f - m0[k])).weight * 0.5f *
+                        (m1x[k] * (q[k + 1] - q[k - 1]) + m1y[k] * (q[k + sx] - q[k - sx]));
+            continue;
+          }
           if (wp != 0)
             for (int k = r + wi0; k < r + wi1; ++k)
               s[k] = keep * s[k] + m0[k] * q[k] + wp * m0[k] * (p[k] - p[k - sa]);

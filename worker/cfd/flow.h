@@ -49,6 +49,13 @@ enum class LoadTime { MidStep, End };
 /// added-mass force's phase (test Physics.HeavingCylinderPowerIsReadWhereThePressureActs), so cfl_dt() keeps
 /// dt ≤ 4 τ.
 int blend_substeps(double dt_g, double blend_tau);
+/// How a blend-rate map integrates the band's relaxation ds/dt = −(1 − μ0) s/τ + forcing: explicit Euler, the
+/// scheme of sessions 11-14 and the default (its slip left after a jump of the body's velocity is (1 − θ')ᵐ,
+/// 0 at dt = τ and a jump in m there), or the exact decay e^(−θ'(1 − μ0)) with the forcing weighed by its
+/// mean (exponential time differencing), whose result converges monotonically as dt falls (docs/cfd.md, "A
+/// jerky motion's time step and the blend's maps"). Both have the same fixed point, so a steady flow is the
+/// same.
+enum class BlendIntegrator { Euler, Exponential };
 inline constexpr int kMaxBlendMaps = 4;
 
 struct FlowParams {
@@ -63,6 +70,7 @@ struct FlowParams {
   /// relaxes the band's slip by θ = dt/τ (in ⌈dt/τ⌉ maps of θ' ≤ 1 when dt > τ), so a steady slip, i.e. the
   /// effective wall, does not depend on dt (docs/cfd.md "Blend rate").
   double blend_tau = 0.1;
+  BlendIntegrator blend_integrator = BlendIntegrator::Euler;  ///< how each map relaxes the band (above)
   Convection convection = Convection::Quick;
   BoundaryX bx = BoundaryX::InflowOutflow;
   BoundaryY by = BoundaryY::FreeSlip;

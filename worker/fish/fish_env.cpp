@@ -98,6 +98,8 @@ std::vector<float> FishEnv::reset(uint64_t) {
   fp.cfl = cfg_.cfl();
   fp.eps = cfg_.eps();
   fp.blend_tau = cfg_.blend_tau();
+  fp.blend_integrator = cfg_.blend_integrator() == FishConfig::EXPONENTIAL ? cfd::BlendIntegrator::Exponential
+                                                                           : cfd::BlendIntegrator::Euler;
   fp.poisson_band_sweeps = int(cfg_.poisson_band_sweeps());
   fp.poisson_tol = cfg_.poisson_tol();
   fp.poisson_krylov = cfg_.poisson_krylov();

@@ -146,16 +146,16 @@ uint64_t solver_fingerprint() {
 
 std::string spin_up_key(const FishConfig& c) {
   // Every field the developed flow depends on (blend_tau and the band sweeps were missing until session 12,
-  // the solve's tolerance and form are in since 13: a flow developed with one blend rate was handed to a
-  // config with another).
+  // the solve's tolerance and form are in since 13, the blend integrator since 15: a flow developed with one
+  // blend rate was handed to a config with another).
   char buf[640];
   std::snprintf(buf, sizeof buf,
                 "resolution=%u reynolds=%.17g domain_length=%.17g domain_width=%.17g joint0_x=%.17g "
                 "spin_up_time=%.17g thickness=%.17g cfl=%.17g eps=%.17g velocity_limit=%.17g blend_tau=%.17g "
-                "band_sweeps=%u poisson_tol=%.17g krylov=%d solver=%016llx",
+                "band_sweeps=%u poisson_tol=%.17g krylov=%d blend_integrator=%d solver=%016llx",
                 c.resolution(), c.reynolds(), c.domain_length(), c.domain_width(), c.joint0_x(),
                 c.spin_up_time(), c.thickness(), c.cfl(), c.eps(), c.velocity_limit(), c.blend_tau(),
-                c.poisson_band_sweeps(), c.poisson_tol(), int(c.poisson_krylov()),
+                c.poisson_band_sweeps(), c.poisson_tol(), int(c.poisson_krylov()), int(c.blend_integrator()),
                 static_cast<unsigned long long>(solver_fingerprint()));
   return buf;
 }

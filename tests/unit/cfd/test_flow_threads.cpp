@@ -135,6 +135,15 @@ TEST(FlowThreads, MovingFoilWithTheFullRelaxationIsBitIdenticalOnOneAndTwoThread
   expect_identical(one, run(p, three_part_foil, 2, kSteps), "2 threads");
 }
 
+// The exponential blend integrator's maps are row-local too (an exp a band face).
+TEST(FlowThreads, MovingFoilWithTheExponentialBlendIsBitIdenticalOnOneAndTwoThreads) {
+  FlowParams p = channel();
+  p.blend_integrator = BlendIntegrator::Exponential;
+  const Outcome one = run(p, three_part_foil, 1, kSteps);
+  EXPECT_GT(std::abs(one.loads.force().y), 1e-3);
+  expect_identical(one, run(p, three_part_foil, 2, kSteps), "2 threads");
+}
+
 TEST(FlowThreads, PeriodicBoxIsBitIdenticalOnOneTwoAndThreeThreads) {
   const Outcome one = run(periodic_box(), heaving_circle, 1, kSteps);
   EXPECT_GT(std::abs(one.loads.force().y), 1e-3);

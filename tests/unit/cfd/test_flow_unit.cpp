@@ -96,11 +96,13 @@ TEST(Flow, BodyMovingWithTheStreamLeavesItUniform) {
 // time (FlowParams::blend_tau) a steady flow is the blend's fixed point (1 − B) g = τ B R whatever dt, so the
 // drag agrees to what the time integration leaves (< 0.2 %); with a full relaxation every step (τ = 0) the
 // band relaxes at a rate set by dt, the effective wall moves with the CFL number and the drag with it.
-double steady_cylinder_drag(double cfl, double blend_tau) {
+double steady_cylinder_drag(double cfl, double blend_tau,
+                            BlendIntegrator integrator = BlendIntegrator::Euler) {
   FlowParams p = small_channel();
   p.nu = 0.5 / 40;
   p.cfl = cfl;
   p.blend_tau = blend_tau;
+  p.blend_integrator = integrator;
   Flow flow(p, moving_circle({2.0, 2.0}, 0.5, {0.0, 0.0}));
   EXPECT_EQ(flow.advance_to(20.0), FlowStatus::Ok);
   return flow.total_loads({2.0, 2.0}).force().x / (0.5 * 0.5);  // C_D = F / (½ U² D)
@@ -127,6 +129,18 @@ TEST(Flow, ABlendRateStepOfSeveralTausKeepsTheSteadyDrag) {
   std::printf("C_D with tau 0.1 at cfl 0.6 (about 3 maps a step) / 0.15 (one): %.5f / %.5f\n", long_steps,
               short_steps);
   EXPECT_NEAR(long_steps / short_steps, 1.0, 2e-3);
+}
+
+// The exponential integrator has Euler's fixed point, (1 − B) s = τ B R, so the steady drag is the same; at
+// several maps a step too.
+TEST(Flow, BothBlendIntegratorsGiveTheSameSteadyDrag) {
+  const auto ex = BlendIntegrator::Exponential;
+  const double euler = steady_cylinder_drag(0.6, 0.1), exp_long = steady_cylinder_drag(0.6, 0.1, ex),
+               exp_short = steady_cylinder_drag(0.15, 0.1, ex);
+  std::printf("C_D with tau 0.1: Euler %.5f, exponential %.5f at cfl 0.6, %.5f at 0.15\n", euler, exp_long,
+              exp_short);
+  EXPECT_NEAR(exp_long / euler, 1.0, 2e-3);
+  EXPECT_NEAR(exp_short / euler, 1.0, 2e-3);
 }
 
 // A fixed-dt caller on a whole number of τ: a step one rounding above it must not take one map more (the
@@ -175,6 +189,46 @@ TEST(Flow, ABlendRateStepOnAWholeNumberOfTausUpToRoundingTakesThatManyMaps) {
                above = steady_cylinder_drag_at_fixed_dt(2 * (1 + 1e-12));
   std::printf("C_D at dt = 2 tau (1 -/+ 1e-12): %.6f / %.6f\n", below, above);
   EXPECT_NEAR(above / below, 1.0, 1e-5);
+}
+
+// A spinning disc: its shape stays put while its material moves, V = ω ẑ × (x − c). Deep inside it (μ0 = μ1 =
+// 0, no pressure force) a blend-rate step is the band's relaxation alone, ds/dt = −s/τ with s = u − V, so the
+// slip left of the starting free stream is e^(−t/τ): exactly with the exponential integrator for any step,
+// and (1 − θ')^(m n) with Euler's maps, which takes the whole slip in one step of dt = τ and a quarter of it
+// less in one of 1.5 τ (two maps) than the exact decay leaves.
+struct Spin : Motion {
+  Vec2 c;
+  double omega;
+  Spin(Vec2 c_, double w) : c(c_), omega(w) {}
+  Pose pose(double t) const override { return {c, omega * t, {0, 0}, omega}; }
+};
+double slip_left_deep_in_a_spinning_disc(BlendIntegrator integrator, double dt_over_tau, int steps) {
+  FlowParams p = small_channel();
+  p.blend_tau = 0.1;
+  p.blend_integrator = integrator;
+  auto body = std::make_shared<RigidBody>();
+  const Vec2 c{2.0, 2.0};
+  const double omega = 2.0;
+  body->add(std::make_shared<Circle>(1.0), std::make_shared<Spin>(c, omega));
+  Flow flow(p, body);
+  const double h = 1 / p.cells_per_length, tau = p.blend_tau * h;
+  const int i = 32, j = 36;  // the x-face at (2, 2.28): 11.5 cells inside the surface
+  const double V = -omega * (p.origin.y + (j + 0.5) * h - c.y);
+  const double s0 = flow.u()[flow.layout().cell(i, j)] - V;  // the free stream's slip
+  for (int n = 0; n < steps; ++n) EXPECT_EQ(flow.step(dt_over_tau * tau), FlowStatus::Ok);
+  return (flow.u()[flow.layout().cell(i, j)] - V) / s0;
+}
+
+TEST(Flow, TheExponentialBlendRelaxesASolidsSlipExactlyForAnyStep) {
+  const auto ex = BlendIntegrator::Exponential, eu = BlendIntegrator::Euler;
+  // float rounding of the decay and of u = V + s: a few 1e-7 of the slip a step
+  EXPECT_NEAR(slip_left_deep_in_a_spinning_disc(ex, 0.25, 4), std::exp(-1.0), 2e-6);
+  EXPECT_NEAR(slip_left_deep_in_a_spinning_disc(ex, 1.0, 1), std::exp(-1.0), 2e-6);
+  EXPECT_NEAR(slip_left_deep_in_a_spinning_disc(ex, 1.5, 1), std::exp(-1.5), 2e-6);
+  EXPECT_NEAR(slip_left_deep_in_a_spinning_disc(ex, 3.0, 2), std::exp(-6.0), 2e-6);
+  EXPECT_NEAR(slip_left_deep_in_a_spinning_disc(eu, 0.25, 4), std::pow(0.75, 4), 2e-6);
+  EXPECT_NEAR(slip_left_deep_in_a_spinning_disc(eu, 1.0, 1), 0.0, 2e-6);
+  EXPECT_NEAR(slip_left_deep_in_a_spinning_disc(eu, 1.5, 1), std::pow(0.25, 2), 2e-6);
 }
 
 TEST(Flow, RejectsANegativeBlendTime) {
