@@ -33,8 +33,12 @@ while (($(date +%s) - t0 < DURATION)); do
   rss=$(awk '/^VmRSS/ { print $2 }' /proc/$LEARNER/status 2>/dev/null || echo 0)
   echo "$life $el $rss" >>"$WORK/rss.txt"
   if ((learner_kills < 2 && el >= (learner_kills + 1) * DURATION / 3)); then
-    last=$(ls "$RUN" | grep -o 'ckpt_[0-9]*' | sort | tail -1 | sed 's/ckpt_0*//')
     kill -9 "$LEARNER"; wait "$LEARNER" 2>/dev/null || true
+    # The last checkpoint once the learner is dead: read before the kill, a checkpoint written in between (the
+    # learner writes one every few iterations; the pipeline of ls, grep and sort forks for a while on a loaded
+    # machine) made the resume go on 2 iterations later than this script expected. A checkpoint cut off by the
+    # kill is a dot-file (.ckpt_N.fishckpt.tmp), which ls does not list and the resume ignores.
+    last=$(ls "$RUN" | grep -o 'ckpt_[0-9]*' | sort | tail -1 | sed 's/ckpt_0*//')
     learner_kills=$((learner_kills + 1))
     rows_before=$(($(wc -l <"$RUN/progress.csv") - 1))
     life=$((life + 1))
