@@ -1,9 +1,10 @@
 // fishrl-bench fish [resolutions=16,48,96] [steps=100] [convergence=32,48,64,96] [periods=3] [cfl=C]
-// [blend_tau=T] [band_sweeps=B] [tol=X] [krylov=0|1] [min_substeps=M] (the last six override env.fish's
-// defaults for every run): (1) wall time per control step and per 200-step episode of the fish at each
-// resolution, split into CFD (the solver's own step timers), sensors and forces (the rest of FishEnv::step)
-// and policy inference (the paper's transformer, K = 20, through the worker's PolicyRuntime); (2) C_T and eta
-// of one thrust gait over whole periods at each resolution: the fish's grid convergence.
+// [blend_tau=T] [band_sweeps=B] [tol=X] [krylov=0|1] [min_substeps=M] [blend_integrator=0|1] (the last seven
+// override env.fish's defaults for every run; blend_integrator 1 = EXPONENTIAL): (1) wall time per control
+// step and per 200-step episode of the fish at each resolution, split into CFD (the solver's own step
+// timers), sensors and forces (the rest of FishEnv::step) and policy inference (the paper's transformer, K =
+// 20, through the worker's PolicyRuntime); (2) C_T and eta of one thrust gait over whole periods at each
+// resolution: the fish's grid convergence.
 #include <time.h>
 
 #include <chrono>
@@ -40,9 +41,9 @@ std::vector<int> ints(const std::string& s) {
 }
 
 // The fish every run of the bench swims: env.fish's defaults with the bench's overrides (cfl=, blend_tau=,
-// band_sweeps=, tol=, krylov=, min_substeps=); an argument not given keeps the default.
-FishConfig base_fish(double cfl, double blend_tau, int band_sweeps, double tol, int krylov,
-                     int min_substeps) {
+// band_sweeps=, tol=, krylov=, min_substeps=, blend_integrator=); an argument not given keeps the default.
+FishConfig base_fish(double cfl, double blend_tau, int band_sweeps, double tol, int krylov, int min_substeps,
+                     int blend_integrator) {
   FishConfig c;
   c.set_spin_up_time(1.0);
   if (cfl > 0) c.set_cfl(cfl);
@@ -51,6 +52,8 @@ FishConfig base_fish(double cfl, double blend_tau, int band_sweeps, double tol, 
   if (tol > 0) c.set_poisson_tol(tol);
   if (krylov >= 0) c.set_poisson_krylov(krylov != 0);
   if (min_substeps > 0) c.set_min_substeps(unsigned(min_substeps));
+  if (blend_integrator >= 0)
+    c.set_blend_integrator(blend_integrator == 1 ? FishConfig::EXPONENTIAL : FishConfig::EULER);
   return c;
 }
 
@@ -70,7 +73,8 @@ FISHRL_BENCH(fish,
   const FishConfig base =
       base_fish(std::stod(arg(args, "cfl", "-1")), std::stod(arg(args, "blend_tau", "-1")),
                 std::stoi(arg(args, "band_sweeps", "-1")), std::stod(arg(args, "tol", "-1")),
-                std::stoi(arg(args, "krylov", "-1")), std::stoi(arg(args, "min_substeps", "0")));
+                std::stoi(arg(args, "krylov", "-1")), std::stoi(arg(args, "min_substeps", "0")),
+                std::stoi(arg(args, "blend_integrator", "-1")));
   fish::set_spin_up_cache_dir("");  // time the spin-up honestly, every time
 
   PolicyConfig pc;
@@ -82,10 +86,12 @@ FISHRL_BENCH(fish,
   std::printf(
       "fishrl-bench fish: one thread, %d control steps (dt 0.01) of a 1.5 Hz thrust gait after a spin-up "
       "to t = 1; CPU seconds of this thread; cfl %g (at least %u sub-steps a control step), blend_tau %g "
-      "h/U, "
-      "band sweeps %u, pressure solve %s to %g\n",
-      steps, base.cfl(), base.min_substeps(), base.blend_tau(), base.poisson_band_sweeps(),
-      base.poisson_krylov() ? "Krylov (V-cycle preconditioner)" : "V-cycles", base.poisson_tol());
+      "h/U "
+      "(%s maps), band sweeps %u, pressure solve %s to %g\n",
+      steps, base.cfl(), base.min_substeps(), base.blend_tau(),
+      base.blend_integrator() == FishConfig::EXPONENTIAL ? "exponential" : "Euler",
+      base.poisson_band_sweeps(), base.poisson_krylov() ? "Krylov (V-cycle preconditioner)" : "V-cycles",
+      base.poisson_tol());
   std::printf("%-6s %-10s %8s %10s %10s %10s %10s %10s %12s | %s\n", "cells", "grid", "spinup s", "step ms",
               "CFD ms", "sens+frc ms", "policy ms", "substeps", "200-step ep s",
               "CFD ns/cell-substep: measure momentum projection rest, V-cycles/substep");

@@ -72,7 +72,7 @@ void Flow::bdim_blend(bool corrector, double dt_g) {
   const bool has_band = band_i1_ >= band_i0_ && band_j1_ >= band_j0_;
   // A step longer than kMaxBlendMaps τ (a fixed-dt caller; cfl_dt() stays below it) takes the full update.
   const bool rate = prm_.blend_tau > 0 && has_band && blend_substeps(dt_g, prm_.blend_tau) > 0;
-  if (rate) blend_rate(dt_g);
+  if (rate) blend_rate(dt_g, corrector);
   // Row by row: the zeroth-moment update, then (in the band) the first-moment term; with a blend rate the
   // band's box (grown by one) takes s from blend_rate instead. f is only read, so rows are independent.
   for_rows(threads_, G, G + lay_.ny, long(lay_.nx) * lay_.ny * 2, [&](int ja, int jb, int) {
@@ -117,13 +117,31 @@ void Flow::bdim_blend(bool corrector, double dt_g) {
 // slip_ = s after m maps s ← (1 − θ') s + B(θ' s + dt R / m) − (dt/m) μ0 ∇p from s = g = uⁿ − V, then + dt μ0
 // ∇p (p the last projection's), over the band's box grown by one face (the ∂n stencil of a band face reads
 // its neighbours' argument), with dt R = f − g.
-void Flow::blend_rate(double dt_g) {
+void Flow::blend_rate(double dt_g, bool corrector) {
   const int sx = lay_.sx;
   const int m = blend_substeps(dt_g, prm_.blend_tau);
   const float theta = float(dt_g / (m * prm_.blend_tau)), keep = 1.f - theta, per = 1.f / float(m);
   const float dtp = float(dt_g) / float(m);
   const long work = long(band_i1_ - band_i0_ + 3) * (band_j1_ - band_j0_ + 3) * 2;
   const float* __restrict p = p_.data();
+  const bool exponential = prm_.blend_integrator == BlendIntegrator::Exponential;
+  if (exponential && !corrector)  // an exp a face once a step: std::exp does not vectorise
+    for_rows(threads_, band_j0_ - 1, band_j1_ + 2, work, [&](int ja, int jb, int) {
+      for (int a = 0; a < 2; ++a) {
+        int i0, i1, j0, j1;
+        face_range(a, 0, i0, i1);
+        face_range(a, 1, j0, j1);
+        const BandFaces bf = band_faces(i0, i1, j0, j1, band_i0_, band_i1_, band_j0_, band_j1_);
+        const float* __restrict m0 = mu0_[a].data();
+        float* __restrict dec = relax_decay_[a].data();
+        float* __restrict wgt = relax_weight_[a].data();
+        for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j)
+          for (int k = j * sx + bf.wi0; k < j * sx + bf.wi1; ++k) {
+            const Relaxation e = relaxation(theta * (1.f - m0[k]));
+            dec[k] = e.decay, wgt[k] = e.weight;
+          }
+      }
+    });
   for (int it = 0; it < m; ++it) {
     // The map's argument q = θ' s + dt R / m on the grown box.
     for_rows(threads_, band_j0_ - 1, band_j1_ + 2, work, [&](int ja, int jb, int) {
@@ -150,7 +168,6 @@ void Flow::blend_rate(double dt_g) {
     // full update); the last map also adds dt μ0 ∇p back, so its pressure weight is dt − dt/m (0 at m = 1).
     const float wp = it + 1 == m ? float(dt_g) - dtp : -dtp;
     const float back = it + 1 == m ? float(dt_g) : 0.f;  // the pressure added back by the last map
-    const bool exponential = prm_.blend_integrator == BlendIntegrator::Exponential;
     for_rows(threads_, band_j0_ - 1, band_j1_ + 2, work, [&](int ja, int jb, int) {
       for (int a = 0; a < 2; ++a) {
         int i0, i1, j0, j1;
@@ -163,6 +180,8 @@ void Flow::blend_rate(double dt_g) {
         const float* __restrict m1x = mu1_[a][0].data();
         const float* __restrict m1y = mu1_[a][1].data();
         const float* __restrict q = slip_arg_[a].data();
+        const float* __restrict dec = exponential ? relax_decay_[a].data() : nullptr;
+        const float* __restrict wgt = exponential ? relax_weight_[a].data() : nullptr;
         float* __restrict s = slip_[a].data();
         for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j) {
           const int r = j * sx;
@@ -170,15 +189,13 @@ void Flow::blend_rate(double dt_g) {
             // s ← e^(−a) s + φ (μ0 dt R / m + μ1·∂n q − (dt/m) μ0 ∇p), a = θ'(1 − μ0), with μ0 dt R / m =
             // μ0 (q − θ' s); the last map adds dt μ0 ∇p back as above.
             for (int k = r + wi0; k < r + wi1; ++k) {
-              const Relaxation e = relaxation(theta * (1.f - m0[k]));
               const float s0 = s[k], gp = p[k] - p[k - sa];
-              s[k] = e.decay * s0 + e.weight * (m0[k] * (q[k] - theta * s0) - dtp * m0[k] * gp) +
-                     back * m0[k] * gp;
+              s[k] =
+                  dec[k] * s0 + wgt[k] * (m0[k] * (q[k] - theta * s0) - dtp * m0[k] * gp) + back * m0[k] * gp;
             }
             if (j >= bj0 && j < bj1)
               for (int k = r + bi0; k < r + bi1; ++k)
-                s[k] += relaxation(theta * (1.f - m0[k])).weight * 0.5f *
-                        (m1x[k] * (q[k + 1] - q[k - 1]) + m1y[k] * (q[k + sx] - q[k - sx]));
+                s[k] += wgt[k] * 0.5f * (m1x[k] * (q[k + 1] - q[k - 1]) + m1y[k] * (q[k + sx] - q[k - sx]));
             continue;
           }
           if (wp != 0)

@@ -64,6 +64,8 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
     mu0_[a].assign(n, 1.f);
     mu1_[a][0].assign(n, 0.f), mu1_[a][1].assign(n, 0.f);
     if (prm_.blend_tau > 0) slip_[a].assign(n, 0.f), slip_arg_[a].assign(n, 0.f);
+    if (prm_.blend_tau > 0 && prm_.blend_integrator == BlendIntegrator::Exponential)
+      relax_decay_[a].assign(n, 1.f), relax_weight_[a].assign(n, 1.f);
   }
   p_.assign(n, 0.f), sigma_.assign(n, 0.f);
   // Non-periodic domain faces carry no pressure coupling (Neumann for p).

@@ -234,6 +234,9 @@ class Flow {
   std::array<Field, 2> u_, u0_, f_, V_, mu0_;
   std::array<std::array<Field, 2>, 2> mu1_;
   std::array<Field, 2> slip_, slip_arg_;  // the blend rate's band slip s and map argument (blend.cpp; τ > 0)
+  // The exponential integrator's e^(−a) and (1 − e^(−a))/a a face, a = θ'(1 − μ0): set by a step's predictor,
+  // reused by its other maps and its corrector (the same μ0 and θ').
+  std::array<Field, 2> relax_decay_, relax_weight_;
   Field p_, sigma_;  // p_ is the multigrid solution: each projection warm-starts from the last
   std::unique_ptr<MultiLevelPoisson> pois_;
   MultiLevelPoisson::Result last_pois_;
@@ -259,7 +262,7 @@ class Flow {
   // blend.cpp: the BDIM blend u = V + μ0 f + μ1·∂n f (or the corrector average); with a blend rate the
   // band's box takes V + slip_, which blend_rate relaxes from uⁿ − V
   void bdim_blend(bool corrector, double dt_g);
-  void blend_rate(double dt_g);
+  void blend_rate(double dt_g, bool corrector);
   // boundary.cpp
   void apply_bc(std::array<Field, 2>& q) const;
   void exit_bc(double dt_g);
