@@ -125,89 +125,78 @@ void Flow::blend_rate(double dt_g, bool corrector) {
   const long work = long(band_i1_ - band_i0_ + 3) * (band_j1_ - band_j0_ + 3) * 2;
   const float* __restrict p = p_.data();
   const bool exponential = prm_.blend_integrator == BlendIntegrator::Exponential;
-  if (exponential && !corrector)  // an exp a face once a step: std::exp does not vectorise
+  // row(a, j, bf) for each component a and each of its rows j in the band's box grown by one (rows in
+  // parallel).
+  auto grown_rows = [&](auto&& row) {
     for_rows(threads_, band_j0_ - 1, band_j1_ + 2, work, [&](int ja, int jb, int) {
       for (int a = 0; a < 2; ++a) {
         int i0, i1, j0, j1;
         face_range(a, 0, i0, i1);
         face_range(a, 1, j0, j1);
         const BandFaces bf = band_faces(i0, i1, j0, j1, band_i0_, band_i1_, band_j0_, band_j1_);
-        const float* __restrict m0 = mu0_[a].data();
-        float* __restrict dec = relax_decay_[a].data();
-        float* __restrict wgt = relax_weight_[a].data();
-        for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j)
-          for (int k = j * sx + bf.wi0; k < j * sx + bf.wi1; ++k) {
-            const Relaxation e = relaxation(theta * (1.f - m0[k]));
-            dec[k] = e.decay, wgt[k] = e.weight;
-          }
+        for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j) row(a, j, bf);
+      }
+    });
+  };
+  if (exponential && !corrector)  // an exp a face once a step: std::exp does not vectorise
+    grown_rows([&](int a, int j, const BandFaces& bf) {
+      const float* __restrict m0 = mu0_[a].data();
+      float* __restrict dec = relax_decay_[a].data();
+      float* __restrict wgt = relax_weight_[a].data();
+      for (int k = j * sx + bf.wi0; k < j * sx + bf.wi1; ++k) {
+        const Relaxation e = relaxation(theta * (1.f - m0[k]));
+        dec[k] = e.decay, wgt[k] = e.weight;
       }
     });
   for (int it = 0; it < m; ++it) {
     // The map's argument q = θ' s + dt R / m on the grown box.
-    for_rows(threads_, band_j0_ - 1, band_j1_ + 2, work, [&](int ja, int jb, int) {
-      for (int a = 0; a < 2; ++a) {
-        int i0, i1, j0, j1;
-        face_range(a, 0, i0, i1);
-        face_range(a, 1, j0, j1);
-        const BandFaces bf = band_faces(i0, i1, j0, j1, band_i0_, band_i1_, band_j0_, band_j1_);
-        const int wi0 = bf.wi0, wi1 = bf.wi1;
-        const float* __restrict f = f_[a].data();
-        const float* __restrict V = V_[a].data();
-        const float* __restrict u0 = u0_[a].data();
-        float* __restrict s = slip_[a].data();
-        float* __restrict q = slip_arg_[a].data();
-        for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j)
-          for (int k = j * sx + wi0; k < j * sx + wi1; ++k) {
-            const float g = u0[k] - V[k];
-            if (it == 0) s[k] = g;
-            q[k] = theta * s[k] + per * (f[k] - g);
-          }
+    grown_rows([&](int a, int j, const BandFaces& bf) {
+      const float* __restrict f = f_[a].data();
+      const float* __restrict V = V_[a].data();
+      const float* __restrict u0 = u0_[a].data();
+      float* __restrict s = slip_[a].data();
+      float* __restrict q = slip_arg_[a].data();
+      for (int k = j * sx + bf.wi0; k < j * sx + bf.wi1; ++k) {
+        const float g = u0[k] - V[k];
+        if (it == 0) s[k] = g;
+        q[k] = theta * s[k] + per * (f[k] - g);
       }
     });
     // s ← (1 − θ') s + μ0 q + μ1·∂n q − (dt/m) μ0 ∇p (the first-moment term on band faces only, as in the
     // full update); the last map also adds dt μ0 ∇p back, so its pressure weight is dt − dt/m (0 at m = 1).
     const float wp = it + 1 == m ? float(dt_g) - dtp : -dtp;
     const float back = it + 1 == m ? float(dt_g) : 0.f;  // the pressure added back by the last map
-    for_rows(threads_, band_j0_ - 1, band_j1_ + 2, work, [&](int ja, int jb, int) {
-      for (int a = 0; a < 2; ++a) {
-        int i0, i1, j0, j1;
-        face_range(a, 0, i0, i1);
-        face_range(a, 1, j0, j1);
-        const int sa = a == 0 ? 1 : sx;
-        const BandFaces bf = band_faces(i0, i1, j0, j1, band_i0_, band_i1_, band_j0_, band_j1_);
-        const int wi0 = bf.wi0, wi1 = bf.wi1, bi0 = bf.bi0, bi1 = bf.bi1, bj0 = bf.bj0, bj1 = bf.bj1;
-        const float* __restrict m0 = mu0_[a].data();
-        const float* __restrict m1x = mu1_[a][0].data();
-        const float* __restrict m1y = mu1_[a][1].data();
-        const float* __restrict q = slip_arg_[a].data();
-        const float* __restrict dec = exponential ? relax_decay_[a].data() : nullptr;
-        const float* __restrict wgt = exponential ? relax_weight_[a].data() : nullptr;
-        float* __restrict s = slip_[a].data();
-        for (int j = std::max(j0, ja); j < std::min(j1, jb); ++j) {
-          const int r = j * sx;
-          if (exponential) {
-            // s ← e^(−a) s + φ (μ0 dt R / m + μ1·∂n q − (dt/m) μ0 ∇p), a = θ'(1 − μ0), with μ0 dt R / m =
-            // μ0 (q − θ' s); the last map adds dt μ0 ∇p back as above.
-            for (int k = r + wi0; k < r + wi1; ++k) {
-              const float s0 = s[k], gp = p[k] - p[k - sa];
-              s[k] =
-                  dec[k] * s0 + wgt[k] * (m0[k] * (q[k] - theta * s0) - dtp * m0[k] * gp) + back * m0[k] * gp;
-            }
-            if (j >= bj0 && j < bj1)
-              for (int k = r + bi0; k < r + bi1; ++k)
-                s[k] += wgt[k] * 0.5f * (m1x[k] * (q[k + 1] - q[k - 1]) + m1y[k] * (q[k + sx] - q[k - sx]));
-            continue;
-          }
-          if (wp != 0)
-            for (int k = r + wi0; k < r + wi1; ++k)
-              s[k] = keep * s[k] + m0[k] * q[k] + wp * m0[k] * (p[k] - p[k - sa]);
-          else
-            for (int k = r + wi0; k < r + wi1; ++k) s[k] = keep * s[k] + m0[k] * q[k];
-          if (j >= bj0 && j < bj1)
-            for (int k = r + bi0; k < r + bi1; ++k)
-              s[k] += 0.5f * (m1x[k] * (q[k + 1] - q[k - 1]) + m1y[k] * (q[k + sx] - q[k - sx]));
+    grown_rows([&](int a, int j, const BandFaces& bf) {
+      const int sa = a == 0 ? 1 : sx, r = j * sx;
+      const int wi0 = bf.wi0, wi1 = bf.wi1, bi0 = bf.bi0, bi1 = bf.bi1;
+      const bool band_row = j >= bf.bj0 && j < bf.bj1;
+      const float* __restrict m0 = mu0_[a].data();
+      const float* __restrict m1x = mu1_[a][0].data();
+      const float* __restrict m1y = mu1_[a][1].data();
+      const float* __restrict q = slip_arg_[a].data();
+      float* __restrict s = slip_[a].data();
+      if (exponential) {
+        // s ← e^(−a) s + φ (μ0 dt R / m + μ1·∂n q − (dt/m) μ0 ∇p), a = θ'(1 − μ0), with μ0 dt R / m =
+        // μ0 (q − θ' s); the last map adds dt μ0 ∇p back as above.
+        const float* __restrict dec = relax_decay_[a].data();
+        const float* __restrict wgt = relax_weight_[a].data();
+        for (int k = r + wi0; k < r + wi1; ++k) {
+          const float s0 = s[k], gp = p[k] - p[k - sa];
+          s[k] = dec[k] * s0 + wgt[k] * (m0[k] * (q[k] - theta * s0) - dtp * m0[k] * gp) + back * m0[k] * gp;
         }
+        if (band_row)
+          for (int k = r + bi0; k < r + bi1; ++k)
+            s[k] += wgt[k] * 0.5f * (m1x[k] * (q[k + 1] - q[k - 1]) + m1y[k] * (q[k + sx] - q[k - sx]));
+        return;
       }
+      if (wp != 0)
+        for (int k = r + wi0; k < r + wi1; ++k)
+          s[k] = keep * s[k] + m0[k] * q[k] + wp * m0[k] * (p[k] - p[k - sa]);
+      else
+        for (int k = r + wi0; k < r + wi1; ++k) s[k] = keep * s[k] + m0[k] * q[k];
+      if (band_row)
+        for (int k = r + bi0; k < r + bi1; ++k)
+          s[k] += 0.5f * (m1x[k] * (q[k + 1] - q[k - 1]) + m1y[k] * (q[k + sx] - q[k - sx]));
     });
   }
 }
