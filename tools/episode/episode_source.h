@@ -26,7 +26,8 @@ struct EpisodeOptions {
   int threads = 1;               // flow-solver threads (the policy stays on one: policy::set_torch_threads)
 };
 
-// Adds --config, --resolution, --cfl, --min-substeps, --blend-tau, --threads, --gait, --checkpoint and
+// Adds --config, --resolution, --cfl, --min-substeps, --blend-tau, --blend-integrator, --threads, --gait,
+// --checkpoint and
 // --actions (one of the last three is required: checked by make_episode_source, so the message can say
 // which).
 void add_episode_options(CLI::App& app, EpisodeOptions& o);
