@@ -27,9 +27,8 @@ struct EpisodeOptions {
 };
 
 // Adds --config, --resolution, --cfl, --min-substeps, --blend-tau, --blend-integrator, --threads, --gait,
-// --checkpoint and
-// --actions (one of the last three is required: checked by make_episode_source, so the message can say
-// which).
+// --checkpoint and --actions (one of the last three is required: checked by make_episode_source, so the
+// message can say which).
 void add_episode_options(CLI::App& app, EpisodeOptions& o);
 
 struct EpisodeSource {
