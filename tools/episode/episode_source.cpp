@@ -33,7 +33,7 @@ void add_episode_options(CLI::App& app, EpisodeOptions& o) {
       ->check(CLI::Range(0.0, 100.0));
   app.add_option("--blend-integrator", o.blend_integrator,
                  "euler or exponential (overrides env.fish.blend_integrator: how each map relaxes the band; "
-                 "exponential converges monotonically in the sub-step)")
+                 "exponential converges steadily in the sub-step, without Euler's bump at dt = tau)")
       ->check(CLI::IsMember({"euler", "exponential"}));
   app.add_option(
          "--threads", o.threads,

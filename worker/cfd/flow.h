@@ -52,9 +52,9 @@ int blend_substeps(double dt_g, double blend_tau);
 /// How a blend-rate map integrates the band's relaxation ds/dt = −(1 − μ0) s/τ + forcing: explicit Euler, the
 /// scheme of sessions 11-14 and the default (its slip left after a jump of the body's velocity is (1 − θ')ᵐ,
 /// 0 at dt = τ and a jump in m there), or the exact decay e^(−θ'(1 − μ0)) with the forcing weighed by its
-/// mean (exponential time differencing), whose result converges monotonically as dt falls (docs/cfd.md, "A
-/// jerky motion's time step and the blend's maps"). Both have the same fixed point, so a steady flow is the
-/// same.
+/// mean (exponential time differencing), whose result converges steadily, without that bump, as dt falls
+/// (docs/cfd.md, "A jerky motion's time step and the blend's maps"). Both have the same fixed point, so a
+/// steady flow is the same.
 enum class BlendIntegrator { Euler, Exponential };
 inline constexpr int kMaxBlendMaps = 4;
 
