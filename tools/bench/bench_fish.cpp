@@ -42,18 +42,19 @@ std::vector<int> ints(const std::string& s) {
 
 // The fish every run of the bench swims: env.fish's defaults with the bench's overrides (cfl=, blend_tau=,
 // band_sweeps=, tol=, krylov=, min_substeps=, blend_integrator=); an argument not given keeps the default.
-FishConfig base_fish(double cfl, double blend_tau, int band_sweeps, double tol, int krylov, int min_substeps,
-                     int blend_integrator) {
+FishConfig base_fish(const std::vector<std::string>& args) {
   FishConfig c;
   c.set_spin_up_time(1.0);
-  if (cfl > 0) c.set_cfl(cfl);
-  if (blend_tau >= 0) c.set_blend_tau(blend_tau);
-  if (band_sweeps >= 0) c.set_poisson_band_sweeps(unsigned(band_sweeps));
-  if (tol > 0) c.set_poisson_tol(tol);
-  if (krylov >= 0) c.set_poisson_krylov(krylov != 0);
-  if (min_substeps > 0) c.set_min_substeps(unsigned(min_substeps));
-  if (blend_integrator >= 0)
-    c.set_blend_integrator(blend_integrator == 1 ? FishConfig::EXPONENTIAL : FishConfig::EULER);
+  auto given = [&](const char* key) { return !arg(args, key, "").empty(); };
+  auto num = [&](const char* key) { return std::stod(arg(args, key, "")); };
+  if (given("cfl")) c.set_cfl(num("cfl"));
+  if (given("blend_tau")) c.set_blend_tau(num("blend_tau"));
+  if (given("band_sweeps")) c.set_poisson_band_sweeps(unsigned(num("band_sweeps")));
+  if (given("tol")) c.set_poisson_tol(num("tol"));
+  if (given("krylov")) c.set_poisson_krylov(num("krylov") != 0);
+  if (given("min_substeps")) c.set_min_substeps(unsigned(num("min_substeps")));
+  if (given("blend_integrator"))
+    c.set_blend_integrator(num("blend_integrator") == 1 ? FishConfig::EXPONENTIAL : FishConfig::EULER);
   return c;
 }
 
@@ -70,11 +71,7 @@ FISHRL_BENCH(fish,
   const int steps = std::stoi(arg(args, "steps", "100"));
   const auto conv = ints(arg(args, "convergence", "32,48,64,96"));
   const int periods = std::stoi(arg(args, "periods", "3"));
-  const FishConfig base =
-      base_fish(std::stod(arg(args, "cfl", "-1")), std::stod(arg(args, "blend_tau", "-1")),
-                std::stoi(arg(args, "band_sweeps", "-1")), std::stod(arg(args, "tol", "-1")),
-                std::stoi(arg(args, "krylov", "-1")), std::stoi(arg(args, "min_substeps", "0")),
-                std::stoi(arg(args, "blend_integrator", "-1")));
+  const FishConfig base = base_fish(args);
   fish::set_spin_up_cache_dir("");  // time the spin-up honestly, every time
 
   PolicyConfig pc;
