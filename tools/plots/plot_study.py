@@ -146,8 +146,9 @@ def pareto_front(points):
     return front
 
 
-def final_evals(runs, root):
-    """Every run's "PPO final" (summary.json final_eval, else the result labelled so) with finite C_T and eta."""
+def final_evals(runs, root, resolution=None):
+    """Every run's "PPO final" (summary.json final_eval, else the result labelled so) with finite C_T and eta; with
+    a resolution, its refinement check's evaluation on that grid instead (runs without one are left out)."""
     evals = []
     for name, dirs in runs.items():
         for d in dirs:
@@ -160,14 +161,18 @@ def final_evals(runs, root):
             except (OSError, ValueError) as e:
                 print(f"plot_study.py: {p}: unreadable ({e}); run left out", file=sys.stderr)
                 continue
-            e = s.get("final_eval") or next((r for r in s.get("results", []) if r.get("label") == "PPO final"), {})
+            if resolution is None:
+                e = s.get("final_eval") or next((r for r in s.get("results", []) if r.get("label") == "PPO final"), {})
+            else:
+                e = next((r.get("result", {}) for r in s.get("refined", [])
+                          if r.get("resolution") == resolution and r.get("result", {}).get("label") == "PPO final"), {})
             ct, eta = num_or(e, "ct"), num_or(e, "eta")
             if not (math.isfinite(ct) and math.isfinite(eta)):
                 continue
             rel = os.path.relpath(d, root)
             evals.append({"config": name, "dir": d, "run": rel if rel != "." else name, "ct": ct, "eta": eta,
                           "st": num_or(e, "st"), "early_stop": e.get("early_stop"), "steps": e.get("steps"),
-                          "what": str(e.get("what", ""))})
+                          "what": str(e.get("what", "")), "return": num_or(e, "return")})
     return evals
 
 
@@ -185,14 +190,42 @@ def best_policies(evals, allow_early_stop=False):
     return best_ct, best_eta, cands
 
 
-def pareto_plot(evals, root, out, allow_early_stop=False):
-    gait_files = []
-    for dirpath, _, files in os.walk(root):
+def study_gaits(root):
+    """The first gaits.csv under the study (every run of a study searches the same gaits), or None."""
+    for dirpath, _, files in sorted(os.walk(root)):
         if "gaits.csv" in files:
-            gait_files.append(os.path.join(dirpath, "gaits.csv"))
+            return os.path.join(dirpath, "gaits.csv")
+    return None
+
+
+def front_check(evals, gait_rows, resolution):
+    """One line per policy against the gaits of the same grid: the best gait's return, and the gaits that
+    dominate the policy on (C_T, eta)."""
+    ok = [r for r in gait_rows if not r.get("early_stop")]
+    best = max(ok, key=lambda r: num(r, "return", -math.inf), default=None)
+    if best is None:
+        return
+    grid = f"{resolution} cells" if resolution else "the training grid"
+    print(f"against {len(ok)} gaits on {grid}: best gait by return {best.get('index')} "
+          f"({num(best, 'return'):.1f}, C_T {num(best, 'ct'):.3f}, eta {num(best, 'eta'):.3f})")
+    for e in sorted(evals, key=lambda e: e["run"]):
+        stop = f", stopped early: {e['early_stop']}" if e["early_stop"] else ""
+        head = f"  {e['run']}: return {e['return']:.1f} ({e['return'] - num(best, 'return'):+.1f}), C_T {e['ct']:.3f}, eta {e['eta']:.3f}"
+        if not e["ct"] > 0:  # eta of a drag-producing motion means nothing: no dominance on (C_T, eta)
+            print(f"{head}, makes drag{stop}")
+            continue
+        dom = sorted((r for r in ok if num(r, "ct") >= e["ct"] and num(r, "eta") >= e["eta"]),
+                     key=lambda r: -num(r, "eta"))
+        print(f"{head}, dominated by {len(dom)} gaits"
+              + (f" (the most efficient: {dom[0].get('index')}, C_T {num(dom[0], 'ct'):.3f}, eta {num(dom[0], 'eta'):.3f})"
+                 if dom else "") + stop)
+
+
+def pareto_plot(evals, root, out, allow_early_stop=False, gaits_csv=None, png="pareto.png", title=None):
+    gaits_csv = gaits_csv or study_gaits(root)
     gaits = []
-    for g in gait_files[:1]:  # every run of a study searches the same gaits; plot one search
-        gaits = [(num(r, "ct"), num(r, "eta")) for r in read_csv(g) if not r.get("early_stop")]
+    if gaits_csv:
+        gaits = [(num(r, "ct"), num(r, "eta")) for r in read_csv(gaits_csv) if not r.get("early_stop")]
     if not gaits and not evals:
         return None
     fig, ax = plt.subplots(figsize=(6.5, 5))
@@ -229,9 +262,9 @@ def pareto_plot(evals, root, out, allow_early_stop=False):
             ax.text(0.02, 0.02, f"{hidden} drag-producing gaits below the axis", transform=ax.transAxes, fontsize=7)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title("thrust against efficiency")
+    ax.set_title(title or "thrust against efficiency")
     fig.tight_layout()
-    path = os.path.join(out, "pareto.png")
+    path = os.path.join(out, png)
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path
@@ -420,6 +453,11 @@ def main():
     ap.add_argument("--allow-early-stop", action="store_true",
                     help="let policies whose deterministic episode stopped early be the best ones")
     ap.add_argument("--dpi", type=int, default=120, help="resolution of the PNGs (84 for the small ones in docs/figures)")
+    ap.add_argument("--refined", type=int, metavar="R",
+                    help="also pareto_R.png: the PPO finals' refinement checks on R cells per L* against --gaits "
+                         "(the same search run on R cells), and a table of each final against those gaits")
+    ap.add_argument("--gaits", metavar="CSV",
+                    help="the gaits.csv of the gait search on the --refined grid (fishrl-learner in GAITS mode)")
     a = ap.parse_args()
     global DPI
     DPI = a.dpi
@@ -427,10 +465,20 @@ def main():
         sys.exit(f"plot_study.py: {a.study}: no such directory")
     out = a.out or a.study
     os.makedirs(out, exist_ok=True)
+    if a.refined and not (a.gaits and os.path.isfile(a.gaits)):
+        sys.exit(f"plot_study.py: --refined {a.refined} needs --gaits, the gaits.csv of the search on that grid "
+                 f"(got {a.gaits!r})")
     runs = find_runs(a.study)
     evals = final_evals(runs, a.study)
     written = [p for p in (training_curves(runs, out, a.window), pareto_plot(evals, a.study, out, a.allow_early_stop),
                            episodes_to_positive_ct(runs, out, a.window)) if p]
+    if a.refined:
+        refined = final_evals(runs, a.study, a.refined)
+        front_check(refined, read_csv(a.gaits), a.refined)
+        p = pareto_plot(refined, a.study, out, a.allow_early_stop, a.gaits, f"pareto_{a.refined}.png",
+                        f"thrust against efficiency on {a.refined} cells per L*")
+        if p:
+            written.append(p)
     if a.pareto_bc:
         try:
             written.append(pareto_bc(evals, a.study, out, a.bin, a.allow_early_stop))
