@@ -80,3 +80,7 @@ add_test(NAME integration.scaling_bench
 set_tests_properties(integration.scaling_bench PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL ON
   PASS_REGULAR_EXPRESSION "\\| 2 \\| [0-9.]+ \\| [0-9.]+ \\| [0-9]+ \\|"
   FAIL_REGULAR_EXPRESSION "scaling.sh: ")
+# plot_study.py --refined: the finals' refinement checks against the refined gait search, on hand-made data.
+add_test(NAME integration.plot_study_refined
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_study_refined.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.plot_study_refined PROPERTIES LABELS integration TIMEOUT 120)
