@@ -269,25 +269,32 @@ class PipelineJob final : public Job {
     return best;
   }
 
-  // The search's own ranking (pareto.h): by return, among gaits that ran to the time limit.
-  std::optional<GaitResult> best_gait_row() const {
-    if (gait_dir_.empty()) return std::nullopt;
+  // The search's own ranking (pareto.h): by return, among gaits that ran to the time limit; the best n.
+  std::vector<GaitResult> best_gait_rows(size_t n) const {
+    if (gait_dir_.empty()) return {};
     const GaitsCsv g = read_gaits_csv(gait_dir_ + "/gaits.csv");
     std::vector<GaitPerformance> perf;
     for (auto& r : g.rows) perf.push_back(r.performance());
-    const auto top = best_gaits(perf, GaitRank::kReturn, 1);
-    if (top.empty()) return std::nullopt;
-    return g.rows[top.front()];
+    std::vector<GaitResult> rows;
+    for (size_t i : best_gaits(perf, GaitRank::kReturn, n)) rows.push_back(g.rows[i]);
+    return rows;
   }
 
-  // The best gait, the BC start and the PPO final at resolution x each of job.refine_factors.
+  // The best gait, the BC start and the PPO final at resolution x each of job.refine_factors, and on the
+  // finer grids the search's next best job.refine_gaits − 1 gaits too ("trig gait (rank k)"), since the
+  // ranking changes with the grid and the refined baseline is the best of them there (run_summary.cpp).
   std::unique_ptr<Job> make_refinement_evals() {
     std::vector<EvalSequenceJob::Make> evals;
     std::optional<TrigGait> gait;
     std::string gait_what = "job.gait (reference)";
+    std::vector<GaitResult> runners_up;
     if (cfg_.job().has_gait()) gait = cfg_.job().gait();
     try {
-      if (auto row = best_gait_row()) gait = row->gait.to_proto(), gait_what = row->gait.describe();
+      std::vector<GaitResult> top = best_gait_rows(cfg_.job().refine_gaits());
+      if (!top.empty()) {
+        gait = top.front().gait.to_proto(), gait_what = top.front().gait.describe();
+        runners_up.assign(top.begin() + 1, top.end());
+      }
     } catch (const std::exception& e) {
       spdlog::error("pipeline: refinement check: cannot read the gait search's results: {}", e.what());
     }
@@ -317,6 +324,12 @@ class PipelineJob final : public Job {
           return std::make_unique<GaitEvalJob>(fine, g, cb);
         });
       if (f == 1) continue;
+      for (size_t k = 0; k < runners_up.size(); ++k)
+        evals.push_back(
+            [fine, g = runners_up[k].gait.to_proto(),
+             cb = keep(fmt::format("trig gait (rank {})", k + 2), runners_up[k].gait.describe())] {
+              return std::make_unique<GaitEvalJob>(fine, g, cb);
+            });
       if (!bc.empty())
         evals.push_back([fine, bc, cb = keep("BC start", bc), n = cfg_.job().eval_episodes()] {
           return make_eval_job(fine, bc, n, cb);
@@ -360,8 +373,9 @@ class PipelineJob final : public Job {
     }
     if (!gait_dir_.empty()) {
       try {
-        if (const auto row = best_gait_row()) {
-          const GaitResult* best = &*row;
+        const std::vector<GaitResult> top = best_gait_rows(1);
+        if (!top.empty()) {
+          const GaitResult* best = &top.front();
           EvalResult e;
           e.label = "best trig gait", e.what = best->gait.describe();
           e.ret = best->ret;

@@ -22,6 +22,25 @@ const EvalResult* find(const std::vector<EvalResult>& rs, const std::string& lab
   return nullptr;
 }
 
+// The gaits of the refinement check: the training grid's best ("best trig gait") and the search's next ones
+// ("trig gait (rank k)", finer grids only).
+bool is_gait(const EvalResult& r) {
+  return r.label == "best trig gait" || r.label.rfind("trig gait (rank ", 0) == 0;
+}
+
+// The best of those gaits on grid res by return, among those that ran to the time limit (as the search
+// ranks).
+const EvalResult* best_gait_at(const std::vector<EvalResult>& rs, uint32_t res, size_t* count) {
+  const EvalResult* best = nullptr;
+  *count = 0;
+  for (auto& r : rs)
+    if (r.resolution == res && is_gait(r) && r.failed.empty()) {
+      ++*count;
+      if (r.early_stop.empty() && (!best || r.ret > best->ret)) best = &r;
+    }
+  return best;
+}
+
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream o(path, std::ios::trunc);
   o << text;
@@ -111,11 +130,16 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
                                r.early_stop.empty() ? "-" : r.early_stop)
                  : fmt::format("| {} | {} | - | - | - | - | - | - | - | {} |\n", r.label, res, r.failed);
     };
-    for (const char* label : {"best trig gait", "BC start", "PPO final"}) {
-      if (const EvalResult* r = find(results, label)) md += row(*r, f.resolution());
+    for (const char* label : {"best trig gait", "trig gait (rank ", "BC start", "PPO final"}) {
+      const bool ranks = std::string(label).back() == ' ';  // every "trig gait (rank k)", in rank order
+      auto match = [&](const EvalResult& r) {
+        return ranks ? r.label.rfind(label, 0) == 0 : r.label == label;
+      };
+      if (!ranks)
+        if (const EvalResult* r = find(results, label)) md += row(*r, f.resolution());
       for (uint32_t g : grids)
         for (auto& r : refined)
-          if (r.resolution == g && r.label == label) md += row(r, g);
+          if (r.resolution == g && match(r)) md += row(r, g);
     }
     md += "\n";
     for (uint32_t g : grids) {
@@ -138,6 +162,31 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
             metric(*pg, "ct") - metric(*gg, "ct"), metric(*pg, "eta") - metric(*gg, "eta"),
             on_front(*pg, *gg),
             gg->early_stop.empty() ? "" : fmt::format(" (the gait stopped early: {})", gg->early_stop));
+      // The search ranked its gaits on the training grid; on this one another may lead (job.refine_gaits).
+      size_t n = 0;
+      const EvalResult* bg = best_gait_at(refined, g, &n);
+      if (n < 2) continue;
+      if (!bg)
+        md +=
+            fmt::format("At {} cells per L*: every one of the search's best {} gaits stopped early.\n", g, n);
+      else if (bg->label == "best trig gait")
+        md += fmt::format(
+            "At {} cells per L*: the training grid's best gait is still the best of the search's best {} "
+            "there.\n",
+            g, n);
+      else if (pg && pg->early_stop.empty())
+        md += fmt::format(
+            "At {} cells per L*: of the search's best {} gaits, {} leads there ({}: return {:.2f}); PPO "
+            "final "
+            "against it: return {:+.2f} ({}), C_T {:+.4f}, eta {:+.4f}; {}.\n",
+            g, n, bg->label, bg->what, bg->ret, pg->ret - bg->ret,
+            pg->ret > bg->ret ? "better: survives" : "NOT better: does not survive",
+            metric(*pg, "ct") - metric(*bg, "ct"), metric(*pg, "eta") - metric(*bg, "eta"),
+            on_front(*pg, *bg));
+      else
+        md += fmt::format(
+            "At {} cells per L*: of the search's best {} gaits, {} leads there ({}: return {:.2f}).\n", g, n,
+            bg->label, bg->what, bg->ret);
     }
   }
   if (!times.empty()) {
@@ -190,21 +239,27 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
       if (r.label == "best trig gait") fine_gait = &r;
       if (r.label == "PPO final") fine_ppo = &r;
     }
+  size_t n_fine_gaits = 0;
+  const EvalResult* fine_best = fine_res ? best_gait_at(refined, fine_res, &n_fine_gaits) : nullptr;
   auto stop = [](const EvalResult* r) { return r ? (r->early_stop.empty() ? "-" : "stopped") : ""; };
   std::string csv =
       "name,alpha,beta,gait_return,gait_ct,gait_eta,bc_return,bc_ct,bc_eta,ppo_return,ppo_ct,ppo_eta,ppo_"
       "minus_gait,gait_ct_pressure,gait_eta_pressure,ppo_ct_pressure,ppo_eta_pressure,fine_resolution,"
       "fine_gait_return,fine_gait_ct,fine_gait_eta,fine_ppo_return,fine_ppo_ct,fine_ppo_eta,fine_ppo_stop,"
-      "fine_ppo_minus_gait\n";
-  csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                     cfg.name(), f.alpha(), f.beta(), ret(gait), col(gait, "ct"), col(gait, "eta"), ret(bc),
-                     col(bc, "ct"), col(bc, "eta"), ret(ppo), col(ppo, "ct"), col(ppo, "eta"),
-                     ppo && gait ? fmt::format("{}", ppo->ret - gait->ret) : "", col(gait, "ct_pressure"),
-                     col(gait, "eta_pressure"), col(ppo, "ct_pressure"), col(ppo, "eta_pressure"),
-                     fine_res ? std::to_string(fine_res) : "", ret(fine_gait), col(fine_gait, "ct"),
-                     col(fine_gait, "eta"), ret(fine_ppo), col(fine_ppo, "ct"), col(fine_ppo, "eta"),
-                     stop(fine_ppo),
-                     fine_ppo && fine_gait ? fmt::format("{}", fine_ppo->ret - fine_gait->ret) : "");
+      "fine_ppo_minus_gait,fine_best_gait,fine_best_gait_return,fine_best_gait_ct,fine_best_gait_eta,"
+      "fine_ppo_minus_best_gait\n";
+  csv += fmt::format(
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", cfg.name(), f.alpha(),
+      f.beta(), ret(gait), col(gait, "ct"), col(gait, "eta"), ret(bc), col(bc, "ct"), col(bc, "eta"),
+      ret(ppo), col(ppo, "ct"), col(ppo, "eta"), ppo && gait ? fmt::format("{}", ppo->ret - gait->ret) : "",
+      col(gait, "ct_pressure"), col(gait, "eta_pressure"), col(ppo, "ct_pressure"), col(ppo, "eta_pressure"),
+      fine_res ? std::to_string(fine_res) : "", ret(fine_gait), col(fine_gait, "ct"), col(fine_gait, "eta"),
+      ret(fine_ppo), col(fine_ppo, "ct"), col(fine_ppo, "eta"), stop(fine_ppo),
+      fine_ppo && fine_gait ? fmt::format("{}", fine_ppo->ret - fine_gait->ret) : "");
+  // The refined baseline: the best of the search's best gaits on that grid (its label names the rank).
+  csv += fmt::format("{},{},{},{},{}\n", fine_best ? fine_best->label : "", ret(fine_best),
+                     col(fine_best, "ct"), col(fine_best, "eta"),
+                     fine_ppo && fine_best ? fmt::format("{}", fine_ppo->ret - fine_best->ret) : "");
   write_file(run_dir + "/summary.csv", csv);
   return run_dir + "/summary.md";
 }

@@ -19,6 +19,10 @@ for row in "best trig gait" "BC start" "PPO final"; do
   grep -q "^| $row | -\?[0-9]" "$R/summary.md" || fail "summary.md lacks the row '$row'"
 done
 grep -q '"final_eval":{"label":"PPO final"' "$R/summary.json" || fail "summary.json lacks final_eval"
+# The refinement check runs the search's other gait on the finer grid too, and says which one leads there.
+grep -q "^| trig gait (rank 2) | 32 | -\?[0-9]" "$R/summary.md" || fail "summary.md lacks the runner-up gait at 32 cells"
+grep -q "^At 32 cells per L\*: \(the training grid's best gait is still\|of the search's best 2 gaits\)" "$R/summary.md" \
+  || fail "summary.md does not say which of the 2 gaits leads at 32 cells"
 for stage in "gait search" "BC" "PPO"; do grep -q "| $stage | [0-9]* s |" "$R/summary.md" || fail "no time for $stage"; done
 bash "$SRC/deploy/figures.sh" "$R" --bin "$BIN" || fail "figures.sh failed"
 for f in flow-ppo-final/midline.csv flow-ppo-final/vorticity_t*.png flow-best-gait/energy_per_link.csv; do

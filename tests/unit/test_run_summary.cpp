@@ -86,9 +86,62 @@ TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
       std::string::npos);
   const std::string csv = slurp(dir + "/summary.csv");
   EXPECT_NE(csv.find("fine_resolution,fine_gait_return"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",0.51,0.255,64,1900,0.45,0.225,1700,0.4,0.2,-,-200\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",0.51,0.255,64,1900,0.45,0.225,1700,0.4,0.2,-,-200,best trig gait,1900,0.45,0.225,-200\n"), std::string::npos) << csv;
   const std::string js = slurp(dir + "/summary.json");
   EXPECT_NE(js.find("\"refined\":[{\"resolution\":64,"), std::string::npos) << js;
+  fs::remove_all(dir);
+}
+
+TEST(RunSummary, OnAFinerGridTheBestOfTheSearchsTopGaitsIsTheBaseline) {
+  // The search's second gait leads at 64 cells: the final beats the training grid's best gait there but not
+  // the runner-up, and the summary says both. At 128 cells the training grid's best leads again; a gait that
+  // stops early never leads, however high its return.
+  const auto dir = (fs::temp_directory_path() / ("run-summary-top-" + std::to_string(getpid()))).string();
+  fs::create_directories(dir);
+  RunConfig cfg;
+  cfg.set_name("t");
+  cfg.mutable_env()->mutable_fish()->set_resolution(32);
+  EvalResult stopped = result("trig gait (rank 3)", 9000, 0.9, 128);
+  stopped.early_stop = "links folding", stopped.steps = 50;
+  std::vector<EvalResult> rs = {result("best trig gait", 1000, 0.3, 0),
+                                result("PPO final", 1500, 0.5, 0),
+                                result("best trig gait", 1900, 0.45, 64),
+                                result("trig gait (rank 2)", 2300, 0.6, 64),
+                                result("trig gait (rank 3)", 1200, 0.2, 64),
+                                result("PPO final", 2000, 0.4, 64),
+                                result("best trig gait", 2000, 0.5, 128),
+                                result("trig gait (rank 2)", 1800, 0.4, 128),
+                                stopped,
+                                result("PPO final", 2100, 0.55, 128)};
+  write_run_summary(dir, cfg, rs, {});
+  const std::string md = slurp(dir + "/summary.md");
+  EXPECT_NE(
+      md.find("At 64 cells per L*: PPO final against the best trig gait: return +100.00 (better: survives)"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("At 64 cells per L*: of the search's best 3 gaits, trig gait (rank 2) leads there (trig gait "
+              "(rank 2) source: return 2300.00); PPO final against it: return -300.00 (NOT better: does not "
+              "survive), C_T -0.2000, eta -0.1000; on (C_T, eta) the gait dominates it."),
+      std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("At 128 cells per L*: the training grid's best gait is still the best of the search's best 3 "
+              "there."),
+      std::string::npos)
+      << md;
+  // The ranks' rows follow the best gait's in the refinement table, grid by grid.
+  const size_t best64 = md.find("| best trig gait | 64 |"), rank2 = md.find("| trig gait (rank 2) | 64 |"),
+               bc_or_final = md.find("| PPO final | 64 |");
+  ASSERT_NE(rank2, std::string::npos) << md;
+  EXPECT_LT(best64, rank2);
+  EXPECT_LT(rank2, bc_or_final);
+  const std::string csv = slurp(dir + "/summary.csv");
+  EXPECT_NE(csv.find(",fine_best_gait,fine_best_gait_return,fine_best_gait_ct,fine_best_gait_eta,"
+                     "fine_ppo_minus_best_gait\n"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find(",-,100,trig gait (rank 2),2300,0.6,0.3,-300\n"), std::string::npos) << csv;
   fs::remove_all(dir);
 }
 
