@@ -38,14 +38,25 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-}  // namespace
-
-TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
-  const auto dir = (fs::temp_directory_path() / ("run-summary-" + std::to_string(getpid()))).string();
+// A fresh run directory for one test, and the config of a run trained on 32 cells.
+std::string fresh_dir(const std::string& tag) {
+  const auto dir = (fs::temp_directory_path() / ("run-summary-" + tag + std::to_string(getpid()))).string();
   fs::create_directories(dir);
+  return dir;
+}
+
+RunConfig config_32_cells() {
   RunConfig cfg;
   cfg.set_name("t");
   cfg.mutable_env()->mutable_fish()->set_resolution(32);
+  return cfg;
+}
+
+}  // namespace
+
+TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
+  const auto dir = fresh_dir("");
+  const RunConfig cfg = config_32_cells();
   std::vector<EvalResult> rs = {
       result("best trig gait", 1000, 0.3, 0), result("BC start", 500, 0.2, 0),
       result("PPO final", 1500, 0.5, 0),      result("best trig gait", 1900, 0.45, 64),
@@ -86,7 +97,10 @@ TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
       std::string::npos);
   const std::string csv = slurp(dir + "/summary.csv");
   EXPECT_NE(csv.find("fine_resolution,fine_gait_return"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",0.51,0.255,64,1900,0.45,0.225,1700,0.4,0.2,-,-200,best trig gait,1900,0.45,0.225,-200\n"), std::string::npos) << csv;
+  EXPECT_NE(
+      csv.find(",0.51,0.255,64,1900,0.45,0.225,1700,0.4,0.2,-,-200,best trig gait,1900,0.45,0.225,-200\n"),
+      std::string::npos)
+      << csv;
   const std::string js = slurp(dir + "/summary.json");
   EXPECT_NE(js.find("\"refined\":[{\"resolution\":64,"), std::string::npos) << js;
   fs::remove_all(dir);
@@ -96,11 +110,8 @@ TEST(RunSummary, OnAFinerGridTheBestOfTheSearchsTopGaitsIsTheBaseline) {
   // The search's second gait leads at 64 cells: the final beats the training grid's best gait there but not
   // the runner-up, and the summary says both. At 128 cells the training grid's best leads again; a gait that
   // stops early never leads, however high its return.
-  const auto dir = (fs::temp_directory_path() / ("run-summary-top-" + std::to_string(getpid()))).string();
-  fs::create_directories(dir);
-  RunConfig cfg;
-  cfg.set_name("t");
-  cfg.mutable_env()->mutable_fish()->set_resolution(32);
+  const auto dir = fresh_dir("top-");
+  const RunConfig cfg = config_32_cells();
   EvalResult stopped = result("trig gait (rank 3)", 9000, 0.9, 128);
   stopped.early_stop = "links folding", stopped.steps = 50;
   std::vector<EvalResult> rs = {result("best trig gait", 1000, 0.3, 0),
