@@ -78,6 +78,7 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
   }
   flux_.assign(std::size_t(3 * prm_.threads) * (lay_.sx + 2), 0.f);
   cfl_parts_.assign(std::size_t(prm_.threads), CflPart{});
+  load_rows_.assign(std::size_t(lay_.ny), {});
   pois_ = std::make_unique<MultiLevelPoisson>(lay_, px_, py_, mu0_[0].data(), mu0_[1].data(), p_.data(),
                                               sigma_.data(), threads_);
   pois_->band_sweeps = prm_.poisson_band_sweeps;
@@ -96,10 +97,6 @@ Flow::Flow(const FlowParams& params, std::shared_ptr<const Body> body)
 void Flow::reset_load_integrals() {
   const int n = body_ ? body_->num_parts() : 0;
   integrals_.assign(std::size_t(n), PartLoads{});
-  // loads()'s scratch, sized here so that a step does not allocate
-  step_loads_.resize(std::size_t(n));
-  load_boxes_.resize(std::size_t(n));
-  load_rows_.resize(std::size_t(n) * std::size_t(lay_.ny));
 }
 
 // One load per sub-step times its dt: ∫ ≈ Σ L_n dt_n. The projection's pressure is the sub-step's
@@ -111,9 +108,8 @@ void Flow::reset_load_integrals() {
 // displaced body rectified it into a mean thrust at no net work: C_T 1.35 at C_P 0.02, Froude efficiency
 // 65, learned by TPPO on the 16-cell grid.)
 void Flow::accumulate_loads(double dt) {
-  all_loads({0, 0}, step_loads_);
   for (std::size_t k = 0; k < integrals_.size(); ++k) {
-    const PartLoads& l = step_loads_[k];
+    const PartLoads l = loads(int(k), {0, 0});
     PartLoads& I = integrals_[k];
     I.pressure_force += dt * l.pressure_force;
     I.viscous_force += dt * l.viscous_force;

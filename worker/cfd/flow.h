@@ -179,11 +179,7 @@ class Flow {
   PartLoads loads(int part, Vec2 about) const;
   /// loads_time() = the body's time in loads(): time() − ½ last dt (LoadTime::MidStep), or time().
   double loads_time() const { return prm_.load_time == LoadTime::MidStep ? t_ - 0.5 * dt_last_ : t_; }
-  /// all_loads(about, out): out[k] = loads(k, about) for every part, the same bits, in one pass that
-  /// samples each part's distance once a cell (loads(k) alone also samples the others', to find the
-  /// nearest). The sub-steps' load integrals use it.
-  void all_loads(Vec2 about, std::vector<PartLoads>& out) const;
-  /// total_loads(about) = the sum of all_loads(about) over the parts, in part order.
+  /// total_loads(about) = the sum of loads(k, about) over all parts.
   PartLoads total_loads(Vec2 about) const;
 
   /// load_integrals()[k] = time integrals of part k's loads since the last reset, each sub-step's
@@ -245,11 +241,8 @@ class Flow {
   std::unique_ptr<MultiLevelPoisson> pois_;
   MultiLevelPoisson::Result last_pois_;
   StepTimers timers_;
-  std::vector<PartLoads> integrals_;   // sized in the constructor / set_body
-  std::vector<PartLoads> step_loads_;  // accumulate_loads(): this sub-step's all_loads
+  std::vector<PartLoads> integrals_;  // sized in the constructor / set_body
   void accumulate_loads(double dt);
-  // forces.cpp: loads of one part (only >= 0, into out[0]) or of all (only < 0, out[k])
-  void loads_pass(int only, Vec2 about, PartLoads* out) const;
   ThreadPolicy threads_;     // from prm_.threads, prm_.parallel_min_cells (parallel.h)
   std::vector<float> flux_;  // 3 row buffers per thread: convection–diffusion fluxes, the CFL pass
   struct CflPart {           // one thread's share of the CFL and health pass
@@ -257,15 +250,7 @@ class Flow {
     bool bad = false;
   };
   std::vector<CflPart> cfl_parts_;                        // one per thread
-  mutable std::vector<std::array<double, 7>> load_rows_;  // loads(): each part's row sums, part-major
-  struct CellRange {
-    int i0, i1, j0, j1;  // inclusive
-  };
-  struct LoadBox {  // a part's box grown by the deltas' reach, and its cells in the domain
-    Vec2 lo, hi;
-    CellRange cells;
-  };
-  mutable std::vector<LoadBox> load_boxes_;  // loads(): one per part
+  mutable std::vector<std::array<double, 7>> load_rows_;  // loads(): each row's partial sums
   // Index box of faces touched by the last measure (reset to fluid before the next).
   int band_i0_ = 0, band_i1_ = -1, band_j0_ = 0, band_j1_ = -1;
   bool px_, py_;

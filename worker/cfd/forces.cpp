@@ -61,92 +61,49 @@ std::array<double, kWallShearSamples> wall_shear_weights(double eps) {
 PartLoads Flow::loads(int part, Vec2 about) const {
   PartLoads out;
   if (!body_ || part < 0 || part >= body_->num_parts()) return out;
-  loads_pass(part, about, &out);
-  return out;
-}
-
-void Flow::all_loads(Vec2 about, std::vector<PartLoads>& out) const {
-  out.assign(std::size_t(body_ ? body_->num_parts() : 0), PartLoads{});
-  if (!out.empty()) loads_pass(-1, about, out.data());
-}
-
-PartLoads Flow::total_loads(Vec2 about) const {
-  PartLoads sum;
-  std::vector<PartLoads> parts;
-  all_loads(about, parts);
-  for (const PartLoads& l : parts) {
-    sum.pressure_force += l.pressure_force;
-    sum.viscous_force += l.viscous_force;
-    sum.moment += l.moment;
-    sum.power += l.power;
-    sum.pressure_power += l.pressure_power;
-  }
-  return sum;
-}
-
-// One pass for one part (only >= 0: out[0]) or for every part (only < 0: out[k]). A cell belongs to the
-// nearest part, so each part's distance is sampled once per cell, and the owner's loads are the ones added.
-// A part's cells are visited in the same order, and its rows summed in the same order, whether it is
-// computed alone or with the others, so loads(k) and all_loads()[k] are the same bits.
-void Flow::loads_pass(int only, Vec2 about, PartLoads* out) const {
   const int sx = lay_.sx;
-  const int nparts = body_->num_parts();
   const double tl = loads_time();  // the body where the step's pressure acts (LoadTime)
+  const Box b = body_->bounds_part(part, tl);
   const double eps = prm_.eps;
   const bool wall_shear = prm_.viscous_stress == ViscousStress::WallShear;
   const double d_max = wall_shear ? 1 : eps + 1;  // the outer end of the deltas, cells
-  const double m = (d_max + 1) * h_;              // cells with d < d_max lie this close to a part's box
-  // Each part's box grown by m, and its cell range in the domain (empty if it lies outside).
-  load_boxes_.resize(std::size_t(nparts));
-  CellRange visit{lay_.nx, -1, lay_.ny, -1};
-  for (int k = 0; k < nparts; ++k) {
-    LoadBox& lb = load_boxes_[std::size_t(k)];
-    const Box b = body_->bounds_part(k, tl);
-    lb.lo = {b.lo.x - m, b.lo.y - m}, lb.hi = {b.hi.x + m, b.hi.y + m};
-    lb.cells = {std::max(0, int(std::floor((lb.lo.x - prm_.origin.x) / h_))),
-                std::min(lay_.nx - 1, int(std::floor((lb.hi.x - prm_.origin.x) / h_))),
-                std::max(0, int(std::floor((lb.lo.y - prm_.origin.y) / h_))),
-                std::min(lay_.ny - 1, int(std::floor((lb.hi.y - prm_.origin.y) / h_)))};
-    if (only >= 0 && k != only) continue;
-    const CellRange& c = lb.cells;
-    if (c.i1 < c.i0 || c.j1 < c.j0) continue;
-    visit = {std::min(visit.i0, c.i0), std::max(visit.i1, c.i1), std::min(visit.j0, c.j0),
-             std::max(visit.j1, c.j1)};
-  }
-  if (visit.i1 < visit.i0 || visit.j1 < visit.j0) return;
-  const int ny = lay_.ny;
-  load_rows_.resize(std::size_t(nparts) * std::size_t(ny));
+  const double m = (d_max + 1) * h_;              // cells with d < d_max lie this close to the box
+  const int i0 = std::max(0, int(std::floor((b.lo.x - m - prm_.origin.x) / h_)));
+  const int i1 = std::min(lay_.nx - 1, int(std::floor((b.hi.x + m - prm_.origin.x) / h_)));
+  const int j0 = std::max(0, int(std::floor((b.lo.y - m - prm_.origin.y) / h_)));
+  const int j1 = std::min(lay_.ny - 1, int(std::floor((b.hi.y + m - prm_.origin.y) / h_)));
+  if (i1 < i0 || j1 < j0) return out;
+  const int nparts = body_->num_parts();
+  Box boxes[64];  // the other parts' boxes, for the nearest-part test
+  for (int o = 0; o < std::min(nparts, 64); ++o) boxes[o] = body_->bounds_part(o, tl);
   const double two_nu = 2 * nu_g_;  // 2ν_g S_g = physical stress (ν_g = ν/h, S_g = S h)
   const std::array<double, kWallShearSamples> ws = wall_shear_weights(eps);
   const float* u = u_[0].data();
   const float* v = u_[1].data();
   body_->prepare(tl);
   // Each row's sums on its own (rows in parallel, parallel.h), then the rows added in order.
-  const long work = long(visit.i1 - visit.i0 + 1) * (visit.j1 - visit.j0 + 1) * kSampleWork;
-  for_each_row(threads_, visit.j0, visit.j1 + 1, work, [&](int j, int) {
-    for (int k = 0; k < nparts; ++k) load_rows_[std::size_t(k) * ny + j] = {};
-    for (int i = visit.i0; i <= visit.i1; ++i) {
+  const long work = long(i1 - i0 + 1) * (j1 - j0 + 1) * kSampleWork;
+  for_each_row(threads_, j0, j1 + 1, work, [&](int j, int) {
+    double fpx = 0, fpy = 0, fvx = 0, fvy = 0, mz = 0, pw = 0, pwp = 0;
+    for (int i = i0; i <= i1; ++i) {
       const Vec2 x = cell_centre(i, j);
-      // The nearest part (smallest d, ties to the lower index): the parts' sums then add up exactly to the
-      // union's, and surface hidden inside another part is skipped. A part whose grown box misses x, or
-      // that is certainly beyond the deltas, cannot be nearer than one that counts.
-      int part = -1;
-      BodySample s{};
-      double dg = 0;
-      for (int k = 0; k < nparts; ++k) {
-        const LoadBox& lb = load_boxes_[std::size_t(k)];
-        if (x.x < lb.lo.x || x.x > lb.hi.x || x.y < lb.lo.y || x.y > lb.hi.y) continue;
-        if (body_->farther_than(k, x, tl, d_max * h_)) continue;
-        const BodySample sk = body_->sample_part(k, x, tl);
-        if (part < 0 || sk.d / h_ < dg) part = k, s = sk, dg = sk.d / h_;
-      }
-      if (part < 0 || (only >= 0 && part != only) || !(dg > -1 && dg < d_max)) continue;
+      if (body_->farther_than(part, x, tl, d_max * h_)) continue;  // no delta reaches it: skip the distance
+      const BodySample s = body_->sample_part(part, x, tl);
+      const double dg = s.d / h_;
+      if (!(dg > -1 && dg < d_max)) continue;
       const double w = kern(dg);                          // two-sided delta at the surface
       const double wv = wall_shear ? w : kern(dg - eps);  // band edge: one-cell delta at its outer edge
-      if (w <= 0 && wv <= 0) continue;
-      std::array<double, 7>& row = load_rows_[std::size_t(part) * ny + j];
-      double &fpx = row[0], &fpy = row[1], &fvx = row[2], &fvy = row[3], &mz = row[4], &pw = row[5],
-             &pwp = row[6];
+      // The cell belongs to the nearest part (smallest d, ties to the lower index): the parts'
+      // sums then add up exactly to the union's, and surface hidden inside another part is skipped.
+      bool mine = true;
+      for (int o = 0; o < nparts && mine; ++o) {
+        if (o == part) continue;
+        const Box bo = o < 64 ? boxes[o] : body_->bounds_part(o, tl);
+        if (x.x < bo.lo.x - m || x.x > bo.hi.x + m || x.y < bo.lo.y - m || x.y > bo.hi.y + m) continue;
+        const double dog = body_->sample_part(o, x, tl).d / h_;
+        mine = o < part ? dog > dg : dog >= dg;
+      }
+      if (!mine || (w <= 0 && wv <= 0)) continue;
       const int k = lay_.cell(i, j);
       const double p = p_[k];
       const double wh = w * h_;
@@ -181,21 +138,31 @@ void Flow::loads_pass(int only, Vec2 about, PartLoads* out) const {
       }
       pwp -= dot(dFp, s.V);
     }
+    load_rows_[j] = {fpx, fpy, fvx, fvy, mz, pw, pwp};
   });
-  for (int k = 0; k < nparts; ++k) {
-    if (only >= 0 && k != only) continue;
-    const CellRange& c = load_boxes_[std::size_t(k)].cells;
-    if (c.i1 < c.i0 || c.j1 < c.j0) continue;
-    std::array<double, 7> sum{};
-    for (int j = c.j0; j <= c.j1; ++j)
-      for (int q = 0; q < 7; ++q) sum[q] += load_rows_[std::size_t(k) * ny + j][q];
-    PartLoads& o = out[only >= 0 ? 0 : k];
-    o.pressure_force = {sum[0], sum[1]};
-    o.viscous_force = {sum[2], sum[3]};
-    o.moment = sum[4];
-    o.power = sum[5];
-    o.pressure_power = sum[6];
+  std::array<double, 7> sum{};
+  for (int j = j0; j <= j1; ++j)
+    for (int c = 0; c < 7; ++c) sum[c] += load_rows_[j][c];
+  out.pressure_force = {sum[0], sum[1]};
+  out.viscous_force = {sum[2], sum[3]};
+  out.moment = sum[4];
+  out.power = sum[5];
+  out.pressure_power = sum[6];
+  return out;
+}
+
+PartLoads Flow::total_loads(Vec2 about) const {
+  PartLoads sum;
+  if (!body_) return sum;
+  for (int k = 0; k < body_->num_parts(); ++k) {
+    const PartLoads l = loads(k, about);
+    sum.pressure_force += l.pressure_force;
+    sum.viscous_force += l.viscous_force;
+    sum.moment += l.moment;
+    sum.power += l.power;
+    sum.pressure_power += l.pressure_power;
   }
+  return sum;
 }
 
 }  // namespace fishrl::cfd

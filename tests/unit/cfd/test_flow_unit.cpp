@@ -456,51 +456,6 @@ TEST(Flow, PartLoadsOfAStraightThreeLinkFoilAddUpToTheWholeFoil) {
   EXPECT_GT(w.force().y, 0);  // rotated by −2°: trailing edge down, nose-up incidence, lift +y
 }
 
-TEST(Flow, AllPartsLoadsInOnePassAreTheSameBitsAsEachPartAlone) {
-  // A bent three-link foil: the links overlap at the joints, where a cell belongs to the nearest link, and
-  // their grown boxes overlap over a wide area. all_loads() samples each link once a cell; loads(k) alone
-  // also samples the others. The two must agree to the bit, with either viscous stress and on two threads.
-  for (const ViscousStress vs : {ViscousStress::WallShear, ViscousStress::BandEdge})
-    for (const int threads : {1, 2}) {
-      FlowParams p;
-      p.nx = 128, p.ny = 64;
-      p.cells_per_length = 32;
-      p.nu = 1.0 / 1000;
-      p.viscous_stress = vs;
-      p.threads = threads, p.parallel_min_cells = 0;
-      auto links = std::make_shared<RigidBody>();
-      const double bend[3] = {0.3, -0.2, 0.5};  // each link's angle, rad: a kinked chain
-      Vec2 x0{1.0, 1.0};
-      for (int i = 0; i < 3; ++i) {
-        auto m = std::make_shared<HarmonicMotion>();
-        m->pivot0 = x0, m->angle0 = bend[i];
-        links->add(std::make_shared<NacaFoil>(1.0, 0.12, i / 3.0, 0.0, 0.4, i / 3.0, (i + 1) / 3.0), m);
-        x0 = x0 + rotate(Vec2{1 / 3.0, 0.0}, bend[i]);
-      }
-      Flow f(p, links);
-      ASSERT_EQ(f.advance_to(0.2), FlowStatus::Ok);
-      std::vector<PartLoads> all;
-      f.all_loads({1.2, 1.1}, all);
-      ASSERT_EQ(all.size(), 3u);
-      PartLoads sum;
-      for (int k = 0; k < 3; ++k) {
-        const PartLoads one = f.loads(k, {1.2, 1.1});
-        EXPECT_EQ(all[k].pressure_force.x, one.pressure_force.x) << k;
-        EXPECT_EQ(all[k].pressure_force.y, one.pressure_force.y) << k;
-        EXPECT_EQ(all[k].viscous_force.x, one.viscous_force.x) << k;
-        EXPECT_EQ(all[k].viscous_force.y, one.viscous_force.y) << k;
-        EXPECT_EQ(all[k].moment, one.moment) << k;
-        EXPECT_EQ(all[k].power, one.power) << k;
-        EXPECT_EQ(all[k].pressure_power, one.pressure_power) << k;
-        EXPECT_NE(one.pressure_force.x, 0.0) << k;  // every link carries a load
-        sum.pressure_force += one.pressure_force, sum.moment += one.moment;
-      }
-      const PartLoads total = f.total_loads({1.2, 1.1});
-      EXPECT_EQ(total.pressure_force.x, sum.pressure_force.x);
-      EXPECT_EQ(total.moment, sum.moment);
-    }
-}
-
 namespace {
 // Largest mirror defect about the centre line y = W/2 of the velocity (u even, v odd) and the pressure.
 double mirror_defect(const Flow& f) {
