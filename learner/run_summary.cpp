@@ -174,19 +174,19 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
             "At {} cells per L*: the training grid's best gait is still the best of the search's best {} "
             "there.\n",
             g, n);
-      else if (pg && pg->early_stop.empty())
+      else {
         md += fmt::format(
-            "At {} cells per L*: of the search's best {} gaits, {} leads there ({}: return {:.2f}); PPO "
-            "final "
-            "against it: return {:+.2f} ({}), C_T {:+.4f}, eta {:+.4f}; {}.\n",
-            g, n, bg->label, bg->what, bg->ret, pg->ret - bg->ret,
-            pg->ret > bg->ret ? "better: survives" : "NOT better: does not survive",
-            metric(*pg, "ct") - metric(*bg, "ct"), metric(*pg, "eta") - metric(*bg, "eta"),
-            on_front(*pg, *bg));
-      else
-        md += fmt::format(
-            "At {} cells per L*: of the search's best {} gaits, {} leads there ({}: return {:.2f}).\n", g, n,
+            "At {} cells per L*: of the search's best {} gaits, {} leads there ({}: return {:.2f})", g, n,
             bg->label, bg->what, bg->ret);
+        md +=
+            pg && pg->early_stop.empty()
+                ? fmt::format("; PPO final against it: return {:+.2f} ({}), C_T {:+.4f}, eta {:+.4f}; {}.\n",
+                              pg->ret - bg->ret,
+                              pg->ret > bg->ret ? "better: survives" : "NOT better: does not survive",
+                              metric(*pg, "ct") - metric(*bg, "ct"), metric(*pg, "eta") - metric(*bg, "eta"),
+                              on_front(*pg, *bg))
+                : std::string(".\n");
+      }
     }
   }
   if (!times.empty()) {
