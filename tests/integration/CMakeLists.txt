@@ -80,6 +80,14 @@ add_test(NAME integration.scaling_bench
 set_tests_properties(integration.scaling_bench PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL ON
   PASS_REGULAR_EXPRESSION "\\| 2 \\| [0-9.]+ \\| [0-9.]+ \\| [0-9]+ \\|"
   FAIL_REGULAR_EXPRESSION "scaling.sh: ")
+# fishrl-bench machine: every probe prints a figure (their values are the machine's, not a test's), and a
+# thread count it cannot compare with one is refused by name.
+add_test(NAME integration.bench_machine COMMAND ${CMAKE_BINARY_DIR}/bin/fishrl-bench machine --threads 2)
+set_tests_properties(integration.bench_machine PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL ON
+  PASS_REGULAR_EXPRESSION "fork\\+join [0-9.]+ us a region, barrier [0-9.]+ us; compute speed-up [0-9.]+x.*triad 3 x 64 MB: [0-9.]+ GB/s")
+add_test(NAME integration.bench_machine_bad_threads COMMAND ${CMAKE_BINARY_DIR}/bin/fishrl-bench machine --threads 1)
+set_tests_properties(integration.bench_machine_bad_threads PROPERTIES LABELS integration TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "--threads must be 2..256 \\(got 1\\)")
 # plot_study.py --refined: the finals' refinement checks against the refined gait search, on hand-made data.
 add_test(NAME integration.plot_study_refined
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_study_refined.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})

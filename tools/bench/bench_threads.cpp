@@ -4,8 +4,9 @@
 // (dt 0.01) of the 1.5 Hz thrust gait after W untimed ones, K times each, alternating 1 and N. Prints wall
 // ms per control step, wall ns per cell-substep, V-cycles per substep, the CFD split, the speed-up over one
 // thread (best of the K runs of each), and whether the N-thread episode ended bit-identical to the
-// one-thread episode (velocity, pressure, reward, metrics). Wall time: a threaded run's CPU time says
-// nothing of its speed, so measure on an otherwise idle machine.
+// one-thread episode (velocity, pressure, reward, metrics). Then this machine's probe (machine_probe.h) and
+// what the N-thread episode's OpenMP regions and barriers cost at its prices. Wall time: a threaded run's
+// CPU time says nothing of its speed, so measure on an otherwise idle machine.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -18,17 +19,19 @@
 #include "acting_policy.h"
 #include "bench.h"
 #include "fish/fish_env.h"
+#include "machine_probe.h"
 #include "thrust_gait.h"
 
 namespace {
 using namespace fishrl;
 
 struct Episode {
-  double wall_s = 0;       // the timed control steps
-  int timed = 0;           // how many (S unless the episode stopped early)
-  long substeps = 0;       // CFD sub-steps in them
-  cfd::StepTimers timers;  // the flow's split over them
-  double ret = 0;          // reward over every step, warm-up included
+  double wall_s = 0;         // the timed control steps
+  int timed = 0;             // how many (S unless the episode stopped early)
+  long substeps = 0;         // CFD sub-steps in them
+  cfd::StepTimers timers;    // the flow's split over them
+  cfd::ParallelCounts sync;  // OpenMP regions and barriers entered in them
+  double ret = 0;            // reward over every step, warm-up included
   std::map<std::string, double> metrics;
   cfd::Flow::Snapshot end;  // the flow after the last step
   const char* spin_up = "";
@@ -45,9 +48,11 @@ Episode run(int res, const EnvRuntime& runtime, int warmup, int steps) {
   const std::vector<float> low(4, -fish::kMaxDelta), high(4, fish::kMaxDelta);
   auto gait = make_trig_gait(bench::thrust_gait(), 4, low, high);
   cfd::StepTimers t0 = env.flow().timers();
+  cfd::ParallelCounts c0 = cfd::parallel_counts();
   auto w0 = std::chrono::steady_clock::now();
   for (int n = 0; n < warmup + steps; ++n) {
-    if (n == warmup) t0 = env.flow().timers(), w0 = std::chrono::steady_clock::now();
+    if (n == warmup)
+      t0 = env.flow().timers(), c0 = cfd::parallel_counts(), w0 = std::chrono::steady_clock::now();
     const auto r = env.step(gait->act(obs, uint32_t(n), n * env.control_dt()).action);
     e.ret += r.reward;
     e.timed += n >= warmup;
@@ -55,6 +60,8 @@ Episode run(int res, const EnvRuntime& runtime, int warmup, int steps) {
     if (r.terminated) break;
   }
   e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  const cfd::ParallelCounts c1 = cfd::parallel_counts();
+  e.sync = {c1.regions - c0.regions, c1.barriers - c0.barriers};
   const cfd::StepTimers& t = env.flow().timers();
   e.substeps = t.steps - t0.steps;
   e.timers.measure_ns = t.measure_ns - t0.measure_ns;
@@ -148,6 +155,22 @@ FISHRL_BENCH(
       "more)\n");
   std::printf("%d threads bit-identical to 1 thread (u, v, p, return, metrics): %s\n", threads,
               same ? "yes" : "NO");
+  if (threads > 1) {
+    // The machine's share: what the regions and barriers cost here, and what its loops gain from N threads.
+    const bench::MachineProbe probe = bench::probe_machine(threads);
+    bench::print_probe(probe, stdout);
+    const Episode& e = best[threads];
+    const double per_step = 1.0 / std::max(1, e.timed);
+    const double sync_ms =
+        1e-3 * per_step *
+        (double(e.sync.regions) * probe.fork_join_us + double(e.sync.barriers) * probe.barrier_us);
+    const double ms = 1e3 * e.wall_s * per_step;
+    std::printf(
+        "sync on %d threads: %.0f regions and %.0f barriers a control step x this machine's costs = %.2f ms "
+        "(%.0f %% of the step); speed-up without it %.2fx, against the bandwidth-bound triad's %.2fx\n",
+        threads, double(e.sync.regions) * per_step, double(e.sync.barriers) * per_step, sync_ms,
+        100 * sync_ms / ms, base_ms / std::max(1e-9, ms - sync_ms), probe.level0.gbs_n / probe.level0.gbs_1);
+  }
   std::printf("target: speed-up >= 1.7 on 2 cores at 96 cells\n");
   return same ? 0 : 1;
 }

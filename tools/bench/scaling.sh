@@ -5,7 +5,8 @@
 # measure episodes only. Every row is its own run of the same job; the ratio is against the 1-worker row of
 # the same round. The rounds run 1..W workers in turn, K times, so that a drift of the host's speed over
 # minutes (13 % between invocations on the shared VM) falls on both sides of a ratio; the last table gives each
-# worker count's median over the rounds. Needs the cores to itself: stop other work first.
+# worker count's median over the rounds, and fishrl-bench machine then prints what the machine allows W threads
+# (fork and join, compute and bandwidth speed-ups). Needs the cores to itself: stop other work first.
 #   tools/bench/scaling.sh [--bin DIR] [--resolution R] [--episodes-per-worker E] [--workers W] [--rounds K]
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
@@ -21,7 +22,7 @@ while (($#)); do
     --episodes-per-worker) EPW=$2; shift 2 ;;
     --workers) WMAX=$2; shift 2 ;;
     --rounds) ROUNDS=$2; shift 2 ;;
-    -h|--help) sed -n 2,9p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,10p "$0"; exit 0 ;;
     *) echo "scaling.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -147,3 +148,9 @@ for w in $(seq "$WMAX"); do
   printf "| %d | %.2f | %s| %s |\n" "$w" "$(median <<<"${ratios[$w]}")" "${ratios[$w]}" "$(median <<<"${cpus[$w]}")"
 done
 echo "(R = $RES cells per L*, 200-step episodes of one trig gait; each worker's rate from its first finished episode to its last, summed over the workers)"
+# What the machine allows W processes: two threads share the memory path and the cores as two workers do, so
+# the triad's speed-up is the ceiling a bandwidth-bound episode meets here (docs/service.md, points 3 and 5).
+if ((WMAX >= 2)) && [[ -x "$BIN/fishrl-bench" ]]; then
+  echo
+  "$BIN/fishrl-bench" machine --threads "$WMAX"
+fi

@@ -9,6 +9,7 @@ add_library(fishrl_cfd STATIC
   blend.cpp
   boundary.cpp
   multigrid.cpp
+  parallel.cpp
   projection.cpp
   flow.cpp
   flow_snapshot.cpp

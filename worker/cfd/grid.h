@@ -44,6 +44,16 @@ struct ThreadPolicy {
   long min_cells = 8192;  ///< a loop over fewer cells stays on the calling thread (a fork and join cost ~µs)
 };
 
+/// What the solvers of this process have spent on synchronisation so far: OpenMP regions entered (each a
+/// fork and a join) and barriers inside them. A one-thread solver enters none. fishrl-bench threads
+/// multiplies them by this machine's measured cost of each, to tell the hardware's share of a speed-up from
+/// the code's.
+struct ParallelCounts {
+  long regions = 0;
+  long barriers = 0;
+};
+ParallelCounts parallel_counts();
+
 /// Index arithmetic of one grid level.
 struct Layout {
   int nx = 0, ny = 0;  ///< interior cells

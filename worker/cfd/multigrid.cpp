@@ -248,6 +248,8 @@ void MultiLevelPoissonT<T>::smooth(Level& lv, int sweeps, const CellBox& box) {
       }
     return;
   }
+  count_region();
+  count_barriers(long(sweeps) * 2 * (px_ || py_ ? 3 : 2));  // two a colour pass, and the single's own
 #pragma omp parallel num_threads(team)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();

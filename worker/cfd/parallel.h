@@ -15,10 +15,17 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 
 #include "cfd/grid.h"
 
 namespace fishrl::cfd {
+
+/// The process's counts behind parallel_counts() (parallel.cpp). Relaxed increments: a region costs µs,
+/// an uncontended increment ns.
+extern std::atomic<long> g_parallel_regions, g_parallel_barriers;
+inline void count_region() { g_parallel_regions.fetch_add(1, std::memory_order_relaxed); }
+inline void count_barriers(long n) { g_parallel_barriers.fetch_add(n, std::memory_order_relaxed); }
 
 /// A body sample (signed distance to a NACA section, its normal) costs about as much as this many cells of
 /// a stencil loop: body loops pass rows x columns x kSampleWork as their work.
@@ -50,6 +57,7 @@ void for_rows(const ThreadPolicy& policy, int j0, int j1, long work, F&& fn) {
     run_body(fn, j0, j1, 0);
     return;
   }
+  count_region();
 #pragma omp parallel num_threads(team)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -67,6 +75,8 @@ void for_each_row(const ThreadPolicy& policy, int j0, int j1, long work, F&& fn)
     for (int j = j0; j < j1; ++j) run_body(fn, j, 0);
     return;
   }
+  count_region();
+  count_barriers(1);  // the loop's own, before the join
 #pragma omp parallel num_threads(team)
   {
     const int t = omp_get_thread_num();

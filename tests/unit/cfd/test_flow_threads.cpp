@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cfd/flow.h"
+#include "cfd/parallel.h"
 
 using namespace fishrl::cfd;
 
@@ -211,4 +212,49 @@ TEST(FlowThreads, BadThreadCountsAreRefused) {
     p.threads = n;
     EXPECT_THROW(Flow f(p), std::invalid_argument) << n;
   }
+}
+
+TEST(FlowThreads, OneThreadNeverEntersOpenMpAndTwoCountTheirRegionsAndBarriers) {
+  // parallel.h's promise (a one-thread solver runs every loop on the calling thread, outside OpenMP) and the
+  // counts fishrl-bench threads prices with this machine's fork, join and barrier costs.
+  FlowParams p = channel();
+  p.parallel_min_cells = 0;
+  p.threads = 1;
+  Flow one(p, three_part_foil());
+  const ParallelCounts before = parallel_counts();
+  ASSERT_EQ(one.step(one.cfl_dt()), FlowStatus::Ok);
+  const ParallelCounts after_one = parallel_counts();
+  EXPECT_EQ(after_one.regions, before.regions);
+  EXPECT_EQ(after_one.barriers, before.barriers);
+
+  p.threads = 2;
+  Flow two(p, three_part_foil());
+  const ParallelCounts built = parallel_counts();
+  ASSERT_EQ(two.step(two.cfl_dt()), FlowStatus::Ok);
+  const ParallelCounts after_two = parallel_counts();
+  // Every stencil pass of a step is a region: far more than ten; the smoother's colour passes add barriers.
+  EXPECT_GT(after_two.regions - built.regions, 10);
+  EXPECT_GT(after_two.barriers - built.barriers, after_two.regions - built.regions);
+}
+
+TEST(FlowThreads, EachRowLoopOnATeamIsOneRegionAndASmallOneNone) {
+  const ThreadPolicy two{2, 100};
+  auto counts = [] { return parallel_counts(); };
+  std::vector<int> rows(64, 0);
+  ParallelCounts c0 = counts();
+  for_rows(two, 0, 64, 64 * 1000, [&](int ja, int jb, int) {
+    for (int j = ja; j < jb; ++j) rows[j] += 1;
+  });
+  ParallelCounts c1 = counts();
+  EXPECT_EQ(c1.regions - c0.regions, 1);
+  EXPECT_EQ(c1.barriers - c0.barriers, 0);
+  for_each_row(two, 0, 64, 64 * 1000, [&](int j, int) { rows[j] += 1; });
+  ParallelCounts c2 = counts();
+  EXPECT_EQ(c2.regions - c1.regions, 1);
+  EXPECT_EQ(c2.barriers - c1.barriers, 1);  // the dynamic loop's own
+  for_rows(two, 0, 64, 99, [&](int ja, int jb, int) {  // below min_cells: the calling thread
+    for (int j = ja; j < jb; ++j) rows[j] += 1;
+  });
+  EXPECT_EQ(counts().regions, c2.regions);
+  for (int j = 0; j < 64; ++j) EXPECT_EQ(rows[j], 3) << "row " << j;
 }
