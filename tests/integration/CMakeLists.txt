@@ -88,6 +88,11 @@ set_tests_properties(integration.bench_machine PROPERTIES LABELS integration TIM
 add_test(NAME integration.bench_machine_bad_threads COMMAND ${CMAKE_BINARY_DIR}/bin/fishrl-bench machine --threads 1)
 set_tests_properties(integration.bench_machine_bad_threads PROPERTIES LABELS integration TIMEOUT 30
   PASS_REGULAR_EXPRESSION "--threads must be 2..256 \\(got 1\\)")
+# obs_convergence.py: the relative rms difference of observations between grids, on hand-made episodes.
+add_test(NAME integration.obs_convergence
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/obs_convergence.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.obs_convergence PROPERTIES LABELS integration TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "obs_convergence: ok")
 # plot_study.py --refined: the finals' refinement checks against the refined gait search, on hand-made data.
 add_test(NAME integration.plot_study_refined
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_study_refined.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
