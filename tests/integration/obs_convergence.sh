@@ -2,12 +2,8 @@
 # tools/plots/obs_convergence.py on hand-made episodes whose answer is known: the first observation equal on both
 # grids, the second 10 % larger on the coarse one (relative rms difference 0.100 exactly), the start-up steps
 # (different on purpose) left out by --skip; then a cut CSV and a single file are refused by name.
-set -euo pipefail
 SRC=$1
-WORK=$(mktemp -d /tmp/fishrl-obsconv.XXXXXX)
-trap 'rm -rf "$WORK"' EXIT
-fail() { echo "FAIL: $*"; echo "== output"; cat "$WORK/out.txt" 2>/dev/null; exit 1; }
-PY=/usr/bin/python3
+source "$(dirname "$0")/python_lib.sh"
 write() {  # write FILE SCALE: 60 steps, obs_0 = sin t, obs_1 = SCALE * 2 cos t; the first 10 steps are noise
   "$PY" - "$1" "$2" <<'PYEOF'
 import math, sys

@@ -2,12 +2,8 @@
 # plot_study.py --refined R --gaits CSV on a hand-made study whose answer is known: three gaits on the refined
 # grid, three runs whose refinement checks beat, tie into and fall behind that front, one that makes drag, and
 # one run without a check at R (left out). Needs Debian's python3-matplotlib (deploy/setup.sh installs it).
-set -euo pipefail
 SRC=$2
-WORK=$(mktemp -d /tmp/fishrl-plot.XXXXXX)
-trap 'rm -rf "$WORK"' EXIT
-fail() { echo "FAIL: $*"; echo "== output"; cat "$WORK/out.txt" 2>/dev/null; exit 1; }
-PY=/usr/bin/python3
+source "$(dirname "$0")/python_lib.sh"
 "$PY" -c "import matplotlib" 2>/dev/null || fail "needs python3-matplotlib (apt install python3-matplotlib)"
 cat >"$WORK/gaits96.csv" <<'CSV'
 index,A1,A2,A3,A4,omega,p1,p2,p3,p4,ct,cl,cp,eta,st,return,steps,early_stop,episode_id
