@@ -44,6 +44,7 @@ add_library(fishrl_learner_lib STATIC
   trajectory_convert.cpp
   ppo_job.cpp
   eval_job.cpp
+  eval_sequence.cpp
   bc_job.cpp
   pipeline_job.cpp)
 target_include_directories(fishrl_learner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -12,6 +12,7 @@
 #include "checkpoint.h"
 #include "episode_specs.h"
 #include "eval_job.h"
+#include "eval_sequence.h"
 #include "gaits_csv.h"
 #include "gaits_job.h"
 #include "pareto.h"
@@ -80,42 +81,6 @@ class GaitEvalJob final : public Job {
   uint64_t episode_ = 0;
   std::vector<wire::EpisodeSummary> results_;
   std::string failure_;
-};
-
-// Deterministic evaluations of several checkpoints, one after another (each its own weights version).
-class EvalSequenceJob final : public Job {
- public:
-  using Make = std::function<std::unique_ptr<Job>()>;
-  explicit EvalSequenceJob(std::vector<Make> evals) : evals_(std::move(evals)) {}
-  std::string name() const override { return "eval-sequence"; }
-  void poll(LeaseTable& table, double now_s) override {
-    if (cur_ && cur_->done()) cur_->on_shutdown(), cur_.reset();
-    if (!cur_ && next_ < evals_.size()) cur_ = evals_[next_++]();
-    if (cur_) cur_->poll(table, now_s);
-  }
-  void on_episode(CompletedEpisode&& ep) override {
-    if (cur_) cur_->on_episode(std::move(ep));
-  }
-  // Each evaluation reports its own failure through its callback; the sequence goes on to the next.
-  void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override {
-    ++abandoned_;
-    if (cur_) cur_->on_abandoned(spec, reason);
-  }
-  bool done() const override { return next_ == evals_.size() && (!cur_ || cur_->done()); }
-  const wire::Weights* weights(uint64_t v) const override { return cur_ ? cur_->weights(v) : nullptr; }
-  uint64_t latest_weights_version() const override { return cur_ ? cur_->latest_weights_version() : 0; }
-  std::string status(double) const override {
-    return fmt::format("evaluating {}/{}{}", next_, evals_.size(), abandoned_note(abandoned_));
-  }
-  void on_shutdown() override {
-    if (cur_) cur_->on_shutdown(), cur_.reset();
-  }
-
- private:
-  std::vector<Make> evals_;
-  size_t next_ = 0;
-  uint64_t abandoned_ = 0;
-  std::unique_ptr<Job> cur_;
 };
 
 class PipelineJob final : public Job {
@@ -247,13 +212,13 @@ class PipelineJob final : public Job {
     }
     std::sort(cks.begin(), cks.end());
     last_ckpt_ = ppo::latest_checkpoint(run_dir_);
-    std::vector<EvalSequenceJob::Make> evals;
+    std::vector<EvalSequenceJob::Eval> evals;
     for (const auto& ck : cks)
-      evals.push_back([this, ck] {
+      evals.push_back({[this, ck] {
         return make_eval_job(cfg_, ck, cfg_.job().eval_episodes(), [this, ck](auto& eps, auto& failure) {
           ppo_evals_.push_back(from_summary("PPO", ck, eps, failure));
         });
-      });
+      }});
     return std::make_unique<EvalSequenceJob>(std::move(evals));
   }
 
@@ -284,7 +249,7 @@ class PipelineJob final : public Job {
   // finer grids the search's next best job.refine_gaits − 1 gaits too ("trig gait (rank k)"), since the
   // ranking changes with the grid and the refined baseline is the best of them there (run_summary.cpp).
   std::unique_ptr<Job> make_refinement_evals() {
-    std::vector<EvalSequenceJob::Make> evals;
+    std::vector<EvalSequenceJob::Eval> evals;
     std::optional<TrigGait> gait;
     std::string gait_what = "job.gait (reference)";
     std::vector<GaitResult> runners_up;
@@ -320,23 +285,25 @@ class PipelineJob final : public Job {
         };
       };
       if (gait)
-        evals.push_back([fine, g = *gait, cb = keep("best trig gait", gait_what)] {
-          return std::make_unique<GaitEvalJob>(fine, g, cb);
-        });
+        evals.push_back({[fine, g = *gait, cb = keep("best trig gait", gait_what)] {
+                           return std::make_unique<GaitEvalJob>(fine, g, cb);
+                         },
+                         false});
       if (f == 1) continue;
       for (size_t k = 0; k < runners_up.size(); ++k)
         evals.push_back(
-            [fine, g = runners_up[k].gait.to_proto(),
-             cb = keep(fmt::format("trig gait (rank {})", k + 2), runners_up[k].gait.describe())] {
-              return std::make_unique<GaitEvalJob>(fine, g, cb);
-            });
+            {[fine, g = runners_up[k].gait.to_proto(),
+              cb = keep(fmt::format("trig gait (rank {})", k + 2), runners_up[k].gait.describe())] {
+               return std::make_unique<GaitEvalJob>(fine, g, cb);
+             },
+             false});
       if (!bc.empty())
-        evals.push_back([fine, bc, cb = keep("BC start", bc), n = cfg_.job().eval_episodes()] {
+        evals.push_back({[fine, bc, cb = keep("BC start", bc), n = cfg_.job().eval_episodes()] {
           return make_eval_job(fine, bc, n, cb);
-        });
+        }});
       if (final)
-        evals.push_back([fine, ck = final->what, cb = keep("PPO final", final->what),
-                         n = cfg_.job().eval_episodes()] { return make_eval_job(fine, ck, n, cb); });
+        evals.push_back({[fine, ck = final->what, cb = keep("PPO final", final->what),
+                          n = cfg_.job().eval_episodes()] { return make_eval_job(fine, ck, n, cb); }});
     }
     return std::make_unique<EvalSequenceJob>(std::move(evals));
   }

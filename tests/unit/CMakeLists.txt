@@ -32,6 +32,7 @@ fishrl_test(test_eval_report SOURCES test_eval_report.cpp LIBS fishrl_service nl
 fishrl_test(test_episode_specs SOURCES test_episode_specs.cpp LIBS fishrl_service LABEL unit)
 fishrl_test(test_refined_config SOURCES test_refined_config.cpp LIBS fishrl_service LABEL unit)
 fishrl_test(test_job_abandon SOURCES test_job_abandon.cpp LIBS fishrl_learner_lib LABEL unit)
+fishrl_test(test_eval_sequence SOURCES test_eval_sequence.cpp LIBS fishrl_learner_lib LABEL unit)
 fishrl_test(test_worker_network SOURCES test_worker_network.cpp LIBS fishrl_common LABEL unit)
 fishrl_test(test_worker_status SOURCES test_worker_status.cpp LIBS fishrl_worker_lib LABEL unit)
 fishrl_test(test_run_dir_guard SOURCES test_run_dir_guard.cpp LIBS fishrl_service LABEL unit)
