@@ -251,7 +251,7 @@ TEST(FlowThreads, EachRowLoopOnATeamIsOneRegionAndASmallOneNone) {
   for_each_row(two, 0, 64, 64 * 1000, [&](int j, int) { rows[j] += 1; });
   ParallelCounts c2 = counts();
   EXPECT_EQ(c2.regions - c1.regions, 1);
-  EXPECT_EQ(c2.barriers - c1.barriers, 1);  // the dynamic loop's own
+  EXPECT_EQ(c2.barriers - c1.barriers, 1);             // the dynamic loop's own
   for_rows(two, 0, 64, 99, [&](int ja, int jb, int) {  // below min_cells: the calling thread
     for (int j = ja; j < jb; ++j) rows[j] += 1;
   });
