@@ -66,3 +66,27 @@ for name in ptppo-20 pref-thrust pref-efficiency; do
   grep -q 'keep_best: 1$' "$R48/$name-best1.pbtxt" || { echo "make-study-configs: $name-best1: edit failed" >&2; exit 1; }
 done
 echo "make-study-configs: wrote $(ls "$R48"/*.pbtxt | wc -l) configs in $R48"
+# Trained on the paper's grid (96 cells per L*, checked at 192): at 48 cells the 13 pressures are a third off
+# their 96-cell values, so a pressure-reading policy cannot be judged there (docs/pipeline.md, "Pressure
+# observations on the training grid"). PTPPO-20 and PTPPO-7 with the 48-cell study's budget (about 75 min a run
+# on 2 cores); the best-gait PTPPO-20 with the 60k steps it was run with in session 17.
+R96=$HERE/../study-96
+mkdir -p "$R96"
+for name in ptppo-20 ptppo-7; do
+  {
+    echo "# 96 cells per L* (the paper's training grid; refinement check at 192): $(sed -n 1s/^#\ //p "$HERE/$name.pbtxt")"
+    echo "# Written by deploy/configs/study/make-study-configs.sh from ../study/$name.pbtxt; run with deploy/run-study.sh."
+    sed -e '/^#/d' -e 's/resolution: 32 /resolution: 96 /' "$HERE/$name.pbtxt"
+  } >"$R96/$name.pbtxt"
+  grep -q 'resolution: 96 ' "$R96/$name.pbtxt" || { echo "make-study-configs: $name (96): edit failed" >&2; exit 1; }
+done
+{
+  echo "# 96 cells per L* (the paper's training grid; refinement check at 192): $(sed -n 1s/^#\ //p "$HERE/ptppo-20.pbtxt"), with BC on the best gait only (keep_best 1)"
+  echo "# Written by deploy/configs/study/make-study-configs.sh from ../study/ptppo-20.pbtxt; run with deploy/run-study.sh."
+  sed -e '/^#/d' -e 's/resolution: 32 /resolution: 96 /' -e 's/^name: .*/name: "ptppo-20-best1"/' \
+    -e 's/keep_best: 8/keep_best: 1/' \
+    -e 's/^  total_steps: 150000/  total_steps: 60000  # 300 episodes: the budget of session 17'"'"'s runs (the others: 150000)/' \
+    "$HERE/ptppo-20.pbtxt"
+} >"$R96/ptppo-20-best1.pbtxt"
+grep -q 'total_steps: 60000' "$R96/ptppo-20-best1.pbtxt" || { echo "make-study-configs: ptppo-20-best1 (96): edit failed" >&2; exit 1; }
+echo "make-study-configs: wrote $(ls "$R96"/*.pbtxt | wc -l) configs in $R96"
