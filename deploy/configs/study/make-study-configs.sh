@@ -40,29 +40,33 @@ variant tppo-20-ep1 "TPPO-20 with the paper's cadence: one PPO update after ever
   -e 's/^  freeze_obs_norm: true/  freeze_obs_norm: false/' -e "$cadence" \
   -e 's/^learner { checkpoint_every: 5 /learner { max_policy_lag: 1 checkpoint_every: 50 /' -e 's/^  eval_episodes: 1/  eval_episodes: 1\n  pipeline_bc: false/'
 echo "make-study-configs: wrote $(ls "$HERE"/*.pbtxt | wc -l) configs in $HERE"
+# at_grid DIR CELLS OUT HEADER SRC [SED_ARGS...]: ../study/SRC.pbtxt at CELLS cells per L*, edited by SED_ARGS, as
+# DIR/OUT.pbtxt under the header line HEADER.
+at_grid() {
+  local dir=$1 cells=$2 out=$3 header=$4 src=$5
+  shift 5
+  {
+    echo "# $header"
+    echo "# Written by deploy/configs/study/make-study-configs.sh from ../study/$src.pbtxt; run with deploy/run-study.sh."
+    sed -e '/^#/d' -e "s/resolution: 32 /resolution: $cells /" "$@" "$HERE/$src.pbtxt"
+  } >"$dir/$out.pbtxt"
+  grep -q "resolution: $cells " "$dir/$out.pbtxt" || { echo "make-study-configs: $out ($cells): edit failed" >&2; exit 1; }
+}
+title() { sed -n 1s/^#\ //p "$HERE/$1.pbtxt"; }  # the variant's header line
 # The resolved study (issue 11): the four ablations and the two other preferences at 48 cells per L*, checked
 # at 96 (refine_factors 2); everything else as above. PTPPO-20 is the balanced preference, so pref-balanced is
 # not written twice.
 R48=$HERE/../study-48
 mkdir -p "$R48"
 for name in ptppo-20 tppo-20 ptppo-7 pmppo pref-thrust pref-efficiency; do
-  {
-    echo "# 48 cells per L* (the resolved study; refinement check at 96): $(sed -n 1s/^#\ //p "$HERE/$name.pbtxt")"
-    echo "# Written by deploy/configs/study/make-study-configs.sh from ../study/$name.pbtxt; run with deploy/run-study.sh."
-    sed -e '/^#/d' -e 's/resolution: 32 /resolution: 48 /' "$HERE/$name.pbtxt"
-  } >"$R48/$name.pbtxt"
-  grep -q 'resolution: 48 ' "$R48/$name.pbtxt" || { echo "make-study-configs: $name (48): edit failed" >&2; exit 1; }
+  at_grid "$R48" 48 "$name" "48 cells per L* (the resolved study; refinement check at 96): $(title $name)" "$name"
 done
 # BC from the best gait alone (the paper clones "various trigonometric data"; at 48 cells the clone of the best 8
 # drifts into the link limit, docs/pipeline.md): the project's variant of PTPPO-20 and of the two preferences
 # (the best gait by each config's own reward).
 for name in ptppo-20 pref-thrust pref-efficiency; do
-  {
-    echo "# 48 cells per L*: $(sed -n 1s/^#\ //p "$HERE/$name.pbtxt"), with BC on the best gait only (keep_best 1), the project's variant"
-    echo "# Written by deploy/configs/study/make-study-configs.sh from ../study/$name.pbtxt; run with deploy/run-study.sh."
-    sed -e '/^#/d' -e 's/resolution: 32 /resolution: 48 /' -e "s/^name: .*/name: \"$name-best1\"/" \
-      -e 's/keep_best: 8/keep_best: 1/' "$HERE/$name.pbtxt"
-  } >"$R48/$name-best1.pbtxt"
+  at_grid "$R48" 48 "$name-best1" "48 cells per L*: $(title $name), with BC on the best gait only (keep_best 1), the project's variant" \
+    "$name" -e "s/^name: .*/name: \"$name-best1\"/" -e 's/keep_best: 8/keep_best: 1/'
   grep -q 'keep_best: 1$' "$R48/$name-best1.pbtxt" || { echo "make-study-configs: $name-best1: edit failed" >&2; exit 1; }
 done
 echo "make-study-configs: wrote $(ls "$R48"/*.pbtxt | wc -l) configs in $R48"
@@ -72,21 +76,12 @@ echo "make-study-configs: wrote $(ls "$R48"/*.pbtxt | wc -l) configs in $R48"
 # on 2 cores); the best-gait PTPPO-20 with the 60k steps it was run with in session 17.
 R96=$HERE/../study-96
 mkdir -p "$R96"
+header96="96 cells per L* (the paper's training grid; refinement check at 192)"
 for name in ptppo-20 ptppo-7; do
-  {
-    echo "# 96 cells per L* (the paper's training grid; refinement check at 192): $(sed -n 1s/^#\ //p "$HERE/$name.pbtxt")"
-    echo "# Written by deploy/configs/study/make-study-configs.sh from ../study/$name.pbtxt; run with deploy/run-study.sh."
-    sed -e '/^#/d' -e 's/resolution: 32 /resolution: 96 /' "$HERE/$name.pbtxt"
-  } >"$R96/$name.pbtxt"
-  grep -q 'resolution: 96 ' "$R96/$name.pbtxt" || { echo "make-study-configs: $name (96): edit failed" >&2; exit 1; }
+  at_grid "$R96" 96 "$name" "$header96: $(title $name)" "$name"
 done
-{
-  echo "# 96 cells per L* (the paper's training grid; refinement check at 192): $(sed -n 1s/^#\ //p "$HERE/ptppo-20.pbtxt"), with BC on the best gait only (keep_best 1)"
-  echo "# Written by deploy/configs/study/make-study-configs.sh from ../study/ptppo-20.pbtxt; run with deploy/run-study.sh."
-  sed -e '/^#/d' -e 's/resolution: 32 /resolution: 96 /' -e 's/^name: .*/name: "ptppo-20-best1"/' \
-    -e 's/keep_best: 8/keep_best: 1/' \
-    -e 's/^  total_steps: 150000/  total_steps: 60000  # 300 episodes: the budget of session 17'"'"'s runs (the others: 150000)/' \
-    "$HERE/ptppo-20.pbtxt"
-} >"$R96/ptppo-20-best1.pbtxt"
+at_grid "$R96" 96 ptppo-20-best1 "$header96: $(title ptppo-20), with BC on the best gait only (keep_best 1)" ptppo-20 \
+  -e 's/^name: .*/name: "ptppo-20-best1"/' -e 's/keep_best: 8/keep_best: 1/' \
+  -e 's/^  total_steps: 150000/  total_steps: 60000  # 300 episodes: the budget of session 17'"'"'s runs (the others: 150000)/'
 grep -q 'total_steps: 60000' "$R96/ptppo-20-best1.pbtxt" || { echo "make-study-configs: ptppo-20-best1 (96): edit failed" >&2; exit 1; }
 echo "make-study-configs: wrote $(ls "$R96"/*.pbtxt | wc -l) configs in $R96"
