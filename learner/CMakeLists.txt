@@ -23,6 +23,7 @@ add_library(fishrl_service STATIC
   message_handler.cpp
   run_dir_guard.cpp
   episode_specs.cpp
+  env_compare.cpp
   rollout_job.cpp
   gaits_job.cpp
   run_summary.cpp

@@ -5,10 +5,13 @@
 
 #include <filesystem>
 #include <future>
+#include <map>
+#include <optional>
 #include <set>
 
 #include "capture_episodes.h"
 #include "config_load.h"
+#include "env_compare.h"
 #include "episode_specs.h"
 #include "gaits_csv.h"
 #include "learner_options.h"
@@ -27,15 +30,20 @@ class BcJob final : public Job {
   BcJob(const RunConfig& cfg, const std::string& run_dir) : cfg_(cfg), run_dir_(run_dir) {
     policy::set_torch_threads(std::max(1, int(std::thread::hardware_concurrency()) - 1), 1);
     L_ = std::make_unique<ppo::PpoLearner>(learner_options(cfg));
-    to_lease_ = cfg.job().bc_captures_size() || !cfg.job().bc_gait_run().empty() ? 0 : cfg.job().episodes();
-    // Reading captured episodes is off the event loop (a study's capture holds every PPO episode too: tens
-    // of MB), which must keep heartbeating; poll takes the episodes when they are read.
-    if (!to_lease_)
+    if (!cfg.job().bc_captures_size() && cfg.job().bc_gait_run().empty()) {
+      for (uint64_t n = 0; n < cfg.job().episodes(); ++n)
+        ref_.to_run.push_back(
+            {n, episode_spec(cfg, job_policy(cfg.job()),
+                             episode_seed(SeedStream::kBcReference, cfg.seed(), n), "bc-reference")});
+      ref_.slots.resize(cfg.job().episodes());
+    } else {
+      // Reading captured episodes is off the event loop (a study's capture holds every PPO episode too: tens
+      // of MB), which must keep heartbeating; poll takes the episodes when they are read.
       loading_ = std::async(std::launch::async, [cfg] {
-        std::vector<ppo::Trajectory> ref;
+        Reference ref;
         for (const auto& path : cfg.job().bc_captures()) {
           auto st = read_captured_episodes(
-              path, [&](CapturedEpisode&& e) { ref.push_back(to_trajectory(e.spec, e.chunks)); });
+              path, [&](CapturedEpisode&& e) { ref.slots.push_back(to_trajectory(e.spec, e.chunks)); });
           spdlog::info("BC reference: {} episodes ({} frames) from {}{}", st.episodes, st.frames, path,
                        st.corruptions.empty()
                            ? ""
@@ -44,6 +52,7 @@ class BcJob final : public Job {
         if (!cfg.job().bc_gait_run().empty()) load_best_gaits(cfg, cfg.job().bc_gait_run(), ref);
         return ref;
       });
+    }
   }
 
   std::string name() const override { return "bc"; }
@@ -51,7 +60,7 @@ class BcJob final : public Job {
   void poll(LeaseTable& table, double) override {
     if (loading_.valid()) {
       if (loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
-      reference_ = loading_.get();  // a read error is thrown here, as from the constructor before
+      ref_ = loading_.get();  // a read error is thrown here, as from the constructor before
     }
     if (fit_.valid()) {
       if (fit_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
@@ -59,31 +68,33 @@ class BcJob final : public Job {
       return;
     }
     if (done_) return;
-    while (queued_ < to_lease_) {
-      table.add_episode(episode_spec(cfg_, job_policy(cfg_.job()),
-                                     episode_seed(SeedStream::kBcReference, cfg_.seed(), queued_),
-                                     "bc-reference"));
-      ++queued_;
-    }
-    if (received_ + abandoned_ >= to_lease_) {
-      if (reference_.empty() && abandoned_) return;  // failure() says why; nothing to fit on
-      if (reference_.empty())
-        throw std::runtime_error("BC has no reference episodes: set job.bc_captures or job.episodes");
-      if (abandoned_)
-        spdlog::warn("BC: {} of {} reference episodes were abandoned; fitting on the {} that ran", abandoned_,
-                     to_lease_, received_);
-      spdlog::info("BC: fitting on {} reference episodes", reference_.size());
-      fit_ = std::async(std::launch::async, [this] { return L_->bc_fit(reference_); });
-    }
+    for (; queued_ < ref_.to_run.size(); ++queued_)
+      slot_of_[table.add_episode(ref_.to_run[queued_].second)] = ref_.to_run[queued_].first;
+    if (received_ + abandoned_ < ref_.to_run.size()) return;
+    // Slot order, not arrival order: the fit shuffles its frames with the run's seed, so the same episodes
+    // make the same weights whichever worker finished first and whether they were captured or run here.
+    for (auto& t : ref_.slots)
+      if (t) reference_.push_back(std::move(*t));
+    ref_.slots.clear();
+    if (reference_.empty() && abandoned_) return;  // failure() says why; nothing to fit on
+    if (reference_.empty())
+      throw std::runtime_error("BC has no reference episodes: set job.bc_captures or job.episodes");
+    if (abandoned_)
+      spdlog::warn("BC: {} of the {} reference episodes leased were abandoned; fitting on the {} there are",
+                   abandoned_, ref_.to_run.size(), reference_.size());
+    spdlog::info("BC: fitting on {} reference episodes", reference_.size());
+    fit_ = std::async(std::launch::async, [this] { return L_->bc_fit(reference_); });
   }
 
   void on_episode(CompletedEpisode&& ep) override {
+    const auto it = slot_of_.find(ep.spec.episode_id());
+    if (it == slot_of_.end()) return;
     ++received_;
-    reference_.push_back(to_trajectory(ep.spec, ep.chunks));
+    ref_.slots[it->second] = to_trajectory(ep.spec, ep.chunks);
   }
 
   // Not replaced: policy and env are the config's, so a replacement would most likely fail the same way. BC
-  // fits on the reference episodes that ran; with none, it fails.
+  // fits on the reference episodes it has; with none, it fails.
   void on_abandoned(const wire::EpisodeSpec&, const std::string& reason) override {
     ++abandoned_;
     last_abandoned_ = reason;
@@ -91,55 +102,103 @@ class BcJob final : public Job {
 
   bool done() const override { return done_; }
   std::string failure() const override {
-    if (received_ || !abandoned_ || abandoned_ < to_lease_) return {};
-    return fmt::format("every one of the {} BC reference episodes was abandoned (last: {})", to_lease_,
-                       last_abandoned_);
+    if (!reference_.empty() || received_ || !abandoned_ || abandoned_ < ref_.to_run.size()) return {};
+    return fmt::format("every one of the {} BC reference episodes leased was abandoned (last: {})",
+                       ref_.to_run.size(), last_abandoned_);
   }
   std::string status(double) const override {
     if (loading_.valid()) return "BC reading its reference episodes";
     return fit_.valid() ? "BC fitting"
-                        : fmt::format("BC reference episodes {}/{}{}", received_, to_lease_,
+                        : fmt::format("BC reference episodes {}/{}{}", received_, ref_.to_run.size(),
                                       abandoned_note(abandoned_));
   }
 
  private:
-  // The captured episodes of a gait search's best gaits (job.bc_gait_run; docs/gait-search.md).
-  static void load_best_gaits(const RunConfig& cfg, const std::string& dir,
-                              std::vector<ppo::Trajectory>& ref) {
+  // BC's data in the order it is fitted: captured episodes in their slots, and the episodes leased to workers
+  // with the slot each fills.
+  struct Reference {
+    std::vector<std::optional<ppo::Trajectory>> slots;
+    std::vector<std::pair<size_t, wire::EpisodeSpec>> to_run;
+  };
+
+  // The episodes of a gait search's best gaits (job.bc_gait_run; docs/gait-search.md): captured where the
+  // search's capture holds them in this run's env, run again in this run's env where it does not. The
+  // observations depend on nearly every env field (grid, sensors, Re, time step), so a captured episode of
+  // another env is not this policy's data, and the capture may be off, cut or not copied with gaits.csv.
+  static void load_best_gaits(const RunConfig& cfg, const std::string& dir, Reference& ref) {
     const auto& gs = cfg.job().gait_search();
     const GaitRank by = gait_rank(gs.rank_by());
-    const auto ids = best_gait_episode_ids(dir + "/gaits.csv", by, gs.keep_best());
-    if (ids.empty())
+    const auto best = best_gait_results(dir + "/gaits.csv", by, gs.keep_best());
+    if (best.empty())
       throw std::runtime_error(dir + "/gaits.csv has no gait that ran to its time limit" +
                                std::string(by == GaitRank::kEta ? " with C_T > 0" : "") +
                                ": finish or widen that search, or set job.gait_search.rank_by");
-    if (by == GaitRank::kReturn) warn_if_other_preference(cfg, dir);
-    const std::set<uint64_t> want(ids.begin(), ids.end());
-    const auto st = read_captured_episodes(
-        dir + "/capture.fishrec",
-        [&](CapturedEpisode&& e) { ref.push_back(to_trajectory(e.spec, e.chunks)); }, &want);
-    if (st.episodes < want.size())
+    const std::optional<RunConfig> search = search_config(dir);
+    if (by == GaitRank::kReturn && search) warn_if_other_preference(cfg, *search, dir);
+    // One slot a gait, best first, after any bc_captures episodes.
+    const size_t first = ref.slots.size();
+    ref.slots.resize(first + best.size());
+    std::map<uint64_t, size_t> slot_of_id;
+    for (size_t k = 0; k < best.size(); ++k) slot_of_id[best[k].episode_id] = first + k;
+    std::set<uint64_t> want, got;
+    for (const auto& r : best) want.insert(r.episode_id);
+    uint64_t frames = 0, other_env = 0;
+    std::string diff;
+    const std::string capture = dir + "/capture.fishrec";
+    if (fs::exists(capture))
+      read_captured_episodes(
+          capture,
+          [&](CapturedEpisode&& e) {
+            if (const std::string d = env_difference(e.spec.env(), cfg.env()); !d.empty()) {
+              if (!other_env++) diff = d;
+              return;
+            }
+            if (!got.insert(e.spec.episode_id()).second) return;
+            frames += e.frames();
+            ref.slots[slot_of_id.at(e.spec.episode_id())] = to_trajectory(e.spec, e.chunks);
+          },
+          &want);
+    // The search's own seed stream: in the same env the episode is the search's, bit for bit.
+    const uint64_t seed = search ? search->seed() : cfg.seed();
+    for (const auto& r : best)
+      if (!got.count(r.episode_id))
+        ref.to_run.push_back(
+            {slot_of_id.at(r.episode_id),
+             episode_spec(cfg, gait_policy(r.gait.to_proto()),
+                          episode_seed(SeedStream::kGait, seed, r.gait.index), "bc-reference")});
+    spdlog::info("BC reference: the best {} gaits by {} of {}: {} episodes ({} frames) from its capture",
+                 best.size(), GaitSearch::Rank_Name(gs.rank_by()), dir, got.size(), frames);
+    if (!ref.to_run.empty()) {
+      const uint64_t missing = ref.to_run.size() - other_env;
+      spdlog::info("BC: running {} of them again in this run's env ({} not in {}{}{})", ref.to_run.size(),
+                   missing, capture, fs::exists(capture) ? "" : ", which does not exist",
+                   other_env ? fmt::format("; {} captured in another env, first difference: {}", other_env,
+                                           diff.substr(0, diff.find('\n')))
+                             : "");
+    }
+  }
+
+  static std::optional<RunConfig> search_config(const std::string& dir) {
+    try {
+      return load_config_file(dir + "/config.pbtxt");
+    } catch (const std::exception& e) {
       spdlog::warn(
-          "BC: {} of the best {} gaits' episodes are missing from {}/capture.fishrec (learner.capture off, "
-          "or the capture was cut)",
-          want.size() - st.episodes, want.size(), dir);
-    spdlog::info("BC reference: the best {} gaits by {} of {}: {} episodes ({} frames)", ids.size(),
-                 GaitSearch::Rank_Name(gs.rank_by()), dir, st.episodes, st.frames);
+          "BC: cannot read {}/config.pbtxt ({}): the search's seed and reward preference are unknown; "
+          "gaits run again use this run's seed",
+          dir, e.what());
+      return std::nullopt;
+    }
   }
 
   // Returns in gaits.csv carry the alpha, beta of the search's env; ranking by them serves that preference.
-  static void warn_if_other_preference(const RunConfig& cfg, const std::string& dir) {
-    try {
-      const RunConfig search = load_config_file(dir + "/config.pbtxt");
-      const auto &a = search.env().fish(), &b = cfg.env().fish();
-      if (a.alpha() != b.alpha() || a.beta() != b.beta())
-        spdlog::warn(
-            "BC: the gaits of {} were ranked by returns with alpha {} beta {}, this run has alpha {} beta "
-            "{}: the best gaits are that search's preference; rank_by CT or ETA does not depend on it",
-            dir, a.alpha(), a.beta(), b.alpha(), b.beta());
-    } catch (const std::exception& e) {
-      spdlog::warn("BC: cannot read {}/config.pbtxt to compare reward preferences: {}", dir, e.what());
-    }
+  static void warn_if_other_preference(const RunConfig& cfg, const RunConfig& search,
+                                       const std::string& dir) {
+    const auto &a = search.env().fish(), &b = cfg.env().fish();
+    if (a.alpha() != b.alpha() || a.beta() != b.beta())
+      spdlog::warn(
+          "BC: the gaits of {} were ranked by returns with alpha {} beta {}, this run has alpha {} beta "
+          "{}: the best gaits are that search's preference; rank_by CT or ETA does not depend on it",
+          dir, a.alpha(), a.beta(), b.alpha(), b.beta());
   }
 
   void finish(const ppo::BcStats& st) {
@@ -162,10 +221,12 @@ class BcJob final : public Job {
   RunConfig cfg_;
   std::string run_dir_;
   std::unique_ptr<ppo::PpoLearner> L_;
-  std::vector<ppo::Trajectory> reference_;
-  std::future<std::vector<ppo::Trajectory>> loading_;
+  Reference ref_;
+  std::map<uint64_t, size_t> slot_of_;      // leased episode id -> slot
+  std::vector<ppo::Trajectory> reference_;  // what the fit gets
+  std::future<Reference> loading_;
   std::future<ppo::BcStats> fit_;
-  uint64_t to_lease_ = 0, queued_ = 0, received_ = 0, abandoned_ = 0;
+  uint64_t queued_ = 0, received_ = 0, abandoned_ = 0;
   std::string last_abandoned_;
   bool done_ = false;
 };

@@ -174,7 +174,7 @@ GaitRank gait_rank(GaitSearch::Rank r) {
   }
 }
 
-std::vector<uint64_t> best_gait_episode_ids(const std::string& path, GaitRank by, size_t n) {
+std::vector<GaitResult> best_gait_results(const std::string& path, GaitRank by, size_t n) {
   std::ifstream probe(path);
   if (!probe) throw GaitsCsvError("cannot read " + path + ": is it the run directory of a GAITS job?");
   const GaitsCsv csv = read_gaits_csv(path);
@@ -187,8 +187,14 @@ std::vector<uint64_t> best_gait_episode_ids(const std::string& path, GaitRank by
     rows.push_back(r);
     perf.push_back(r->performance());
   }
+  std::vector<GaitResult> best;
+  for (size_t k : best_gaits(perf, by, n)) best.push_back(*rows[k]);
+  return best;
+}
+
+std::vector<uint64_t> best_gait_episode_ids(const std::string& path, GaitRank by, size_t n) {
   std::vector<uint64_t> ids;
-  for (size_t k : best_gaits(perf, by, n)) ids.push_back(rows[k]->episode_id);
+  for (const auto& r : best_gait_results(path, by, n)) ids.push_back(r.episode_id);
   return ids;
 }
 

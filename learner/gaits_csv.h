@@ -62,7 +62,10 @@ void write_gaits_file(const std::string& path, const std::vector<const GaitResul
 // The config's ranking as pareto.h's.
 GaitRank gait_rank(GaitSearch::Rank r);
 
-// The episode ids of the `n` best gaits of a gaits.csv for a ranking (pareto.h: best_gaits), best first.
+// The `n` best gaits of a gaits.csv for a ranking (pareto.h: best_gaits), best first. Throws GaitsCsvError
+// when the file cannot be read.
+std::vector<GaitResult> best_gait_results(const std::string& path, GaitRank by, size_t n);
+// Their episode ids (in the run directory's capture.fishrec), best first.
 std::vector<uint64_t> best_gait_episode_ids(const std::string& path, GaitRank by, size_t n);
 
 }  // namespace fishrl

@@ -1,6 +1,5 @@
 #include "gaits_job.h"
 
-#include <google/protobuf/util/message_differencer.h>
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
@@ -14,6 +13,7 @@
 #include <string_view>
 
 #include "config_load.h"
+#include "env_compare.h"
 #include "episode_specs.h"
 #include "gait_sampler.h"
 #include "gaits_csv.h"
@@ -45,16 +45,7 @@ std::string env_difference(const RunConfig& cfg, const std::string& run_dir) {
                  e.what());
     return "";
   }
-  // Compare the resolved texts' envs, so a default written out and a default left out are the same.
-  RunConfig a, b;
-  *a.mutable_env() = cfg.env();
-  *b.mutable_env() = before.env();
-  a = parse_config_text(config_to_text(a), "now");
-  b = parse_config_text(config_to_text(b), "before");
-  std::string diff;
-  google::protobuf::util::MessageDifferencer d;
-  d.ReportDifferencesToString(&diff);
-  return d.Compare(b.env(), a.env()) ? "" : diff;
+  return env_difference(before.env(), cfg.env());
 }
 
 class GaitsJob final : public Job {

@@ -3,7 +3,8 @@
 # SIGKILLed midway and gaits.csv left with a torn last line, as a crash while writing a row would leave it; the
 # restarted search on the same run dir completes without redoing a finished gait: every gait exactly once,
 # pareto.csv written, the capture verifies. Then a changed search is refused on that run dir, and BC trains on
-# the captured episodes of its best gaits (job.bc_gait_run).
+# the captured episodes of its best gaits (job.bc_gait_run), or runs them again where the capture is missing or
+# of another env.
 source "$(dirname "$0")/lib.sh"
 CFG=$SRC/deploy/configs/gaits-test.pbtxt
 RUN=$WORK/run
@@ -67,5 +68,31 @@ EOF
 grep -q "BC reference: the best 4 gaits by CT of $RUN: 4 episodes (800 frames)" "$WORK/bc.log" ||
   fail "BC did not train on the 4 best gaits' 800 frames"
 [[ -s $WORK/bc/bc_progress.csv ]] || fail "no bc_progress.csv"
+grep -q "running .* again" "$WORK/bc.log" && fail "BC re-ran gaits its search captured in the same env"
 echo "BC trained on the best 4 gaits (800 frames)"
+
+# Without the capture (not copied with gaits.csv, or capture off) BC runs the 4 gaits again through the workers,
+# on the search's seeds: the same episodes bit for bit, so the same fit, epoch by epoch.
+mv "$RUN/capture.fishrec" "$WORK/capture.aside"
+start_worker w3 "$WORK/w3.log"  # the search's workers left when it was done
+start_worker w4 "$WORK/w4.log"
+"$BIN/fishrl-learner" --config "$WORK/bc.pbtxt" --run-dir "$WORK/bc-rerun" --bind "$EP" >"$WORK/bc-rerun.log" 2>&1 ||
+  fail "BC without the search's capture failed"
+grep -q "BC: running 4 of them again in this run's env (4 not in $RUN/capture.fishrec, which does not exist)" \
+  "$WORK/bc-rerun.log" || fail "BC did not say it runs the 4 gaits again"
+cmp -s "$WORK/bc/bc_progress.csv" "$WORK/bc-rerun/bc_progress.csv" ||
+  fail "BC on the re-run gaits fitted differently from BC on their captured episodes"
+echo "BC without the capture re-ran the 4 gaits and fitted the same, epoch by epoch"
+
+# A capture of another env (here: no pressure sensors in the BC run) holds other observations: run again too.
+mv "$WORK/capture.aside" "$RUN/capture.fishrec"
+sed 's/spin_up_time: 1.0 }/spin_up_time: 1.0 pressure_sensors: false }/' "$WORK/bc.pbtxt" >"$WORK/bc7.pbtxt"
+cmp -s "$WORK/bc.pbtxt" "$WORK/bc7.pbtxt" && fail "test setup: the 7-observation config is the same"
+start_worker w5 "$WORK/w5.log"
+"$BIN/fishrl-learner" --config "$WORK/bc7.pbtxt" --run-dir "$WORK/bc7" --bind "$EP" >"$WORK/bc7.log" 2>&1 ||
+  fail "BC in another env than the search's failed"
+grep -q "running 4 of them again in this run's env (0 not in .*; 4 captured in another env, first difference: .*pressure_sensors" \
+  "$WORK/bc7.log" || fail "BC did not say the capture is of another env"
+grep -q "BC done: .* (600 / 200 frames)" "$WORK/bc7.log" || fail "BC in the other env did not fit on the 4 gaits' 800 frames"
+echo "BC in another env than the search's re-ran the 4 gaits in its own env"
 echo "1 passed, 0 failed"
