@@ -9,6 +9,7 @@ namespace fishrl {
 void EvalSequenceJob::poll(LeaseTable& table, double now_s) {
   while (!running_.empty() && running_.front().job->done()) {
     running_.front().job->on_shutdown();
+    std::erase_if(owner_, [done = running_.front().job.get()](const auto& o) { return o.second == done; });
     running_.pop_front();
   }
   while (next_ < evals_.size() &&
@@ -16,18 +17,29 @@ void EvalSequenceJob::poll(LeaseTable& table, double now_s) {
     running_.push_back({evals_[next_].make(), evals_[next_].sends_weights});
     ++next_;
   }
-  for (auto& r : running_)
-    if (!r.job->done()) r.job->poll(table, now_s);
+  for (auto& r : running_) {
+    if (r.job->done()) continue;
+    const uint64_t first = table.next_episode_id();
+    r.job->poll(table, now_s);
+    for (uint64_t id = first; id < table.next_episode_id(); ++id) owner_[id] = r.job.get();
+  }
 }
 
 void EvalSequenceJob::on_episode(CompletedEpisode&& ep) {
-  for (size_t k = 0; k < running_.size(); ++k)
-    running_[k].job->on_episode(k + 1 == running_.size() ? std::move(ep) : CompletedEpisode(ep));
+  const auto it = owner_.find(ep.spec.episode_id());
+  if (it == owner_.end()) return;  // not one of this sequence's
+  Job* job = it->second;
+  owner_.erase(it);
+  job->on_episode(std::move(ep));
 }
 
 void EvalSequenceJob::on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) {
+  const auto it = owner_.find(spec.episode_id());
+  if (it == owner_.end()) return;
   ++abandoned_;
-  for (auto& r : running_) r.job->on_abandoned(spec, reason);
+  Job* job = it->second;
+  owner_.erase(it);
+  job->on_abandoned(spec, reason);
 }
 
 bool EvalSequenceJob::done() const {
@@ -50,6 +62,7 @@ std::string EvalSequenceJob::status(double) const {
 void EvalSequenceJob::on_shutdown() {
   for (auto& r : running_) r.job->on_shutdown();
   running_.clear();
+  owner_.clear();
 }
 
 }  // namespace fishrl

@@ -6,6 +6,7 @@
 #pragma once
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -22,9 +23,9 @@ class EvalSequenceJob final : public Job {
   explicit EvalSequenceJob(std::vector<Eval> evals) : evals_(std::move(evals)) {}
   std::string name() const override { return "eval-sequence"; }
   void poll(LeaseTable& table, double now_s) override;
-  // Each evaluation takes only its own episodes (by id), so every running one hears every episode.
+  // An episode goes to the evaluation that queued it (and is moved, not copied); others' are ignored.
   void on_episode(CompletedEpisode&& ep) override;
-  // Each evaluation reports its own failure through its callback; the sequence goes on to the next.
+  // The evaluation that queued it reports its own failure through its callback; the sequence goes on.
   void on_abandoned(const wire::EpisodeSpec& spec, const std::string& reason) override;
   bool done() const override;
   // Only a checkpoint's evaluation sends weights, and it runs alone.
@@ -43,7 +44,8 @@ class EvalSequenceJob final : public Job {
   std::vector<Eval> evals_;
   size_t next_ = 0;
   uint64_t abandoned_ = 0;
-  std::deque<Running> running_;  // in list order
+  std::deque<Running> running_;     // in list order
+  std::map<uint64_t, Job*> owner_;  // episode id -> the running evaluation that queued it
 };
 
 }  // namespace fishrl

@@ -106,6 +106,8 @@ class LeaseTable {
   // The episodes abandoned since the last call, oldest first.
   std::vector<AbandonedEpisode> take_abandoned() { return std::exchange(abandoned_list_, {}); }
 
+  // The id the next add_episode gives (ids are consecutive), so a caller can tell which episodes a job added.
+  uint64_t next_episode_id() const { return next_episode_id_; }
   // Episode ids start after `n` (a resumed run continues the numbering of its capture).
   void start_ids_after(uint64_t n) { next_episode_id_ = std::max(next_episode_id_, n + 1); }
   // Lease ids start after `n`: a restarted learner must not reuse the ids its workers still run, or their

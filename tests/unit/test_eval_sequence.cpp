@@ -26,8 +26,12 @@ class FakeEval final : public Job {
     s.set_tag(name_);
     id_ = t.add_episode(s);
   }
-  void on_episode(CompletedEpisode&& ep) override { got_ = got_ || ep.spec.episode_id() == id_; }
+  void on_episode(CompletedEpisode&& ep) override {
+    EXPECT_EQ(ep.spec.episode_id(), id_) << name_ << " was handed another evaluation's episode";
+    got_ = got_ || ep.spec.episode_id() == id_;
+  }
   void on_abandoned(const wire::EpisodeSpec& spec, const std::string&) override {
+    EXPECT_EQ(spec.episode_id(), id_) << name_ << " was told of another evaluation's abandoned episode";
     got_ = got_ || spec.episode_id() == id_;
   }
   bool done() const override { return got_; }
@@ -130,4 +134,31 @@ TEST(EvalSequence, ACheckpointFirstHoldsBackTheGaitsAfterIt) {
   seq.poll(t, 0);
   EXPECT_EQ(log, (std::vector<std::string>{"checkpoint"}));
   EXPECT_EQ(t.queued(), 1u);
+}
+
+// Each episode reaches only the evaluation that queued it (FakeEval fails the test otherwise): an abandoned
+// one too, and one the sequence did not queue reaches none.
+TEST(EvalSequence, AnEpisodeReachesOnlyTheEvaluationThatQueuedIt) {
+  std::vector<std::string> log;
+  EvalSequenceJob seq({eval("gait a", false, log), eval("gait b", false, log)});
+  LeaseTable t(1);
+  seq.poll(t, 0);
+  wire::EpisodeSpec other;
+  other.set_tag("another job's");
+  t.add_episode(other);
+  auto a = t.issue("w1", 0, 100), b = t.issue("w2", 0, 100), x = t.issue("w3", 0, 100);
+  ASSERT_TRUE(a && b && x);
+  EXPECT_EQ(x->spec().tag(), "another job's");
+  finish(t, seq, "w3", *x);
+  EXPECT_FALSE(seq.done());
+  ASSERT_TRUE(t.confirm("w1", a->lease_id()));  // a started attempt counts toward the cap of 1
+  t.worker_lost("w1", "test");
+  const auto gone = t.take_abandoned();
+  ASSERT_EQ(gone.size(), 1u);
+  seq.on_abandoned(gone[0].spec, gone[0].reason());
+  finish(t, seq, "w2", *b);
+  seq.poll(t, 0);
+  EXPECT_TRUE(seq.done());
+  seq.on_shutdown();
+  EXPECT_EQ(log, (std::vector<std::string>{"gait a", "gait b"}));
 }
