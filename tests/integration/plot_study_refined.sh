@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # plot_study.py --refined R --gaits CSV on a hand-made study whose answer is known: three gaits on the refined
-# grid, three runs whose refinement checks beat, tie into and fall behind that front, one that makes drag, and
-# one run without a check at R (left out). Needs Debian's python3-matplotlib (deploy/setup.sh installs it).
+# grid, three runs whose refinement checks beat, tie into and fall behind that front, one that makes drag, one
+# run without a check at R (left out), and one trained at R (its own final counts). Needs Debian's
+# python3-matplotlib (deploy/setup.sh installs it).
 SRC=$2
 source "$(dirname "$0")/python_lib.sh"
 "$PY" -c "import matplotlib" 2>/dev/null || fail "needs python3-matplotlib (apt install python3-matplotlib)"
@@ -26,12 +27,23 @@ run inside 1 0.80 0.14 2500       # dominated by gait 0 only
 run behind 1 0.40 0.12 1500       # dominated by gaits 0 and 1
 run drag 1 -0.30 -0.50 -4000      # makes drag: no dominance on (C_T, eta)
 run unchecked 1 0.9 0.9 9000 64   # its check is at 64 cells, not 96: left out
+# Trained at 96 cells (its check at 192): its own final is its 96-cell evaluation, dominated by gait 1 only.
+d="$WORK/study/trained96/seed1"
+mkdir -p "$d"
+printf 'episode,ct,eta\n' >"$d/episodes.csv"
+printf 'env {\n  fish { resolution: 96 reynolds: 6000 }\n}\n' >"$d/config.pbtxt"
+cat >"$d/summary.json" <<JSON
+{"final_eval": {"label": "PPO final", "ct": 0.45, "eta": 0.20, "return": 1800, "steps": 200, "early_stop": null},
+ "refined": [{"resolution": 192, "result": {"label": "PPO final", "ct": 0.5, "eta": 0.2, "return": 1900}}]}
+JSON
 "$PY" "$SRC/tools/plots/plot_study.py" "$WORK/study" --out "$WORK/figs" --refined 96 --gaits "$WORK/gaits96.csv" \
   >"$WORK/out.txt" 2>&1 || fail "plot_study.py failed"
 grep -q "against 2 gaits on 96 cells: best gait by return 0 (3000.0" "$WORK/out.txt" || fail "best gait line"
 grep -q "beats/seed1: return 3500.0 (+500.0), C_T 0.950, eta 0.160, dominated by 0 gaits" "$WORK/out.txt" || fail "beats"
 grep -q "inside/seed1: .* dominated by 1 gaits (the most efficient: 0," "$WORK/out.txt" || fail "inside"
 grep -q "behind/seed1: .* dominated by 2 gaits (the most efficient: 1," "$WORK/out.txt" || fail "behind"
+grep -q "trained96/seed1: return 1800.0 (-1200.0), C_T 0.450, eta 0.200, dominated by 1 gaits (the most efficient: 1," \
+  "$WORK/out.txt" || fail "a run trained on the --refined grid: its own final"
 grep -q "drag/seed1: return -4000.0 (-7000.0), .* makes drag" "$WORK/out.txt" || fail "drag"
 ! grep -q "unchecked" "$WORK/out.txt" || fail "a run without a 96-cell check was listed"
 [[ -s "$WORK/figs/pareto_96.png" && -s "$WORK/figs/pareto.png" ]] || fail "pareto_96.png / pareto.png missing"

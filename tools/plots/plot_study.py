@@ -148,7 +148,8 @@ def pareto_front(points):
 
 def final_evals(runs, root, resolution=None):
     """Every run's "PPO final" (summary.json final_eval, else the result labelled so) with finite C_T and eta; with
-    a resolution, its refinement check's evaluation on that grid instead (runs without one are left out)."""
+    a resolution, its evaluation on that grid instead: the final itself for a run trained there, else its
+    refinement check's (runs with neither are left out)."""
     evals = []
     for name, dirs in runs.items():
         for d in dirs:
@@ -163,6 +164,8 @@ def final_evals(runs, root, resolution=None):
                 continue
             if resolution is None:
                 e = s.get("final_eval") or next((r for r in s.get("results", []) if r.get("label") == "PPO final"), {})
+            elif train_resolution(d) == resolution:  # a run trained on that grid: its own final
+                e = s.get("final_eval") or {}
             else:
                 e = next((r.get("result", {}) for r in s.get("refined", [])
                           if r.get("resolution") == resolution and r.get("result", {}).get("label") == "PPO final"), {})
@@ -174,6 +177,16 @@ def final_evals(runs, root, resolution=None):
                           "st": num_or(e, "st"), "early_stop": e.get("early_stop"), "steps": e.get("steps"),
                           "what": str(e.get("what", "")), "return": num_or(e, "return")})
     return evals
+
+
+def train_resolution(run_dir):
+    """env.fish.resolution of RUN/config.pbtxt (cells per L*), or None."""
+    try:
+        with open(os.path.join(run_dir, "config.pbtxt")) as f:
+            m = re.search(r"\bresolution:\s*(\d+)", f.read())
+    except OSError:
+        return None
+    return int(m.group(1)) if m else None
 
 
 def num_or(d, key):
