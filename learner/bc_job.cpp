@@ -138,14 +138,17 @@ class BcJob final : public Job {
     // One slot a gait, best first, after any bc_captures episodes.
     const size_t first = ref.slots.size();
     ref.slots.resize(first + best.size());
-    std::map<uint64_t, size_t> slot_of_id;
-    for (size_t k = 0; k < best.size(); ++k) slot_of_id[best[k].episode_id] = first + k;
-    std::set<uint64_t> want, got;
-    for (const auto& r : best) want.insert(r.episode_id);
-    uint64_t frames = 0, other_env = 0;
+    std::map<uint64_t, size_t> slot_of_id;  // episode id in the capture -> slot
+    std::set<uint64_t> want;
+    for (size_t k = 0; k < best.size(); ++k) {
+      slot_of_id[best[k].episode_id] = first + k;
+      want.insert(best[k].episode_id);
+    }
+    uint64_t captured = 0, frames = 0, other_env = 0;
     std::string diff;
     const std::string capture = dir + "/capture.fishrec";
-    if (fs::exists(capture))
+    const bool have_capture = fs::exists(capture);
+    if (have_capture)
       read_captured_episodes(
           capture,
           [&](CapturedEpisode&& e) {
@@ -153,25 +156,27 @@ class BcJob final : public Job {
               if (!other_env++) diff = d;
               return;
             }
-            if (!got.insert(e.spec.episode_id()).second) return;
+            auto& slot = ref.slots[slot_of_id.at(e.spec.episode_id())];
+            if (slot) return;
+            ++captured;
             frames += e.frames();
-            ref.slots[slot_of_id.at(e.spec.episode_id())] = to_trajectory(e.spec, e.chunks);
+            slot = to_trajectory(e.spec, e.chunks);
           },
           &want);
     // The search's own seed stream: in the same env the episode is the search's, bit for bit.
     const uint64_t seed = search ? search->seed() : cfg.seed();
-    for (const auto& r : best)
-      if (!got.count(r.episode_id))
+    for (size_t k = 0; k < best.size(); ++k)
+      if (!ref.slots[first + k])
         ref.to_run.push_back(
-            {slot_of_id.at(r.episode_id),
-             episode_spec(cfg, gait_policy(r.gait.to_proto()),
-                          episode_seed(SeedStream::kGait, seed, r.gait.index), "bc-reference")});
+            {first + k,
+             episode_spec(cfg, gait_policy(best[k].gait.to_proto()),
+                          episode_seed(SeedStream::kGait, seed, best[k].gait.index), "bc-reference")});
     spdlog::info("BC reference: the best {} gaits by {} of {}: {} episodes ({} frames) from its capture",
-                 best.size(), GaitSearch::Rank_Name(gs.rank_by()), dir, got.size(), frames);
+                 best.size(), GaitSearch::Rank_Name(gs.rank_by()), dir, captured, frames);
     if (!ref.to_run.empty()) {
       const uint64_t missing = ref.to_run.size() - other_env;
       spdlog::info("BC: running {} of them again in this run's env ({} not in {}{}{})", ref.to_run.size(),
-                   missing, capture, fs::exists(capture) ? "" : ", which does not exist",
+                   missing, capture, have_capture ? "" : ", which does not exist",
                    other_env ? fmt::format("; {} captured in another env, first difference: {}", other_env,
                                            diff.substr(0, diff.find('\n')))
                              : "");

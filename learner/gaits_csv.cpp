@@ -192,10 +192,4 @@ std::vector<GaitResult> best_gait_results(const std::string& path, GaitRank by, 
   return best;
 }
 
-std::vector<uint64_t> best_gait_episode_ids(const std::string& path, GaitRank by, size_t n) {
-  std::vector<uint64_t> ids;
-  for (const auto& r : best_gait_results(path, by, n)) ids.push_back(r.episode_id);
-  return ids;
-}
-
 }  // namespace fishrl

@@ -65,7 +65,5 @@ GaitRank gait_rank(GaitSearch::Rank r);
 // The `n` best gaits of a gaits.csv for a ranking (pareto.h: best_gaits), best first. Throws GaitsCsvError
 // when the file cannot be read.
 std::vector<GaitResult> best_gait_results(const std::string& path, GaitRank by, size_t n);
-// Their episode ids (in the run directory's capture.fishrec), best first.
-std::vector<uint64_t> best_gait_episode_ids(const std::string& path, GaitRank by, size_t n);
 
 }  // namespace fishrl

@@ -151,16 +151,21 @@ TEST(GaitsCsv, AnotherSearchIsDetected) {
   fs::remove(p);
 }
 
-TEST(GaitsCsv, BestGaitEpisodeIds) {
+TEST(GaitsCsv, BestGaitResults) {
+  const auto ids = [](const std::vector<GaitResult>& rows) {
+    std::vector<uint64_t> v;
+    for (const auto& r : rows) v.push_back(r.episode_id);
+    return v;
+  };
   const auto g = grid(0.03);
   const auto p = tmp_path("gaits-best");
   write(p, file_text({result(g[0], 0.10, 0.30, -5, 11), result(g[1], 0.20, 0.20, -1, 12),
                       result(g[2], -0.1, 0.90, 3, 13), result(g[3], 0.30, 0.10, -2, 14),
                       result(g[4], 0.90, 0.90, 99, 15, "links folding")}));
-  EXPECT_EQ(best_gait_episode_ids(p, GaitRank::kReturn, 2), (std::vector<uint64_t>{13, 12}));
-  EXPECT_EQ(best_gait_episode_ids(p, GaitRank::kCt, 1), (std::vector<uint64_t>{14}));
-  EXPECT_EQ(best_gait_episode_ids(p, GaitRank::kEta, 5), (std::vector<uint64_t>{11, 12, 14}));
-  EXPECT_THROW(best_gait_episode_ids(tmp_path("gaits-none"), GaitRank::kCt, 1), GaitsCsvError);
+  EXPECT_EQ(ids(best_gait_results(p, GaitRank::kReturn, 2)), (std::vector<uint64_t>{13, 12}));
+  EXPECT_EQ(ids(best_gait_results(p, GaitRank::kCt, 1)), (std::vector<uint64_t>{14}));
+  EXPECT_EQ(ids(best_gait_results(p, GaitRank::kEta, 5)), (std::vector<uint64_t>{11, 12, 14}));
+  EXPECT_THROW(best_gait_results(tmp_path("gaits-none"), GaitRank::kCt, 1), GaitsCsvError);
   fs::remove(p);
 }
 

@@ -191,9 +191,11 @@ TEST(GaitsJob, AGaitThatFailsEveryAttemptIsRecordedAsFailedAndTheSearchEnds) {
   EXPECT_TRUE(std::isnan(row->ct) && std::isnan(row->eta));
   EXPECT_EQ(row->steps, 0u);
   // In no ranking, so BC never asks the capture for frames it does not have.
-  const auto best = best_gait_episode_ids(dir + "/gaits.csv", GaitRank::kReturn, 12);
+  const auto best = best_gait_results(dir + "/gaits.csv", GaitRank::kReturn, 12);
   EXPECT_EQ(best.size(), 11u);
-  EXPECT_EQ(std::count(best.begin(), best.end(), lost_episode), 0);
+  EXPECT_EQ(std::count_if(best.begin(), best.end(),
+                          [&](const GaitResult& r) { return r.episode_id == lost_episode; }),
+            0);
   // A resumed search does not run it again, and still shows it.
   auto again = make_gaits_job(cfg, dir);
   EXPECT_TRUE(again->done());
@@ -250,7 +252,7 @@ TEST(GaitsJob, ASearchWithSkippedRepeatsFinishesAndResumesOnItsIndices) {
   const auto front = read_gaits_csv(dir + "/pareto.csv");
   ASSERT_EQ(front.rows.size(), 2u);  // A2 0, A3 0.03 at both omegas
   for (const auto& r : front.rows) EXPECT_TRUE(r.gait.index == 8 || r.gait.index == 10) << r.gait.index;
-  EXPECT_EQ(best_gait_episode_ids(dir + "/gaits.csv", GaitRank::kCt, 30).size(), 18u);
+  EXPECT_EQ(best_gait_results(dir + "/gaits.csv", GaitRank::kCt, 30).size(), 18u);
   EXPECT_TRUE(make_gaits_job(cfg, dir)->done());
   fs::remove_all(dir);
 }
