@@ -72,12 +72,12 @@ done
 echo "make-study-configs: wrote $(ls "$R48"/*.pbtxt | wc -l) configs in $R48"
 # Trained on the paper's grid (96 cells per L*, checked at 192): at 48 cells the 13 pressures are a third off
 # their 96-cell values, so a pressure-reading policy cannot be judged there (docs/pipeline.md, "Pressure
-# observations on the training grid"). PTPPO-20 and PTPPO-7 with the 48-cell study's budget (about 75 min a run
+# observations on the training grid"). The four ablations with the 48-cell study's budget (about 70 min a run
 # on 2 cores); the best-gait PTPPO-20 with the 60k steps it was run with in session 17.
 R96=$HERE/../study-96
 mkdir -p "$R96"
 header96="96 cells per L* (the paper's training grid; refinement check at 192)"
-for name in ptppo-20 ptppo-7; do
+for name in ptppo-20 ptppo-7 tppo-20 pmppo; do
   at_grid "$R96" 96 "$name" "$header96: $(title $name)" "$name"
 done
 at_grid "$R96" 96 ptppo-20-best1 "$header96: $(title ptppo-20), with BC on the best gait only (keep_best 1)" ptppo-20 \
