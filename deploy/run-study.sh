@@ -71,7 +71,9 @@ done
   done
   [[ -n "$widest" ]] && head -1 "$widest" | awk -F, '{ printf "| run |"; for (i = 1; i <= NF; i++) printf " %s |", $i; printf "\n|---|"; for (i = 1; i <= NF; i++) printf "---|"; printf "\n" }'
   for f in $(find "$OUT" -name summary.csv | sort); do
-    tail -n +2 "$f" | awk -F, -v run="$(dirname "${f#"$OUT"/}")" '{ printf "| %s |", run; for (i = 1; i <= NF; i++) printf " %s |", $i; printf "\n" }'
+    # Six significant digits for the table (summary.csv keeps every digit).
+    tail -n +2 "$f" | awk -F, -v run="$(dirname "${f#"$OUT"/}")" '{ printf "| %s |", run; for (i = 1; i <= NF; i++)
+      if ($i ~ /^-?[0-9]+\.[0-9]+([eE][-+]?[0-9]+)?$/) printf " %.6g |", $i; else printf " %s |", $i; printf "\n" }'
   done
 } >"$OUT/summary.md"
 PY=python3
