@@ -113,19 +113,24 @@ FISHRL_BENCH(cfd,
         threads, samples, steps);
   std::printf("%-28s %9s %8s %8s %8s | %7s %7s %7s %7s | %7s %7s\n", "case", "cells", "min", "median", "max",
               "measure", "moment.", "project", "rest", "Vcyc/st", "B/cell");
+  int failed = 0;
   for (Case& c : make_cases()) {
     if (!only.empty() && c.name.find(only) == std::string::npos) continue;
     c.params.threads = threads;
     Flow flow(c.params, c.body);
     flow.set_velocity(c.init);
-    for (int i = 0; i < c.warmup; ++i)
-      if (flow.step(flow.cfl_dt()) != FlowStatus::Ok) break;
+    // A flow that stopped (non-finite, velocity limit) would be timed on garbage: its row is marked, exit 1.
+    FlowStatus status = FlowStatus::Ok;
+    for (int i = 0; i < c.warmup && status == FlowStatus::Ok; ++i) status = flow.step(flow.cfl_dt());
     const double cells = double(c.params.nx) * c.params.ny;
     std::vector<double> per;
     StepTimers before = flow.timers();
     for (int s = 0; s < samples; ++s) {
       const double t0 = clock_ns(wall);
-      for (int i = 0; i < steps; ++i) flow.step(flow.cfl_dt());
+      for (int i = 0; i < steps; ++i) {
+        const FlowStatus st = flow.step(flow.cfl_dt());
+        if (status == FlowStatus::Ok) status = st;
+      }
       per.push_back((clock_ns(wall) - t0) / (cells * steps));
     }
     const StepTimers& t = flow.timers();
@@ -138,8 +143,13 @@ FISHRL_BENCH(cfd,
                 (t.projection_ns - before.projection_ns) / n, (t.rest_ns - before.rest_ns) / n,
                 double(t.vcycles - before.vcycles) / double(t.steps - before.steps),
                 double(flow.bytes()) / cells);
+    if (status != FlowStatus::Ok) {
+      std::printf("  ^ %s: the flow stopped (%s); its figures are not a measurement\n", c.name.c_str(),
+                  to_string(status));
+      ++failed;
+    }
   }
   std::printf(
       "target: <= 20 ns/cell-step for the moving body on one core (WaterLily.jl serial CPU: 150-270, 3D)\n");
-  return 0;
+  return failed > 0 ? 1 : 0;
 }

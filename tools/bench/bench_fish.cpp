@@ -7,6 +7,7 @@
 // resolution: the fish's grid convergence.
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -92,6 +93,7 @@ FISHRL_BENCH(fish,
   std::printf("%-6s %-10s %8s %10s %10s %10s %10s %10s %12s | %s\n", "cells", "grid", "spinup s", "step ms",
               "CFD ms", "sens+frc ms", "policy ms", "substeps", "200-step ep s",
               "CFD ns/cell-substep: measure momentum projection rest, V-cycles/substep");
+  int failed = 0;
   for (int r : res) {
     fish::FishEnv env(fish_at(base, r), uint32_t(steps));
     double t0 = cpu_s();
@@ -104,7 +106,8 @@ FISHRL_BENCH(fish,
     const long sub0 = tm0.steps;
     double step_s = 0, pol_s = 0;
     rt->reset_episode(1);
-    for (int n = 0; n < steps; ++n) {
+    int taken = 0;  // an episode that ended early (divergence, link limit) is timed over the steps it ran
+    for (int n = 0; n < steps; ++n, ++taken) {
       t0 = cpu_s();
       auto p = rt->act(obs, false);  // timed only: the gait drives the fish so every grid swims the same
       pol_s += cpu_s() - t0;
@@ -113,11 +116,14 @@ FISHRL_BENCH(fish,
       auto s = env.step(a.action);
       step_s += cpu_s() - t0;
       obs = s.obs;
-      if (s.terminated) break;
+      if (s.terminated) {
+        ++taken;
+        break;
+      }
     }
     const auto& tm = env.flow().timers();
     const double cfd_s = 1e-9 * (tm.measure_ns + tm.momentum_ns + tm.projection_ns + tm.rest_ns - cfd0);
-    const double per = 1e3 / steps;
+    const double per = 1e3 / std::max(taken, 1);
     const int nx = env.flow().params().nx, ny = env.flow().params().ny;
     char grid[32];
     std::snprintf(grid, sizeof grid, "%dx%d", nx, ny);
@@ -128,6 +134,10 @@ FISHRL_BENCH(fish,
                 (tm.measure_ns - t0m.measure_ns) / cs, (tm.momentum_ns - t0m.momentum_ns) / cs,
                 (tm.projection_ns - t0m.projection_ns) / cs, (tm.rest_ns - t0m.rest_ns) / cs,
                 double(tm.vcycles - t0m.vcycles) / double(tm.steps - sub0));
+    if (taken < steps) {
+      std::printf("  ^ the episode ended after %d of %d steps; the row is that part's cost\n", taken, steps);
+      ++failed;
+    }
   }
   std::printf(
       "\nC_T and eta of the same gait over the last whole periods (%d periods after 1 transient) per "
@@ -143,6 +153,10 @@ FISHRL_BENCH(fish,
     for (uint32_t n = 0; n < steps_n; ++n) {
       auto s = env.step(gait->act(obs, n, n * 0.01).action);
       obs = s.obs;
+      if (s.terminated) {
+        std::printf("(the %d-cell episode ended after %u of %u steps)\n", r, n + 1, steps_n);
+        ++failed;
+      }
       if (s.terminated || s.truncated) break;
     }
     auto m = env.episode_metrics();
@@ -150,5 +164,5 @@ FISHRL_BENCH(fish,
     std::printf("%-6d %10.4f %10.4f %10.4f %10.4f %8.3f %10.1f\n", r, m["ct"], m["cp"], m["eta"], m["cl"],
                 m["st"], wall);
   }
-  return 0;
+  return failed > 0 ? 1 : 0;
 }
