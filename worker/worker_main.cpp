@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "cfd/grid.h"
+#include "cfd/openmp_spin.h"
 #include "fish/spin_up_cache.h"
 #include "log.h"
 #include "network_policy.h"
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
                                    "developed fish flows kept here (\"\" = off); default $FISHRL_CACHE_DIR, "
                                    "$XDG_CACHE_HOME/fishrl or ~/.cache/fishrl");
   CLI11_PARSE(app, argc, argv);
+  fishrl::cfd::short_openmp_spin(argv, opt.env_runtime.flow_threads);
   if (cache_opt->count()) fishrl::fish::set_spin_up_cache_dir(cache_dir);
   fishrl::init_logging("worker", level);
   if (!key.empty()) {
@@ -65,7 +67,8 @@ int main(int argc, char** argv) {
   }
   fishrl::init_worker_threads();  // LibTorch and OpenBLAS on one thread; --threads is the flow solver's only
   if (opt.env_runtime.flow_threads > 1)
-    spdlog::info("flow solver on {} threads per episode", opt.env_runtime.flow_threads);
+    spdlog::info("flow solver on {} threads per episode ({})", opt.env_runtime.flow_threads,
+                 fishrl::cfd::openmp_spin_setting());
   fishrl::WorkerDaemon daemon(opt, fishrl::network_policy_factory());
   g_daemon = &daemon;
   fishrl::install_stop_signals([] {

@@ -16,6 +16,14 @@ fishrl_test(test_fish_period SOURCES test_fish_period.cpp LIBS fishrl_fish LABEL
 add_subdirectory(cfd)
 # The flow solver's OpenMP threads beside LibTorch's one thread (a worker or tool with --threads).
 fishrl_test(test_flow_torch_threads SOURCES test_flow_torch_threads.cpp LIBS fishrl_policy fishrl_cfd LABEL unit)
+# The short OpenMP spin of a multi-threaded run: a probe program that the test runs under different environments.
+add_executable(openmp_spin_probe openmp_spin_probe.cpp)
+target_link_libraries(openmp_spin_probe PRIVATE fishrl_cfd)
+target_compile_options(openmp_spin_probe PRIVATE ${FISHRL_WARNINGS})
+set_target_properties(openmp_spin_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+fishrl_test(test_openmp_spin SOURCES test_openmp_spin.cpp LABEL unit)
+target_compile_definitions(test_openmp_spin PRIVATE FISHRL_TEST_DIR="${CMAKE_BINARY_DIR}/tests")
+add_dependencies(test_openmp_spin openmp_spin_probe)
 # Flow-analysis tools (tools/episode, tools/flow; docs/flow-analysis.md): parsing, schedules, period
 # detection, body shape.
 fishrl_test(test_flow_units SOURCES test_flow_units.cpp LIBS fishrl_flow_analysis LABEL unit)

@@ -18,6 +18,7 @@
 
 #include "acting_policy.h"
 #include "bench.h"
+#include "cfd/openmp_spin.h"
 #include "fish/fish_env.h"
 #include "machine_probe.h"
 #include "thrust_gait.h"
@@ -133,10 +134,9 @@ FISHRL_BENCH(
   std::printf(
       "fishrl-bench threads: fish at %d cells per L* (%dx%d), %d control steps (dt 0.01) of the 1.5 Hz "
       "thrust "
-      "gait after %d untimed, from the developed flow at t = 1 (spin-up: %s); parallel_min_cells %ld; best "
-      "of "
-      "%d; wall time\n",
-      res, s.nx, s.ny, steps, warmup, first.spin_up, min_cells, repeat);
+      "gait after %d untimed, from the developed flow at t = 1 (spin-up: %s); parallel_min_cells %ld; %s; "
+      "best of %d; wall time\n",
+      res, s.nx, s.ny, steps, warmup, first.spin_up, min_cells, cfd::openmp_spin_setting().c_str(), repeat);
   std::printf("%-8s %10s %16s %10s %9s | %8s %8s %8s %8s | %8s\n", "threads", "ms/step", "ns/cell-substep",
               "substeps", "Vcyc/sub", "measure", "moment.", "project", "rest", "speed-up");
   const double base_ms = 1e3 * best[1].wall_s / std::max(1, best[1].timed);

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "cfd/openmp_spin.h"
 #include "dominant_period.h"
 #include "episode_source.h"
 #include "fish/fish_env.h"
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
   app.add_option("--out-dir", out_dir, "directory for the snapshots (created if missing)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  fishrl::cfd::short_openmp_spin(argv, eo.threads);
   fishrl::init_logging("episode", "warn");
   try {
     auto src = fishrl::tools::make_episode_source(eo);

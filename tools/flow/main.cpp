@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "analysis_window.h"
+#include "cfd/openmp_spin.h"
 #include "energy_per_link.h"
 #include "episode_pass.h"
 #include "episode_source.h"
@@ -74,6 +75,7 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   app.add_flag("--no-line-plots", no_plots, "write the CSVs only, skip the matplotlib line plots");
   CLI11_PARSE(app, argc, argv);
+  cfd::short_openmp_spin(argv, eo.threads);
   init_logging("flow", "warn");
   try {
     const auto wall0 = std::chrono::steady_clock::now();

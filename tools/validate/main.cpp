@@ -8,6 +8,7 @@
 
 #include "cases.h"
 #include "cfd/grid.h"
+#include "cfd/openmp_spin.h"
 
 using namespace fishrl::validate;
 
@@ -106,6 +107,7 @@ int main(int argc, char** argv) {
   app.add_flag("--convergence", convergence, "pitching-foil: C_T and eta over --resolutions");
   app.add_flag("--zero-thrust", zero_thrust, "pitching-foil: A_D of zero thrust over --srs");
   CLI11_PARSE(app, argc, argv);
+  fishrl::cfd::short_openmp_spin(argv, threads);
 
   // The overrides every grid case takes (threads, and --resolution / --re when given).
   auto set_common = [&](auto& o) {

@@ -9,6 +9,7 @@ add_library(fishrl_cfd STATIC
   blend.cpp
   boundary.cpp
   multigrid.cpp
+  openmp_spin.cpp
   parallel.cpp
   projection.cpp
   flow.cpp
