@@ -107,7 +107,7 @@ FISHRL_BENCH(fish,
     double step_s = 0, pol_s = 0;
     rt->reset_episode(1);
     int taken = 0;  // an episode that ended early (divergence, link limit) is timed over the steps it ran
-    for (int n = 0; n < steps; ++n, ++taken) {
+    for (int n = 0; n < steps; ++n) {
       t0 = cpu_s();
       auto p = rt->act(obs, false);  // timed only: the gait drives the fish so every grid swims the same
       pol_s += cpu_s() - t0;
@@ -116,10 +116,8 @@ FISHRL_BENCH(fish,
       auto s = env.step(a.action);
       step_s += cpu_s() - t0;
       obs = s.obs;
-      if (s.terminated) {
-        ++taken;
-        break;
-      }
+      ++taken;
+      if (s.terminated) break;
     }
     const auto& tm = env.flow().timers();
     const double cfd_s = 1e-9 * (tm.measure_ns + tm.momentum_ns + tm.projection_ns + tm.rest_ns - cfd0);
