@@ -1,7 +1,8 @@
 // fishrl-bench cfd [--steps N] [--samples S] [--case NAME] [--threads T]: ns per cell per time step of the
 // BDIM solver (one thread unless --threads), split into body measurement / momentum (convection–diffusion +
 // BDIM blend) / projection / rest, for Taylor–Green 256², the Re 100 cylinder and a moving three-part foil
-// on 576 x 288. Thread CPU time on one thread, wall time on more (fishrl-bench threads compares the two).
+// on 576 x 288, with V-cycles and the mean step dt U/h. Thread CPU time on one thread, wall time on more
+// (fishrl-bench threads compares the two).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -111,8 +112,10 @@ FISHRL_BENCH(cfd,
     std::printf(
         "fishrl-bench cfd: %d threads, %d samples of %d steps after warm-up; wall ns per cell per step\n",
         threads, samples, steps);
-  std::printf("%-28s %9s %8s %8s %8s | %7s %7s %7s %7s | %7s %7s\n", "case", "cells", "min", "median", "max",
-              "measure", "moment.", "project", "rest", "Vcyc/st", "B/cell");
+  // dt U/h: the mean step in grid units. A scheme that shortens the CFL step looks cheaper per cell-step than
+  // it is per unit of simulated time (docs/cfd.md, "One projection a step"), so compare both.
+  std::printf("%-28s %9s %8s %8s %8s | %7s %7s %7s %7s | %7s %7s %7s\n", "case", "cells", "min", "median",
+              "max", "measure", "moment.", "project", "rest", "Vcyc/st", "dt U/h", "B/cell");
   int failed = 0;
   for (Case& c : make_cases()) {
     if (!only.empty() && c.name.find(only) == std::string::npos) continue;
@@ -125,6 +128,7 @@ FISHRL_BENCH(cfd,
     const double cells = double(c.params.nx) * c.params.ny;
     std::vector<double> per;
     StepTimers before = flow.timers();
+    const double t_before = flow.time();
     for (int s = 0; s < samples; ++s) {
       const double t0 = clock_ns(wall);
       for (int i = 0; i < steps; ++i) {
@@ -137,11 +141,12 @@ FISHRL_BENCH(cfd,
     const double n = double(t.steps - before.steps) * cells;
     std::vector<double> sorted = per;
     std::sort(sorted.begin(), sorted.end());
-    std::printf("%-28s %9.0f %8.1f %8.1f %8.1f | %7.1f %7.1f %7.1f %7.1f | %7.2f %7.0f\n", c.name.c_str(),
-                cells, sorted.front(), sorted[sorted.size() / 2], sorted.back(),
+    const double dt_grid = (flow.time() - t_before) / flow.h() / double(t.steps - before.steps);
+    std::printf("%-28s %9.0f %8.1f %8.1f %8.1f | %7.1f %7.1f %7.1f %7.1f | %7.2f %7.3f %7.0f\n",
+                c.name.c_str(), cells, sorted.front(), sorted[sorted.size() / 2], sorted.back(),
                 (t.measure_ns - before.measure_ns) / n, (t.momentum_ns - before.momentum_ns) / n,
                 (t.projection_ns - before.projection_ns) / n, (t.rest_ns - before.rest_ns) / n,
-                double(t.vcycles - before.vcycles) / double(t.steps - before.steps),
+                double(t.vcycles - before.vcycles) / double(t.steps - before.steps), dt_grid,
                 double(flow.bytes()) / cells);
     if (status != FlowStatus::Ok) {
       std::printf("  ^ %s: the flow stopped (%s); its figures are not a measurement\n", c.name.c_str(),
