@@ -117,8 +117,10 @@ def training_curves(runs, out, window):
 
 def episodes_to_positive_ct(runs, out, window):
     """Per run: the first PPO episode at which the moving mean of C_T over `window` episodes is > 0 (the paper:
-    TPPO needs about 200 episodes). Writes episodes_to_positive_ct.csv; returns its path."""
-    lines = ["config,run,episodes_to_positive_ct,stays_positive_after"]
+    TPPO needs about 200 episodes). An early-stopped episode's C_T counts like any other, so the last column says how
+    many of the last 100 PPO episodes stopped early: a thrash that the flow stop ends makes thrust without swimming
+    (docs/pipeline.md, "TPPO-20 on the paper's grid"). Writes episodes_to_positive_ct.csv; returns its path."""
+    lines = ["config,run,episodes_to_positive_ct,stays_positive_after,early_stopped_of_last_100"]
     for name, dirs in runs.items():
         for d in dirs:
             rows = [r for r in read_csv(os.path.join(d, "episodes.csv")) if r.get("tag") == "ppo"]
@@ -128,7 +130,8 @@ def episodes_to_positive_ct(runs, out, window):
             # The episode after which the moving mean never again falls to 0 or below (0: positive throughout).
             last_bad = max((i + 1 for i, c in enumerate(ct) if i + 1 >= window and not c > 0), default=0)
             stays = "never" if ct and not ct[-1] > 0 else str(last_bad)
-            lines.append(f"{name},{os.path.relpath(d, out)},{first if first else 'never'},{stays}")
+            stopped = sum(1 for r in rows[-100:] if r.get("early_stop"))
+            lines.append(f"{name},{os.path.relpath(d, out)},{first if first else 'never'},{stays},{stopped}")
     path = os.path.join(out, "episodes_to_positive_ct.csv")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
