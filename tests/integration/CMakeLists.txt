@@ -97,3 +97,7 @@ set_tests_properties(integration.obs_convergence PROPERTIES LABELS integration T
 add_test(NAME integration.plot_study_refined
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_study_refined.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.plot_study_refined PROPERTIES LABELS integration TIMEOUT 120)
+# deploy/run-study.sh's plan (--dry-run: seed ranges, skip/resume, --gaits-from, bad inputs) and study-summary.sh.
+add_test(NAME integration.run_study_plan
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_study_plan.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.run_study_plan PROPERTIES LABELS integration TIMEOUT 60)
