@@ -77,7 +77,9 @@ echo "make-study-configs: wrote $(ls "$R48"/*.pbtxt | wc -l) configs in $R48"
 R96=$HERE/../study-96
 mkdir -p "$R96"
 header96="96 cells per L* (the paper's training grid; refinement check at 192)"
-for name in ptppo-20 ptppo-7 tppo-20 pmppo; do
+# The two other preferences (the paper's Pareto figure: PTPPO-20 at other reward weights) with the same budget;
+# each ranks the gaits by its own reward, so it runs its own search (run-study.sh --gaits-from would warn).
+for name in ptppo-20 ptppo-7 tppo-20 pmppo pref-thrust pref-efficiency; do
   at_grid "$R96" 96 "$name" "$header96: $(title $name)" "$name"
 done
 at_grid "$R96" 96 ptppo-20-best1 "$header96: $(title ptppo-20), with BC on the best gait only (keep_best 1)" ptppo-20 \
