@@ -50,6 +50,8 @@ def main():
         stop = lambda e: "" if e["early_stop"] is None else f" (stop: {e['early_stop']}, {e['steps']} steps)"
         print(f"| {name} | {a['return']:.0f} / {a['ct']:.3f} / {a['eta']:.3f}{stop(a)} | "
               f"{b['return']:.0f} / {b['ct']:.3f} / {b['eta']:.3f}{stop(b)} | {rc[k]} | {rf[k]} |")
+    if not full:
+        sys.exit(f"ckpt_table.py: no checkpoint in {d} ran to the time limit at {coarse} cells: no pick to compare")
     pick = max(full, key=lambda r: r[1]["return"])
     best_fine = max(rows, key=lambda r: r[2]["return"])
     print()
