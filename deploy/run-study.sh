@@ -6,7 +6,8 @@
 #   --seeds S      seeds 1..S (default 3); A-B: seeds A..B (add seeds to a study without listing the old ones)
 #   --gaits-from   a finished gait search (a run dir with gaits.csv) that every new run BCs from instead of
 #                  searching again (job.bc_gait_run; a config that names its own keeps it). Its best gaits are
-#                  taken from its capture where the env matches and run again in the run's env where not.
+#                  taken from its capture where the env matches and run again in the run's env where not;
+#                  a search of another alpha/beta only is re-scored for each run's preference from its capture.
 #   --dry-run      say what would run, resume or be skipped, with each new run's config; write nothing
 # A finished run (its summary.csv exists) is skipped and a started one (its config.pbtxt exists) resumed, so an
 # interrupted study continues where it stopped. deploy/study-summary.sh OUT remakes the table alone.

@@ -26,6 +26,7 @@ add_library(fishrl_service STATIC
   env_compare.cpp
   rollout_job.cpp
   gaits_job.cpp
+  gait_rescore.cpp
   run_summary.cpp
   refined_config.cpp
   eval_report.cpp

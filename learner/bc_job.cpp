@@ -13,6 +13,7 @@
 #include "config_load.h"
 #include "env_compare.h"
 #include "episode_specs.h"
+#include "gait_rescore.h"
 #include "gaits_csv.h"
 #include "learner_options.h"
 #include "policy_runtime.h"
@@ -125,16 +126,27 @@ class BcJob final : public Job {
   // search's capture holds them in this run's env, run again in this run's env where it does not. The
   // observations depend on nearly every env field (grid, sensors, Re, time step), so a captured episode of
   // another env is not this policy's data, and the capture may be off, cut or not copied with gaits.csv.
+  // Only the reward preference (alpha, beta) may differ: it changes no motion, so the search's returns are
+  // re-scored for this run's (gait_rescore.h) and its episodes are this run's with their rewards re-weighed.
   static void load_best_gaits(const RunConfig& cfg, const std::string& dir, Reference& ref) {
     const auto& gs = cfg.job().gait_search();
     const GaitRank by = gait_rank(gs.rank_by());
-    const auto best = best_gait_results(dir + "/gaits.csv", by, gs.keep_best());
+    std::vector<GaitResult> best;
+    if (by == GaitRank::kReturn) {
+      const SearchForPreference s = read_search_for(dir, cfg.env());
+      if (s.rescored)
+        spdlog::info("BC: {}", s.note);
+      else if (!s.note.empty())
+        spdlog::warn("BC: {}", s.note);
+      best = best_gait_results(s.csv, by, gs.keep_best());
+    } else {
+      best = best_gait_results(dir + "/gaits.csv", by, gs.keep_best());
+    }
     if (best.empty())
       throw std::runtime_error(dir + "/gaits.csv has no gait that ran to its time limit" +
                                std::string(by == GaitRank::kEta ? " with C_T > 0" : "") +
                                ": finish or widen that search, or set job.gait_search.rank_by");
     const std::optional<RunConfig> search = search_config(dir);
-    if (by == GaitRank::kReturn && search) warn_if_other_preference(cfg, *search, dir);
     // One slot a gait, best first, after any bc_captures episodes.
     const size_t first = ref.slots.size();
     ref.slots.resize(first + best.size());
@@ -153,8 +165,12 @@ class BcJob final : public Job {
           capture,
           [&](CapturedEpisode&& e) {
             if (const std::string d = env_difference(e.spec.env(), cfg.env()); !d.empty()) {
-              if (!other_env++) diff = d;
-              return;
+              if (!same_env_but_preference(e.spec.env(), cfg.env())) {
+                if (!other_env++) diff = d;
+                return;
+              }
+              rescore_frames(e, preference_of(e.spec.env()), preference_of(cfg.env()));
+              *e.spec.mutable_env() = cfg.env();
             }
             auto& slot = ref.slots[slot_of_id.at(e.spec.episode_id())];
             if (slot) return;
@@ -193,17 +209,6 @@ class BcJob final : public Job {
           dir, e.what());
       return std::nullopt;
     }
-  }
-
-  // Returns in gaits.csv carry the alpha, beta of the search's env; ranking by them serves that preference.
-  static void warn_if_other_preference(const RunConfig& cfg, const RunConfig& search,
-                                       const std::string& dir) {
-    const auto &a = search.env().fish(), &b = cfg.env().fish();
-    if (a.alpha() != b.alpha() || a.beta() != b.beta())
-      spdlog::warn(
-          "BC: the gaits of {} were ranked by returns with alpha {} beta {}, this run has alpha {} beta "
-          "{}: the best gaits are that search's preference; rank_by CT or ETA does not depend on it",
-          dir, a.alpha(), a.beta(), b.alpha(), b.beta());
   }
 
   void finish(const ppo::BcStats& st) {

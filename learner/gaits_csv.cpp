@@ -177,7 +177,10 @@ GaitRank gait_rank(GaitSearch::Rank r) {
 std::vector<GaitResult> best_gait_results(const std::string& path, GaitRank by, size_t n) {
   std::ifstream probe(path);
   if (!probe) throw GaitsCsvError("cannot read " + path + ": is it the run directory of a GAITS job?");
-  const GaitsCsv csv = read_gaits_csv(path);
+  return best_gait_results(read_gaits_csv(path), by, n);
+}
+
+std::vector<GaitResult> best_gait_results(const GaitsCsv& csv, GaitRank by, size_t n) {
   // One result per gait index (a resumed run never repeats one; a hand-merged file might).
   std::map<uint64_t, const GaitResult*> by_index;
   for (const auto& r : csv.rows) by_index.emplace(r.gait.index, &r);

@@ -65,5 +65,7 @@ GaitRank gait_rank(GaitSearch::Rank r);
 // The `n` best gaits of a gaits.csv for a ranking (pareto.h: best_gaits), best first. Throws GaitsCsvError
 // when the file cannot be read.
 std::vector<GaitResult> best_gait_results(const std::string& path, GaitRank by, size_t n);
+// The same for rows already read (gait_rescore.h: a search's rows for another preference).
+std::vector<GaitResult> best_gait_results(const GaitsCsv& csv, GaitRank by, size_t n);
 
 }  // namespace fishrl

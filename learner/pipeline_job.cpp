@@ -13,6 +13,7 @@
 #include "episode_specs.h"
 #include "eval_job.h"
 #include "eval_sequence.h"
+#include "gait_rescore.h"
 #include "gaits_csv.h"
 #include "gaits_job.h"
 #include "pareto.h"
@@ -234,14 +235,23 @@ class PipelineJob final : public Job {
     return best;
   }
 
-  // The search's own ranking (pareto.h): by return, among gaits that ran to the time limit; the best n.
-  std::vector<GaitResult> best_gait_rows(size_t n) const {
+  // The search's ranking (pareto.h): by return under this run's preference (a search of another alpha, beta
+  // in this env is re-scored: gait_rescore.h), among gaits that ran to the time limit; the best n.
+  std::vector<GaitResult> best_gait_rows(size_t n) {
     if (gait_dir_.empty()) return {};
-    const GaitsCsv g = read_gaits_csv(gait_dir_ + "/gaits.csv");
+    const SearchForPreference s = read_search_for(gait_dir_, cfg_.env());
+    if (!s.note.empty() && s.note != search_note_) {
+      search_note_ = s.note;
+      if (s.rescored)
+        spdlog::info("pipeline: {}", s.note);
+      else
+        spdlog::warn("pipeline: {}", s.note);
+    }
+    rescored_ = s.rescored;
     std::vector<GaitPerformance> perf;
-    for (auto& r : g.rows) perf.push_back(r.performance());
+    for (auto& r : s.csv.rows) perf.push_back(r.performance());
     std::vector<GaitResult> rows;
-    for (size_t i : best_gaits(perf, GaitRank::kReturn, n)) rows.push_back(g.rows[i]);
+    for (size_t i : best_gaits(perf, GaitRank::kReturn, n)) rows.push_back(s.csv.rows[i]);
     return rows;
   }
 
@@ -345,13 +355,23 @@ class PipelineJob final : public Job {
           const GaitResult* best = &top.front();
           EvalResult e;
           e.label = "best trig gait", e.what = best->gait.describe();
+          if (rescored_)
+            e.what += fmt::format(" (of {}, its returns re-scored for alpha {} beta {})", gait_dir_,
+                                  cfg_.env().fish().alpha(), cfg_.env().fish().beta());
           e.ret = best->ret;
           e.metrics = {
               {"ct", best->ct}, {"cl", best->cl}, {"cp", best->cp}, {"eta", best->eta}, {"st", best->st}};
           e.steps = best->steps;
           e.early_stop = best->early_stop;
           // The same deterministic episode run again knows every metric.
-          if (gait_again_ && gait_again_->failed.empty()) e.metrics = gait_again_->metrics;
+          if (gait_again_ && gait_again_->failed.empty()) {
+            e.metrics = gait_again_->metrics;
+            // A re-scored return against the one the workers computed in this env: the same episode, so
+            // they differ by the float rounding of the re-weighed terms only (~1e-7 of them).
+            if (rescored_)
+              spdlog::info("pipeline: the best gait's re-scored return {:.6f}, run again in this env {:.6f}",
+                           best->ret, gait_again_->ret);
+          }
           results_.insert(results_.begin(), e);
         }
       } catch (const std::exception& e) {
@@ -377,6 +397,8 @@ class PipelineJob final : public Job {
 
   RunConfig cfg_;
   std::string run_dir_, gait_dir_;
+  std::string search_note_;  // the last note best_gait_rows logged
+  bool rescored_ = false;    // the search's returns were re-scored for this run's preference
   std::vector<Stage> stages_;
   size_t next_ = 0;
   std::unique_ptr<Job> stage_;

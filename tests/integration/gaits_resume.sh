@@ -4,7 +4,8 @@
 # restarted search on the same run dir completes without redoing a finished gait: every gait exactly once,
 # pareto.csv written, the capture verifies. Then a changed search is refused on that run dir, and BC trains on
 # the captured episodes of its best gaits (job.bc_gait_run), or runs them again where the capture is missing or
-# of another env.
+# of another env. Last, the search ranked for another reward preference (fishrl-gaits --beta; BC at another beta)
+# from its capture without running a gait again, the re-scored return equal to a run in that preference.
 source "$(dirname "$0")/lib.sh"
 CFG=$SRC/deploy/configs/gaits-test.pbtxt
 RUN=$WORK/run
@@ -95,4 +96,41 @@ grep -q "running 4 of them again in this run's env (0 not in .*; 4 captured in a
   "$WORK/bc7.log" || fail "BC did not say the capture is of another env"
 grep -q "BC done: .* (600 / 200 frames)" "$WORK/bc7.log" || fail "BC in the other env did not fit on the 4 gaits' 800 frames"
 echo "BC in another env than the search's re-ran the 4 gaits in its own env"
+
+# Another preference: the same episodes re-weighed (learner/gait_rescore.h), nothing run again.
+"$BIN/fishrl-gaits" --run-dir "$RUN" --beta 0.2 --top 4 --out "$WORK/beta02.csv" >"$WORK/rank.log" 2>&1 ||
+  fail "ranking the search for beta 0.2 failed: $(cat "$WORK/rank.log")"
+grep -q "the 12 gaits of $RUN (alpha 1 beta 1) re-scored for alpha 1 beta 0.2" "$WORK/rank.log" ||
+  fail "fishrl-gaits --beta did not say it re-scored: $(cat "$WORK/rank.log")"
+[[ $(($(wc -l <"$WORK/beta02.csv") - 1)) == "$TOTAL" ]] || fail "--out did not write the $TOTAL gaits"
+sed -n '/rank /,$p' "$WORK/rank.log" | head -5
+top=$(awk '$1 == "1" {print $2}' "$WORK/rank.log")
+params=$(awk -F, -v g="$top" '$1 == g {print $2","$3","$4","$5","$6","$7","$8","$9","$10}' "$WORK/beta02.csv")
+rescored=$(awk -F, -v g="$top" '$1 == g {print $16}' "$WORK/beta02.csv")
+sed 's/spin_up_time: 1.0 }/spin_up_time: 1.0 beta: 0.2 }/; s/rank_by: CT/rank_by: RETURN/' "$WORK/bc.pbtxt" >"$WORK/bc-beta.pbtxt"
+"$BIN/fishrl-episode" --config "$WORK/bc-beta.pbtxt" --gait "$params" >"$WORK/episode-beta.json" 2>/dev/null ||
+  fail "fishrl-episode of gait $top at beta 0.2 failed"
+ran=$(tail -1 "$WORK/episode-beta.json" | sed 's/.*"return": *\([-0-9.e+]*\).*/\1/')
+awk -v a="$rescored" -v b="$ran" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d < 1e-6 * (1 + (b < 0 ? -b : b))) }' ||
+  fail "gait $top: re-scored return $rescored, run at beta 0.2: $ran"
+echo "gait $top at beta 0.2: re-scored $rescored, run again $ran"
+"$BIN/fishrl-learner" --config "$WORK/bc-beta.pbtxt" --run-dir "$WORK/bc-beta" --bind "$EP" >"$WORK/bc-beta.log" 2>&1 ||
+  fail "BC at beta 0.2 on the beta-1 search failed"
+grep -q "BC: the 12 gaits of $RUN (alpha 1 beta 1) re-scored for alpha 1 beta 0.2" "$WORK/bc-beta.log" ||
+  fail "BC at beta 0.2 did not re-score the search"
+grep -q "BC reference: the best 4 gaits by RETURN of $RUN: 4 episodes (800 frames) from its capture" "$WORK/bc-beta.log" ||
+  fail "BC at beta 0.2 did not take the 4 best gaits' 800 frames from the capture"
+grep -q "running .* again" "$WORK/bc-beta.log" && fail "BC at beta 0.2 re-ran gaits whose motion the capture holds"
+echo "BC at beta 0.2 ranked the beta-1 search for its preference and took the episodes from its capture"
+
+# What cannot work is refused with what to do.
+"$BIN/fishrl-gaits" --run-dir "$RUN" >"$WORK/noconf.log" 2>&1 && fail "fishrl-gaits without --config or --beta ran"
+grep -q "config is required" "$WORK/noconf.log" || fail "no --config: not said: $(cat "$WORK/noconf.log")"
+"$BIN/fishrl-gaits" --config "$CFG" --run-dir "$RUN" --beta 0.2 >"$WORK/both.log" 2>&1 && fail "--config with --beta ran"
+grep -qi "excludes" "$WORK/both.log" || fail "--config with --beta: not said: $(cat "$WORK/both.log")"
+mv "$RUN/capture.fishrec" "$WORK/capture.aside"
+"$BIN/fishrl-gaits" --run-dir "$RUN" --beta 0.2 >"$WORK/nocap.log" 2>&1 && fail "re-scored without a capture"
+grep -q "capture.fishrec does not exist. Copy the search's capture.fishrec" "$WORK/nocap.log" ||
+  fail "no capture: not said: $(cat "$WORK/nocap.log")"
+mv "$WORK/capture.aside" "$RUN/capture.fishrec"
 echo "1 passed, 0 failed"

@@ -268,3 +268,35 @@ TEST(FishEnv, MinSubstepsSetsTheSubStepsOfEveryControlStep) {
   for (long n : substeps(1)) EXPECT_LT(n, 6);
   for (long n : substeps(6)) EXPECT_EQ(n, 6);
 }
+
+// The reward preference (alpha, beta) weighs two terms of the reward and nothing else: the same actions give
+// the same observations bit for bit, and each step's reward under (2, 0.4) is the one under (1, 0.05) with
+// its thrust term doubled and its work term times 8. That is what re-scoring a gait search from its capture
+// relies on (learner/gait_rescore.h); the tolerance is the float rounding of the recorded terms, times the
+// weights' ratio.
+TEST(FishEnv, APreferenceChangesOnlyTheThrustAndWorkTerms) {
+  FishConfig a = test_config(), b = test_config();
+  a.set_spin_up_time(0.2), b.set_spin_up_time(0.2);
+  a.set_alpha(1), a.set_beta(0.05);
+  b.set_alpha(2), b.set_beta(0.4);
+  fish::FishEnv ea(a, 60), eb(b, 60);
+  EXPECT_EQ(ea.reset(7), eb.reset(7));
+  double ret_a = 0, ret_b = 0, thrust = 0, work = 0;
+  for (int n = 0; n < 60; ++n) {
+    const float s = float(std::sin(0.6 * n)), c = float(std::cos(0.6 * n));
+    const float act[4] = {0.004f * s, 0.015f * c, 0.025f * s, 0.002f * c};
+    const StepResult ra = ea.step(act), rb = eb.step(act);
+    ASSERT_EQ(ra.obs, rb.obs) << "step " << n;
+    ASSERT_FALSE(ra.terminated) << ra.early_stop;
+    const double ta = ra.reward_terms.at("thrust"), wa = ra.reward_terms.at("work");
+    const double expected = ra.reward + ta * (2.0 / 1 - 1) + wa * (0.4 / 0.05 - 1);
+    EXPECT_NEAR(rb.reward, expected, 1e-6 * (std::abs(ta) + 8 * std::abs(wa)) + 1e-12) << "step " << n;
+    for (const char* k : {"posture", "accel", "lateral", "early"})
+      EXPECT_EQ(ra.reward_terms.at(k), rb.reward_terms.at(k)) << k << " at step " << n;
+    ret_a += ra.reward, ret_b += rb.reward, thrust += ta, work += wa;
+  }
+  EXPECT_NE(work, 0);  // the motion put work into the fluid: the test weighed something
+  std::printf("60 steps: return %.6f at (1, 0.05), %.6f at (2, 0.4); terms' sums thrust %.4f work %.4f\n",
+              ret_a, ret_b, thrust, work);
+  EXPECT_NEAR(ret_b, ret_a + thrust + 7 * work, 1e-6 * (std::abs(thrust) + 8 * std::abs(work)));
+}
