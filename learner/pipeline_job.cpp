@@ -255,6 +255,21 @@ class PipelineJob final : public Job {
     return rows;
   }
 
+  // PPO's next best job.refine_checkpoints − 1 checkpoints after the final, by the training grid's return,
+  // with their rank there (the final is rank 1). The pool is choose_final's: those that ran to the time
+  // limit, or every evaluated one when none did.
+  std::vector<std::pair<size_t, std::string>> checkpoint_runners_up(const EvalResult* final) const {
+    if (!final) return {};
+    std::vector<const EvalResult*> pool;
+    for (auto& e : ppo_evals_)
+      if (e.failed.empty() && (e.early_stop.empty() || !final->early_stop.empty())) pool.push_back(&e);
+    std::stable_sort(pool.begin(), pool.end(), [](auto* a, auto* b) { return a->ret > b->ret; });
+    std::vector<std::pair<size_t, std::string>> out;
+    for (size_t k = 0; k < pool.size() && out.size() + 1 < cfg_.job().refine_checkpoints(); ++k)
+      if (pool[k]->what != final->what) out.push_back({out.size() + 2, pool[k]->what});
+    return out;
+  }
+
   // The best gait, the BC start and the PPO final at resolution x each of job.refine_factors, and on the
   // finer grids the search's next best job.refine_gaits − 1 gaits too ("trig gait (rank k)"), since the
   // ranking changes with the grid and the refined baseline is the best of them there (run_summary.cpp).
@@ -314,6 +329,9 @@ class PipelineJob final : public Job {
       if (final)
         evals.push_back({[fine, ck = final->what, cb = keep("PPO final", final->what),
                           n = cfg_.job().eval_episodes()] { return make_eval_job(fine, ck, n, cb); }});
+      for (auto& [rank, ck] : checkpoint_runners_up(final))
+        evals.push_back({[fine, ck, cb = keep(fmt::format("PPO checkpoint (rank {})", rank), ck),
+                          n = cfg_.job().eval_episodes()] { return make_eval_job(fine, ck, n, cb); }});
     }
     return std::make_unique<EvalSequenceJob>(std::move(evals));
   }
@@ -342,6 +360,14 @@ class PipelineJob final : public Job {
       if (!full)
         spdlog::warn("pipeline: every PPO checkpoint's evaluation stopped early; PPO final is not a gait");
       results_.push_back(f);
+      // The runners-up the refinement check ran again (job.refine_checkpoints), on the training grid.
+      for (auto& [rank, ck] : checkpoint_runners_up(best))
+        for (auto& e : ppo_evals_)
+          if (e.what == ck) {
+            EvalResult r = e;
+            r.label = fmt::format("PPO checkpoint (rank {})", rank);
+            results_.push_back(r);
+          }
     } else if (!ppo_evals_.empty()) {
       EvalResult f;
       f.label = "PPO final", f.what = fmt::format("{} checkpoints", ppo_evals_.size());

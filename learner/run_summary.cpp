@@ -28,6 +28,24 @@ bool is_gait(const EvalResult& r) {
   return r.label == "best trig gait" || r.label.rfind("trig gait (rank ", 0) == 0;
 }
 
+// PPO's checkpoints of the refinement check: the final and the next best by the training grid's return
+// ("PPO checkpoint (rank k)", job.refine_checkpoints).
+bool is_checkpoint(const EvalResult& r) {
+  return r.label == "PPO final" || r.label.rfind("PPO checkpoint (rank ", 0) == 0;
+}
+
+// The best of those checkpoints on grid res by return, among those that ran to the time limit.
+const EvalResult* best_checkpoint_at(const std::vector<EvalResult>& rs, uint32_t res, size_t* count) {
+  const EvalResult* best = nullptr;
+  *count = 0;
+  for (auto& r : rs)
+    if (r.resolution == res && is_checkpoint(r) && r.failed.empty()) {
+      ++*count;
+      if (r.early_stop.empty() && (!best || r.ret > best->ret)) best = &r;
+    }
+  return best;
+}
+
 // The best of those gaits on grid res by return, among those that ran to the time limit (as the search
 // ranks).
 const EvalResult* best_gait_at(const std::vector<EvalResult>& rs, uint32_t res, size_t* count) {
@@ -130,13 +148,16 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
                                r.early_stop.empty() ? "-" : r.early_stop)
                  : fmt::format("| {} | {} | - | - | - | - | - | - | - | {} |\n", r.label, res, r.failed);
     };
-    for (const char* label : {"best trig gait", "trig gait (rank ", "BC start", "PPO final"}) {
-      const bool ranks = std::string(label).back() == ' ';  // every "trig gait (rank k)", in rank order
+    for (const char* label :
+         {"best trig gait", "trig gait (rank ", "BC start", "PPO final", "PPO checkpoint (rank "}) {
+      // Every "... (rank k)" in rank order; the gaits' ranks run on the finer grids only, the checkpoints' on
+      // the training grid too (their evaluations there are PPO's own).
+      const bool ranks = std::string(label).back() == ' ';
       auto match = [&](const EvalResult& r) {
         return ranks ? r.label.rfind(label, 0) == 0 : r.label == label;
       };
-      if (!ranks)
-        if (const EvalResult* r = find(results, label)) md += row(*r, f.resolution());
+      for (auto& r : results)
+        if (match(r)) md += row(r, f.resolution());
       for (uint32_t g : grids)
         for (auto& r : refined)
           if (r.resolution == g && match(r)) md += row(r, g);
@@ -162,6 +183,25 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
             metric(*pg, "ct") - metric(*gg, "ct"), metric(*pg, "eta") - metric(*gg, "eta"),
             on_front(*pg, *gg),
             gg->early_stop.empty() ? "" : fmt::format(" (the gait stopped early: {})", gg->early_stop));
+      // PPO's checkpoints were ranked on the training grid too (job.refine_checkpoints): which leads here.
+      // Not a verdict: picking on this grid would make it a second training grid.
+      size_t nc = 0;
+      const EvalResult* bc_fine = best_checkpoint_at(refined, g, &nc);
+      if (nc >= 2 && bc_fine && bc_fine->label == "PPO final")
+        md += fmt::format(
+            "At {} cells per L*: the PPO final is still the best of PPO's best {} checkpoints there.\n", g,
+            nc);
+      else if (nc >= 2 && bc_fine)
+        md += fmt::format(
+            "At {} cells per L*: of PPO's best {} checkpoints on the training grid, {} leads there ({}: "
+            "return "
+            "{:.2f}, {:+.2f} against the PPO final); the verdict above is the PPO final's, picked at {} "
+            "cells.\n",
+            g, nc, bc_fine->label, bc_fine->what, bc_fine->ret, pg ? bc_fine->ret - pg->ret : 0.0,
+            f.resolution());
+      else if (nc >= 2)
+        md +=
+            fmt::format("At {} cells per L*: every one of PPO's best {} checkpoints stopped early.\n", g, nc);
       // The search ranked its gaits on the training grid; on this one another may lead (job.refine_gaits).
       size_t n = 0;
       const EvalResult* bg = best_gait_at(refined, g, &n);
@@ -247,7 +287,7 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
       "minus_gait,gait_ct_pressure,gait_eta_pressure,ppo_ct_pressure,ppo_eta_pressure,fine_resolution,"
       "fine_gait_return,fine_gait_ct,fine_gait_eta,fine_ppo_return,fine_ppo_ct,fine_ppo_eta,fine_ppo_stop,"
       "fine_ppo_minus_gait,fine_best_gait,fine_best_gait_return,fine_best_gait_ct,fine_best_gait_eta,"
-      "fine_ppo_minus_best_gait\n";
+      "fine_ppo_minus_best_gait,fine_best_checkpoint,fine_best_checkpoint_return\n";
   csv += fmt::format(
       "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", cfg.name(), f.alpha(),
       f.beta(), ret(gait), col(gait, "ct"), col(gait, "eta"), ret(bc), col(bc, "ct"), col(bc, "eta"),
@@ -257,9 +297,15 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
       ret(fine_ppo), col(fine_ppo, "ct"), col(fine_ppo, "eta"), stop(fine_ppo),
       fine_ppo && fine_gait ? fmt::format("{}", fine_ppo->ret - fine_gait->ret) : "");
   // The refined baseline: the best of the search's best gaits on that grid (its label names the rank).
-  csv += fmt::format("{},{},{},{},{}\n", fine_best ? fine_best->label : "", ret(fine_best),
+  csv += fmt::format("{},{},{},{},{},", fine_best ? fine_best->label : "", ret(fine_best),
                      col(fine_best, "ct"), col(fine_best, "eta"),
                      fine_ppo && fine_best ? fmt::format("{}", fine_ppo->ret - fine_best->ret) : "");
+  // The best of PPO's refined checkpoints there (job.refine_checkpoints > 1), for the record, not the
+  // verdict.
+  size_t n_fine_ckpts = 0;
+  const EvalResult* fine_ckpt = fine_res ? best_checkpoint_at(refined, fine_res, &n_fine_ckpts) : nullptr;
+  if (n_fine_ckpts < 2) fine_ckpt = nullptr;
+  csv += fmt::format("{},{}\n", fine_ckpt ? fine_ckpt->label : "", ret(fine_ckpt));
   write_file(run_dir + "/summary.csv", csv);
   return run_dir + "/summary.md";
 }

@@ -3,8 +3,10 @@
 # BC are kept (no gait runs twice, BC is not retrained), PPO continues at the iteration after its last
 # checkpoint, and the evaluations and summary are written. The quick config with tiny budgets (16 cells).
 source "$(dirname "$0")/lib.sh"
-tiny_quick_config "$WORK/tiny.pbtxt" -e 's/^  total_steps: 2000/  total_steps: 6000/' -e 's/^learner { checkpoint_every: 5/learner { checkpoint_every: 1/'
+tiny_quick_config "$WORK/tiny.pbtxt" -e 's/^  total_steps: 2000/  total_steps: 6000/' -e 's/^learner { checkpoint_every: 5/learner { checkpoint_every: 1/' \
+  -e 's/^  refine_factors: 2$/  refine_factors: 2\n  refine_checkpoints: 3/'
 grep -q "checkpoint_every: 1 " "$WORK/tiny.pbtxt" && grep -q "points: 2 }" "$WORK/tiny.pbtxt" \
+  && grep -q "refine_checkpoints: 3" "$WORK/tiny.pbtxt" \
   || fail "quick.pbtxt changed shape: update this test's checkpoint edit"
 export FISHRL_CACHE_DIR="$WORK/cache"
 R=$WORK/run
@@ -35,6 +37,17 @@ echo "first PPO iteration after the resume: $next"
 for row in "best trig gait" "BC start" "PPO final"; do
   grep -q "^| $row | -\?[0-9]" "$R/summary.md" || fail "summary.md lacks the row '$row'"
 done
+# job.refine_checkpoints 3: PPO's next two checkpoints by the training grid's return run at 32 cells too.
+for res in 16 32; do
+  for k in 2 3; do
+    grep -q "^| PPO checkpoint (rank $k) | $res | -\?[0-9]" "$R/summary.md" ||
+      fail "summary.md lacks PPO checkpoint (rank $k) at $res cells"
+  done
+done
+# (This tiny run's checkpoints all stop early, so they rank among themselves, as the final is chosen.)
+grep -q "^At 32 cells per L\*: \(the PPO final is still the best of PPO's best 3 checkpoints\|of PPO's best 3 checkpoints on the training grid\|every one of PPO's best 3 checkpoints stopped early\)" \
+  "$R/summary.md" || fail "summary.md does not say which of the 3 checkpoints leads at 32 cells"
+grep "^At 32 cells per L\*: .*checkpoints" "$R/summary.md"
 # Not checked here: that both workers exit. A worker in its reconnect backoff when the learner sends Shutdown
 # misses it and waits for the next learner, as a daemon should (seen when the checkpoint evaluations kept the
 # learner's loop silent for over a second); the cleanup stops it.

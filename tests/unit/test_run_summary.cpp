@@ -98,7 +98,7 @@ TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
   const std::string csv = slurp(dir + "/summary.csv");
   EXPECT_NE(csv.find("fine_resolution,fine_gait_return"), std::string::npos) << csv;
   EXPECT_NE(
-      csv.find(",0.51,0.255,64,1900,0.45,0.225,1700,0.4,0.2,-,-200,best trig gait,1900,0.45,0.225,-200\n"),
+      csv.find(",0.51,0.255,64,1900,0.45,0.225,1700,0.4,0.2,-,-200,best trig gait,1900,0.45,0.225,-200,,\n"),
       std::string::npos)
       << csv;
   const std::string js = slurp(dir + "/summary.json");
@@ -149,10 +149,66 @@ TEST(RunSummary, OnAFinerGridTheBestOfTheSearchsTopGaitsIsTheBaseline) {
   EXPECT_LT(rank2, bc_or_final);
   const std::string csv = slurp(dir + "/summary.csv");
   EXPECT_NE(csv.find(",fine_best_gait,fine_best_gait_return,fine_best_gait_ct,fine_best_gait_eta,"
-                     "fine_ppo_minus_best_gait\n"),
+                     "fine_ppo_minus_best_gait,fine_best_checkpoint,fine_best_checkpoint_return\n"),
             std::string::npos)
       << csv;
-  EXPECT_NE(csv.find(",-,100,trig gait (rank 2),2300,0.6,0.3,-300\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",-,100,trig gait (rank 2),2300,0.6,0.3,-300,,\n"), std::string::npos) << csv;
+  fs::remove_all(dir);
+}
+
+TEST(RunSummary, PposNextBestCheckpointsShowWhetherThePickHoldsOnTheFinerGrid) {
+  // job.refine_checkpoints 3: at 64 cells the training grid's third checkpoint leads, which the summary says
+  // beside the PPO final's verdict (the pick's, not the finer grid's best); at 128 the final leads again. A
+  // checkpoint that stops early never leads.
+  const auto dir = fresh_dir("ckpts-");
+  const RunConfig cfg = config_32_cells();
+  auto ck = [](const char* label, double ret, uint32_t res, const char* what) {
+    EvalResult r = result(label, ret, 0.4, res);
+    r.what = what;
+    return r;
+  };
+  EvalResult stopped = ck("PPO checkpoint (rank 2)", 9000, 128, "ckpt_40");
+  stopped.early_stop = "links folding", stopped.steps = 50;
+  std::vector<EvalResult> rs = {result("best trig gait", 1000, 0.3, 0),
+                                ck("PPO final", 1500, 0, "ckpt_50"),
+                                ck("PPO checkpoint (rank 2)", 1400, 0, "ckpt_40"),
+                                ck("PPO checkpoint (rank 3)", 1300, 0, "ckpt_30"),
+                                result("best trig gait", 1900, 0.45, 64),
+                                ck("PPO final", 1800, 64, "ckpt_50"),
+                                ck("PPO checkpoint (rank 2)", 1700, 64, "ckpt_40"),
+                                ck("PPO checkpoint (rank 3)", 2100, 64, "ckpt_30"),
+                                result("best trig gait", 2000, 0.5, 128),
+                                ck("PPO final", 2100, 128, "ckpt_50"),
+                                stopped,
+                                ck("PPO checkpoint (rank 3)", 2050, 128, "ckpt_30")};
+  write_run_summary(dir, cfg, rs, {});
+  const std::string md = slurp(dir + "/summary.md");
+  EXPECT_NE(
+      md.find("At 64 cells per L*: PPO final against the best trig gait: return -100.00 (NOT better: does "
+              "not survive)"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("At 64 cells per L*: of PPO's best 3 checkpoints on the training grid, PPO checkpoint (rank "
+              "3) leads there (ckpt_30: return 2100.00, +300.00 against the PPO final); the verdict above "
+              "is the PPO final's, picked at 32 cells."),
+      std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("At 128 cells per L*: the PPO final is still the best of PPO's best 3 checkpoints there."),
+      std::string::npos)
+      << md;
+  // In the refinement table the ranks follow the final, the training grid's row first.
+  const size_t final32 = md.find("| PPO final | 32 |"),
+               rank2_32 = md.find("| PPO checkpoint (rank 2) | 32 |"),
+               rank2_64 = md.find("| PPO checkpoint (rank 2) | 64 |"),
+               rank3_128 = md.find("| PPO checkpoint (rank 3) | 128 |");
+  ASSERT_NE(rank2_32, std::string::npos) << md;
+  ASSERT_NE(rank3_128, std::string::npos) << md;
+  EXPECT_LT(final32, rank2_32);
+  EXPECT_LT(rank2_32, rank2_64);
+  const std::string csv = slurp(dir + "/summary.csv");
+  EXPECT_NE(csv.find(",PPO checkpoint (rank 3),2100\n"), std::string::npos) << csv;
   fs::remove_all(dir);
 }
 
