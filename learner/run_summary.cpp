@@ -34,29 +34,24 @@ bool is_checkpoint(const EvalResult& r) {
   return r.label == "PPO final" || r.label.rfind("PPO checkpoint (rank ", 0) == 0;
 }
 
-// The best of those checkpoints on grid res by return, among those that ran to the time limit.
-const EvalResult* best_checkpoint_at(const std::vector<EvalResult>& rs, uint32_t res, size_t* count) {
+// The best on grid res by return of the results `of` picks (the gaits, or the checkpoints), among those that
+// ran to the time limit (as the search and the final's choice rank); count: how many ran there at all.
+const EvalResult* best_at(const std::vector<EvalResult>& rs, uint32_t res, bool (*of)(const EvalResult&),
+                          size_t* count) {
   const EvalResult* best = nullptr;
   *count = 0;
   for (auto& r : rs)
-    if (r.resolution == res && is_checkpoint(r) && r.failed.empty()) {
+    if (r.resolution == res && of(r) && r.failed.empty()) {
       ++*count;
       if (r.early_stop.empty() && (!best || r.ret > best->ret)) best = &r;
     }
   return best;
 }
-
-// The best of those gaits on grid res by return, among those that ran to the time limit (as the search
-// ranks).
 const EvalResult* best_gait_at(const std::vector<EvalResult>& rs, uint32_t res, size_t* count) {
-  const EvalResult* best = nullptr;
-  *count = 0;
-  for (auto& r : rs)
-    if (r.resolution == res && is_gait(r) && r.failed.empty()) {
-      ++*count;
-      if (r.early_stop.empty() && (!best || r.ret > best->ret)) best = &r;
-    }
-  return best;
+  return best_at(rs, res, is_gait, count);
+}
+const EvalResult* best_checkpoint_at(const std::vector<EvalResult>& rs, uint32_t res, size_t* count) {
+  return best_at(rs, res, is_checkpoint, count);
 }
 
 void write_file(const std::string& path, const std::string& text) {
