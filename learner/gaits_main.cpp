@@ -2,8 +2,9 @@
 // GAITS whatever the config's job.mode says. Rerun with the same --run-dir to continue a stopped search.
 // With --alpha/--beta and no --config it runs nothing: it ranks a finished search for that preference.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <cstdlib>
-#include <fstream>
+#include <map>
 #include <optional>
 
 #include "config_load.h"
