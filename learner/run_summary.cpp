@@ -190,10 +190,9 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
         md += fmt::format(
             "At {} cells per L*: of PPO's best {} checkpoints on the training grid, {} leads there ({}: "
             "return "
-            "{:.2f}, {:+.2f} against the PPO final); the verdict above is the PPO final's, picked at {} "
-            "cells.\n",
-            g, nc, bc_fine->label, bc_fine->what, bc_fine->ret, pg ? bc_fine->ret - pg->ret : 0.0,
-            f.resolution());
+            "{:.2f}{}); the verdict above is the PPO final's, picked at {} cells.\n",
+            g, nc, bc_fine->label, bc_fine->what, bc_fine->ret,
+            pg ? fmt::format(", {:+.2f} against the PPO final", bc_fine->ret - pg->ret) : "", f.resolution());
       else if (nc >= 2)
         md +=
             fmt::format("At {} cells per L*: every one of PPO's best {} checkpoints stopped early.\n", g, nc);
