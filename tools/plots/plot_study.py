@@ -178,8 +178,20 @@ def final_evals(runs, root, resolution=None):
             rel = os.path.relpath(d, root)
             evals.append({"config": name, "dir": d, "run": rel if rel != "." else name, "ct": ct, "eta": eta,
                           "st": num_or(e, "st"), "early_stop": e.get("early_stop"), "steps": e.get("steps"),
-                          "what": str(e.get("what", "")), "return": num_or(e, "return")})
+                          "what": str(e.get("what", "")), "return": num_or(e, "return"),
+                          "preference": preference(d)})
     return evals
+
+
+def preference(run_dir):
+    """(env.fish.alpha, beta) of RUN/config.pbtxt (the proto's defaults, 1 and 1, where not written), or None."""
+    try:
+        with open(os.path.join(run_dir, "config.pbtxt")) as f:
+            text = f.read()
+    except OSError:
+        return None
+    a, b = re.search(r"\balpha:\s*([-+0-9.eE]+)", text), re.search(r"\bbeta:\s*([-+0-9.eE]+)", text)
+    return (float(a.group(1)) if a else 1.0, float(b.group(1)) if b else 1.0)
 
 
 def train_resolution(run_dir):
@@ -214,9 +226,10 @@ def study_gaits(root):
     return None
 
 
-def front_check(evals, gait_rows, resolution):
+def front_check(evals, gait_rows, resolution, gait_preference=None):
     """One line per policy against the gaits of the same grid: the best gait's return, and the gaits that
-    dominate the policy on (C_T, eta)."""
+    dominate the policy on (C_T, eta). A return compares only under the same (alpha, beta): a run of another
+    preference gets no margin (fishrl-gaits --run-dir SEARCH --beta B ranks the search for it)."""
     ok = [r for r in gait_rows if not r.get("early_stop")]
     best = max(ok, key=lambda r: num(r, "return", -math.inf), default=None)
     if best is None:
@@ -226,7 +239,11 @@ def front_check(evals, gait_rows, resolution):
           f"({num(best, 'return'):.1f}, C_T {num(best, 'ct'):.3f}, eta {num(best, 'eta'):.3f})")
     for e in sorted(evals, key=lambda e: e["run"]):
         stop = f", stopped early: {e['early_stop']}" if e["early_stop"] else ""
-        head = f"  {e['run']}: return {e['return']:.1f} ({e['return'] - num(best, 'return'):+.1f}), C_T {e['ct']:.3f}, eta {e['eta']:.3f}"
+        same = gait_preference is None or e.get("preference") in (None, gait_preference)
+        margin = (f"{e['return'] - num(best, 'return'):+.1f}" if same else
+                  f"alpha {e['preference'][0]:g} beta {e['preference'][1]:g}: not comparable with the gaits' "
+                  f"beta {gait_preference[1]:g}")
+        head = f"  {e['run']}: return {e['return']:.1f} ({margin}), C_T {e['ct']:.3f}, eta {e['eta']:.3f}"
         if not e["ct"] > 0:  # eta of a drag-producing motion means nothing: no dominance on (C_T, eta)
             print(f"{head}, makes drag{stop}")
             continue
@@ -490,7 +507,7 @@ def main():
                            episodes_to_positive_ct(runs, out, a.window)) if p]
     if a.refined:
         refined = final_evals(runs, a.study, a.refined)
-        front_check(refined, read_csv(a.gaits), a.refined)
+        front_check(refined, read_csv(a.gaits), a.refined, preference(os.path.dirname(os.path.abspath(a.gaits))))
         p = pareto_plot(refined, a.study, out, a.allow_early_stop, a.gaits, f"pareto_{a.refined}.png",
                         f"thrust against efficiency on {a.refined} cells per L*")
         if p:
