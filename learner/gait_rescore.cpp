@@ -44,6 +44,12 @@ double rescored_return(double ret, const RewardTermSums& sums, Preference from, 
 
 void rescore_frames(CapturedEpisode& e, Preference from, Preference to) {
   const RewardTermSums sums = reward_term_sums(e);
+  // rescored_return has refused a weight recorded as 0 before any term is divided by it.
+  e.summary.set_episode_return(rescored_return(e.summary.episode_return(), sums, from, to));
+  auto reweigh = [](auto& terms, const char* key, double w_from, double w_to) {
+    if (auto it = terms.find(key); it != terms.end() && w_from != w_to)
+      it->second = float(it->second * (w_to / w_from));
+  };
   for (auto& c : e.chunks)
     for (auto& f : *c.mutable_frames()) {
       auto& t = *f.mutable_reward_terms();
@@ -51,12 +57,9 @@ void rescore_frames(CapturedEpisode& e, Preference from, Preference to) {
       if (auto it = t.find("thrust"); it != t.end()) one.thrust = it->second;
       if (auto it = t.find("work"); it != t.end()) one.work = it->second;
       f.set_reward(float(rescored_return(f.reward(), one, from, to)));
-      if (auto it = t.find("thrust"); it != t.end() && from.alpha != 0)
-        it->second = float(one.thrust * to.alpha / from.alpha);
-      if (auto it = t.find("work"); it != t.end() && from.beta != 0)
-        it->second = float(one.work * to.beta / from.beta);
+      reweigh(t, "thrust", from.alpha, to.alpha);
+      reweigh(t, "work", from.beta, to.beta);
     }
-  e.summary.set_episode_return(rescored_return(e.summary.episode_return(), sums, from, to));
 }
 
 bool same_env_but_preference(const EnvConfig& a, const EnvConfig& b) {

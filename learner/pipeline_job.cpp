@@ -235,23 +235,29 @@ class PipelineJob final : public Job {
     return best;
   }
 
-  // The search's ranking (pareto.h): by return under this run's preference (a search of another alpha, beta
-  // in this env is re-scored: gait_rescore.h), among gaits that ran to the time limit; the best n.
+  // The search's rows as this run's preference ranks them (a search of another alpha, beta in this env is
+  // re-scored: gait_rescore.h). Read once, when first asked: the search is finished by then (it is the first
+  // stage), and re-scoring reads its whole capture.
+  const SearchForPreference& search() {
+    if (!search_) {
+      search_ = read_search_for(gait_dir_, cfg_.env());
+      if (search_->rescored)
+        spdlog::info("pipeline: {}", search_->note);
+      else if (!search_->note.empty())
+        spdlog::warn("pipeline: {}", search_->note);
+    }
+    return *search_;
+  }
+  bool rescored() const { return search_ && search_->rescored; }
+
+  // The search's ranking (pareto.h): by return, among gaits that ran to the time limit; the best n.
   std::vector<GaitResult> best_gait_rows(size_t n) {
     if (gait_dir_.empty()) return {};
-    const SearchForPreference s = read_search_for(gait_dir_, cfg_.env());
-    if (!s.note.empty() && s.note != search_note_) {
-      search_note_ = s.note;
-      if (s.rescored)
-        spdlog::info("pipeline: {}", s.note);
-      else
-        spdlog::warn("pipeline: {}", s.note);
-    }
-    rescored_ = s.rescored;
+    const GaitsCsv& csv = search().csv;
     std::vector<GaitPerformance> perf;
-    for (auto& r : s.csv.rows) perf.push_back(r.performance());
+    for (auto& r : csv.rows) perf.push_back(r.performance());
     std::vector<GaitResult> rows;
-    for (size_t i : best_gaits(perf, GaitRank::kReturn, n)) rows.push_back(s.csv.rows[i]);
+    for (size_t i : best_gaits(perf, GaitRank::kReturn, n)) rows.push_back(csv.rows[i]);
     return rows;
   }
 
@@ -381,7 +387,7 @@ class PipelineJob final : public Job {
           const GaitResult* best = &top.front();
           EvalResult e;
           e.label = "best trig gait", e.what = best->gait.describe();
-          if (rescored_)
+          if (rescored())
             e.what += fmt::format(" (of {}, its returns re-scored for alpha {} beta {})", gait_dir_,
                                   cfg_.env().fish().alpha(), cfg_.env().fish().beta());
           e.ret = best->ret;
@@ -394,7 +400,7 @@ class PipelineJob final : public Job {
             e.metrics = gait_again_->metrics;
             // A re-scored return against the one the workers computed in this env: the same episode, so
             // they differ by the float rounding of the re-weighed terms only (~1e-7 of them).
-            if (rescored_)
+            if (rescored())
               spdlog::info("pipeline: the best gait's re-scored return {:.6f}, run again in this env {:.6f}",
                            best->ret, gait_again_->ret);
           }
@@ -423,8 +429,7 @@ class PipelineJob final : public Job {
 
   RunConfig cfg_;
   std::string run_dir_, gait_dir_;
-  std::string search_note_;  // the last note best_gait_rows logged
-  bool rescored_ = false;    // the search's returns were re-scored for this run's preference
+  std::optional<SearchForPreference> search_;  // gait_dir_'s rows for this preference, once read
   std::vector<Stage> stages_;
   size_t next_ = 0;
   std::unique_ptr<Job> stage_;

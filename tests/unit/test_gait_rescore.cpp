@@ -155,7 +155,7 @@ TEST(GaitRescore, FramesReweighedSumToTheReScoredReturn) {
   EXPECT_EQ(e.chunks[0].frames(0).reward_terms().at("posture"), -1.f);
 }
 
-TEST(GaitRescore, ReScoringThatCannotBeDoneSaysWhatToDo) {
+TEST(GaitRescore, AnImpossibleReScoringIsRefusedWithTheRemedy) {
   const std::string dir = write_search("rescore-refused");
   fs::rename(dir + "/capture.fishrec", dir + "/capture.aside");
   EXPECT_FALSE(read_search_for(dir, env_with(1, 0.1)).rescored);  // the same preference needs no capture
