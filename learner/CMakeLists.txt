@@ -1,6 +1,12 @@
 # PPO, GAE, BC, checkpoints, metrics (LibTorch): fishrl_ppo
 add_subdirectory(ppo)
 
+# CMA-ES (Hansen's tutorial) on Eigen: the equal-budget search over the trig family.
+add_library(fishrl_cmaes STATIC cmaes.cpp)
+target_include_directories(fishrl_cmaes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fishrl_cmaes PUBLIC Eigen3::Eigen)
+target_compile_options(fishrl_cmaes PRIVATE ${FISHRL_WARNINGS})
+
 # The gait search's pure parts (sampler, Pareto front, gaits.csv), without LibTorch: fast unit tests.
 add_library(fishrl_gait_search STATIC
   low_discrepancy.cpp
@@ -17,6 +23,7 @@ target_compile_options(fishrl_gait_search PRIVATE ${FISHRL_WARNINGS})
 # episode specs and seed streams, the pipeline summary, the evaluation report.
 add_library(fishrl_service STATIC
   learner_daemon.cpp
+  episode_tables.cpp
   learner_run.cpp
   worker_registry.cpp
   lease_table.cpp

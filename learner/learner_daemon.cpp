@@ -14,6 +14,7 @@
 #include "config_load.h"
 #include "curve_auth.h"
 #include "curve_socket.h"
+#include "episode_tables.h"
 #include "lease_table.h"
 #include "message_handler.h"
 #include "status_file.h"
@@ -36,7 +37,7 @@ struct LearnerDaemon::Impl {
   mutable std::mutex ep_mu;
   std::string endpoint;
   std::unique_ptr<CaptureWriter> capture;
-  std::ofstream episodes_csv;
+  std::unique_ptr<EpisodeTables> tables;  // arrivals.csv and episodes.csv
   EnvelopeWriter writer;
   uint64_t send_failures = 0;
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
@@ -87,24 +88,6 @@ struct LearnerDaemon::Impl {
     }
     out.clear();
   }
-
-  void write_episode_row(const CompletedEpisode& ep) {
-    const auto& s = ep.summary;
-    // The return is recomputed from the accepted frames, so a replay checks data, not a copied number.
-    double ret = 0;
-    for (auto& c : ep.chunks)
-      for (auto& f : c.frames()) ret += f.reward();
-    episodes_csv << s.episode_id() << ',' << s.attempt() << ',' << ep.worker << ',' << ep.spec.tag() << ','
-                 << s.steps() << ',' << ret << ',' << s.episode_return() << ',' << int(s.terminated()) << ','
-                 << int(s.truncated()) << ',' << s.early_stop() << ',' << s.wall_s();
-    // The episode's physics (empty for environments without it): the training curves' C_T and eta.
-    for (const char* k : {"ct", "cl", "cp", "eta", "st"}) {
-      episodes_csv << ',';
-      if (auto it = s.metrics().find(k); it != s.metrics().end()) episodes_csv << it->second;
-    }
-    episodes_csv << '\n';
-    episodes_csv.flush();
-  }
 };
 
 // Bound before anything is written: a learner that cannot bind leaves no run behind, so the same run dir can
@@ -154,7 +137,8 @@ void LearnerDaemon::Impl::enable_curve() {
                n, c->allowed_keys_file());
 }
 
-// config.pbtxt (the resolved config), episodes.csv (appended) and, with learner.capture, capture.fishrec.
+// config.pbtxt (the resolved config), arrivals.csv and episodes.csv (appended: episode_tables.h) and, with
+// learner.capture, capture.fishrec.
 void LearnerDaemon::Impl::prepare_run_dir() {
   std::error_code ec;
   fs::create_directories(run_dir, ec);
@@ -164,12 +148,7 @@ void LearnerDaemon::Impl::prepare_run_dir() {
     c << config_to_text(cfg);
     if (!c) throw std::runtime_error("cannot write " + run_dir + "/config.pbtxt");
   }
-  const bool new_csv = !fs::exists(run_dir + "/episodes.csv");
-  episodes_csv.open(run_dir + "/episodes.csv", std::ios::app);
-  episodes_csv << std::setprecision(10);
-  if (new_csv)
-    episodes_csv << "episode_id,attempt,worker,tag,steps,return,reported_return,terminated,truncated,early_"
-                    "stop,wall_s,ct,cl,cp,eta,st\n";
+  tables = std::make_unique<EpisodeTables>(run_dir);
   if (cfg.learner().capture()) {
     capture = std::make_unique<CaptureWriter>(run_dir + "/capture.fishrec");
     if (capture->records() == 0) {
@@ -212,7 +191,7 @@ void LearnerDaemon::Impl::open_service() {
       *s.mutable_summary() = ep.summary;
       capture->append(s);
     }
-    write_episode_row(ep);
+    tables->accept(ep);
     job->on_episode(std::move(ep));
   };
   handler = std::make_unique<MessageHandler>(cfg, *registry, *table, *job, sink);
@@ -279,6 +258,8 @@ void LearnerDaemon::Impl::tick_if_due(double now_s) {
   if (now_s < next_tick) return;
   handler->tick(now_s, out);
   next_tick = now_s + tick_s;
+  // After the tick: it resolves abandoned episodes, which may free the rows held behind them.
+  if (tables->held()) tables->release_before(table->first_unresolved_episode());
 }
 
 // Every 5 s: the job's status line and the service's counts.
@@ -325,6 +306,7 @@ void LearnerDaemon::Impl::write_status(double now_s) {
 // The job saves what must survive, the capture reaches the disk, every worker hears why the run ended.
 void LearnerDaemon::Impl::shut_down(const std::string& reason) {
   job->on_shutdown();
+  tables->release_all();
   if (capture) capture->sync();
   handler->shutdown_all(reason, out);
   send_all();

@@ -283,4 +283,10 @@ bool LeaseTable::confirm(const std::string& worker, uint64_t lease_id) {
   return true;
 }
 
+uint64_t LeaseTable::first_unresolved_episode() const {
+  for (auto& [id, e] : episodes_)
+    if (!e.done) return id;
+  return next_episode_id_;
+}
+
 }  // namespace fishrl

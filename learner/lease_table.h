@@ -127,6 +127,9 @@ class LeaseTable {
   uint64_t completed() const { return completed_; }
   uint64_t reissued() const { return reissued_; }
   uint64_t abandoned() const { return abandoned_; }
+  // The lowest episode id neither accepted nor abandoned (next_episode_id() when there is none): every
+  // episode below it is resolved, so a table written in id order can take their rows.
+  uint64_t first_unresolved_episode() const;
 
  private:
   struct Episode {

@@ -1,7 +1,9 @@
-// PPO in rounds: lease episodes acted by the current weights, collect ppo.num_steps frames (or
-// ppo.episodes_per_update episodes), train (on a thread of its own, so the learner keeps serving), publish
-// the next weights, repeat. Synchronous by default; with learner.max_policy_lag > 0 episodes keep running
-// while the next weights are made.
+// PPO in rounds fixed by the round, not by arrival: round k's episodes (their seeds, and the weights version
+// that acts them) are a function of k, its batch is assembled in episode order, and update k trains on it, so
+// the same build, config and seed give the same run whatever the number of workers, their timing, or a
+// learner SIGKILL and --resume. Synchronous by default (round k acts with the weights update k-1 made);
+// learner.max_policy_lag: 1 overlaps rollouts with training at a fixed lag of one version (round k acts with
+// the weights update k-2 made, while update k-1 trains); the frames carry the behaviour log-probs.
 #pragma once
 #include <memory>
 #include <string>

@@ -183,6 +183,69 @@ uint64_t saved_version(torch::serialize::InputArchive& ar) {
   return uint64_t(counters.contiguous().data_ptr<int64_t>()[2]);
 }
 
+// Adam's state by the parameters' position, not by LibTorch's key: Optimizer::save keys each parameter's
+// state by its TensorImpl's address, so two processes with the same state wrote different bytes (the entries
+// in another order), and no two checkpoints of one run could be compared. Checkpoints written with
+// Optimizer::save (before this layout) still load.
+std::string adam_key(size_t group, size_t param) {
+  return "adam_" + std::to_string(group) + "_" + std::to_string(param);
+}
+
+void write_adam(torch::serialize::OutputArchive& ar, torch::optim::Adam& opt) {
+  int64_t params = 0;
+  for (size_t g = 0; g < opt.param_groups().size(); ++g) {
+    auto& group = opt.param_groups()[g];
+    ar.write(adam_key(g, 0) + "_lr",
+             doubles({static_cast<torch::optim::AdamOptions&>(group.options()).lr()}));
+    for (size_t j = 0; j < group.params().size(); ++j, ++params) {
+      auto it = opt.state().find(c10::guts::to_string(group.params()[j].unsafeGetTensorImpl()));
+      if (it == opt.state().end()) continue;  // not stepped yet
+      auto& st = static_cast<torch::optim::AdamParamState&>(*it->second);
+      const std::string k = adam_key(g, j);
+      ar.write(k + "_step", torch::tensor(std::vector<int64_t>{st.step()}, torch::kLong));
+      ar.write(k + "_exp_avg", st.exp_avg());
+      ar.write(k + "_exp_avg_sq", st.exp_avg_sq());
+      if (st.max_exp_avg_sq().defined()) ar.write(k + "_max_exp_avg_sq", st.max_exp_avg_sq());
+    }
+  }
+  ar.write("adam_params", torch::tensor(std::vector<int64_t>{params}, torch::kLong));
+}
+
+void read_adam(torch::serialize::InputArchive& ar, torch::optim::Adam& opt) {
+  torch::Tensor count;
+  if (!ar.try_read("adam_params", count)) {
+    torch::serialize::InputArchive optim;
+    ar.read("optimizer", optim);
+    opt.load(optim);
+    return;
+  }
+  int64_t params = 0;
+  for (auto& group : opt.param_groups()) params += int64_t(group.params().size());
+  if (count.item<int64_t>() != params)
+    throw std::runtime_error("checkpoint's optimizer holds " + std::to_string(count.item<int64_t>()) +
+                             " parameters, this policy has " + std::to_string(params));
+  opt.state().clear();
+  for (size_t g = 0; g < opt.param_groups().size(); ++g) {
+    auto& group = opt.param_groups()[g];
+    torch::Tensor lr;
+    if (ar.try_read(adam_key(g, 0) + "_lr", lr))
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(to_doubles(lr).at(0));
+    for (size_t j = 0; j < group.params().size(); ++j) {
+      const std::string k = adam_key(g, j);
+      torch::Tensor step, m, v, vmax;
+      if (!ar.try_read(k + "_step", step)) continue;
+      ar.read(k + "_exp_avg", m);
+      ar.read(k + "_exp_avg_sq", v);
+      auto st = std::make_unique<torch::optim::AdamParamState>();
+      st->step(step.item<int64_t>());
+      st->exp_avg(m);
+      st->exp_avg_sq(v);
+      if (ar.try_read(k + "_max_exp_avg_sq", vmax)) st->max_exp_avg_sq(vmax);
+      opt.state()[c10::guts::to_string(group.params()[j].unsafeGetTensorImpl())] = std::move(st);
+    }
+  }
+}
+
 }  // namespace
 
 std::string encode_checkpoint(const LearnerState& s, const std::map<std::string, std::string>& extras) {
@@ -191,11 +254,10 @@ std::string encode_checkpoint(const LearnerState& s, const std::map<std::string,
   ar.write("architecture", c10::IValue(s.net->architecture()));
   ar.write("config_hash", c10::IValue(s.config_hash));
 
-  torch::serialize::OutputArchive model, optim;
+  torch::serialize::OutputArchive model;
   s.net->save(model);
   ar.write("model", model);
-  s.opt->save(optim);
-  ar.write("optimizer", optim);
+  write_adam(ar, *s.opt);
 
   write_rms(ar, "obs_rms", s.obs_rms);
   write_rms(ar, "return_rms", s.reward_scaler.return_rms);
@@ -239,11 +301,10 @@ std::map<std::string, std::string> decode_checkpoint(LearnerState& s, const std:
           "current config",
           hash, s.config_hash);
 
-    torch::serialize::InputArchive model, optim;
+    torch::serialize::InputArchive model;
     ar.read("model", model);
     s.net->load(model);
-    ar.read("optimizer", optim);
-    s.opt->load(optim);
+    read_adam(ar, *s.opt);
 
     read_rms(ar, "obs_rms", s.obs_rms);
     read_rms(ar, "return_rms", s.reward_scaler.return_rms);

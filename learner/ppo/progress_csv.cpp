@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -12,6 +14,40 @@
 #include <stdexcept>
 
 namespace fishrl::ppo {
+
+size_t drop_rows_after(const std::string& path, const std::string& column, double last) {
+  std::ifstream in(path);
+  std::string header;
+  if (!in || !std::getline(in, header)) return 0;
+  std::stringstream hs(header);
+  int col = -1, i = 0;
+  for (std::string c; std::getline(hs, c, ','); ++i)
+    if (c == column) col = i;
+  if (col < 0) return 0;
+  std::string kept = header + "\n", line;
+  size_t dropped = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string cell;
+    for (int k = 0; k <= col && std::getline(ls, cell, ','); ++k) {
+    }
+    if (!cell.empty() && std::strtod(cell.c_str(), nullptr) > last)
+      ++dropped;
+    else
+      kept += line + "\n";
+  }
+  in.close();
+  if (!dropped) return 0;
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << kept;
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot replace " + path + ": " + std::strerror(errno));
+  return dropped;
+}
 
 ProgressCsv::ProgressCsv(const std::string& path) : path_(path) {
   {

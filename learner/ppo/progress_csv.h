@@ -10,6 +10,10 @@
 
 namespace fishrl::ppo {
 
+// Drops the rows of `path` whose `column` is above `last` (a resumed run's rows after its checkpoint, which
+// it writes again); returns how many. A missing file or column drops nothing.
+size_t drop_rows_after(const std::string& path, const std::string& column, double last);
+
 class ProgressCsv {
  public:
   explicit ProgressCsv(const std::string& path);  // appends if the file exists

@@ -101,3 +101,13 @@ set_tests_properties(integration.plot_study_refined PROPERTIES LABELS integratio
 add_test(NAME integration.run_study_plan
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_study_plan.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration.run_study_plan PROPERTIES LABELS integration TIMEOUT 60)
+# Reproducible runs: Pendulum PPO with 1 and 3 workers (and the lag-1 throughput mode through a SIGKILL)
+# writes byte-identical progress.csv, episodes.csv and checkpoints.
+add_test(NAME integration.reproducible_ppo
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproducible_ppo.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.reproducible_ppo PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL ON)
+# The 16-cell pipeline with 1 worker and with 2 through a SIGKILL and --resume: byte-identical progress.csv,
+# summary.csv and checkpoints.
+add_test(NAME integration.reproducible_pipeline
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproducible_pipeline.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(integration.reproducible_pipeline PROPERTIES LABELS integration TIMEOUT 900 RUN_SERIAL ON)

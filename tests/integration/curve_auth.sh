@@ -33,8 +33,8 @@ GOOD=$!
 wait_for "! kill -0 $LEARNER 2>/dev/null" 90 || fail "the run did not finish"
 wait "$LEARNER" && rc=0 || rc=$?
 [[ $rc == 0 ]] || fail "learner exit code $rc"
-rows=$(tail -n +2 "$WORK/run/episodes.csv" | wc -l)
-others=$(tail -n +2 "$WORK/run/episodes.csv" | cut -d, -f3 | grep -vcx good || true)
+rows=$(tail -n +2 "$WORK/run/arrivals.csv" | wc -l)
+others=$(tail -n +2 "$WORK/run/arrivals.csv" | cut -d, -f3 | grep -vcx good || true)
 [[ $rows == 20 && $others == 0 ]] || fail "$rows episodes, $others not from the allowed worker"
 grep -qF "connection from 127.0.0.1 refused: its CURVE public key $(cut -d' ' -f2 "$K/stranger.pub")" "$WORK/learner.log" \
   || fail "the stranger's refusal is not logged with its address and key"

@@ -22,7 +22,7 @@ start_worker w1 "$WORK/w1.log"
 WORKER=$LAST_WORKER
 wait_for "! kill -0 $LEARNER 2>/dev/null" 120 || fail "rollout did not finish"
 wait "$LEARNER" || fail "learner failed"
-rows=$(tail -n +2 "$WORK/run/episodes.csv")
+rows=$(tail -n +2 "$WORK/run/arrivals.csv")
 echo "$rows"
 [[ $(echo "$rows" | wc -l) -eq 4 ]] || fail "expected 4 episodes"
 [[ $(echo "$rows" | grep -c "link 3 angle beyond limit") -eq 4 ]] || fail "every episode must stop early with its reason"

@@ -88,7 +88,7 @@ in_ns "$NS_2" "$BIN/fishrl-worker" --connect "tcp://$NET.1:$LPORT" --id w2 >"$WO
 PIDS+=($!)
 
 # Cut worker 1 off once it is in an episode, for 20 s.
-wait_for "[[ \$(tail -n +2 '$WORK/run/episodes.csv' 2>/dev/null | grep -c ',w1,') -ge 2 ]]" 60 \
+wait_for "[[ \$(tail -n +2 '$WORK/run/arrivals.csv' 2>/dev/null | grep -c ',w1,') -ge 2 ]]" 60 \
   || fail "worker 1 finished no 2 episodes before the partition"
 in_ns "$NS_1" nft -f - <<NFT
 table inet fishrl_partition {
@@ -97,14 +97,14 @@ table inet fishrl_partition {
 }
 NFT
 t_cut=$(date +%s)
-echo "partition: worker 1 cut off after $(tail -n +2 "$WORK/run/episodes.csv" | wc -l) episodes"
+echo "partition: worker 1 cut off after $(tail -n +2 "$WORK/run/arrivals.csv" | wc -l) episodes"
 sleep 20
 in_ns "$NS_1" nft delete table inet fishrl_partition
 echo "healed after $(($(date +%s) - t_cut)) s"
-w1_rows=$(tail -n +2 "$WORK/run/episodes.csv" | grep -c ',w1,' || true)
+w1_rows=$(tail -n +2 "$WORK/run/arrivals.csv" | grep -c ',w1,' || true)
 
 # Once worker 1 serves again, stall what it sends for 5 s (liveness 6 x 500 ms = 3 s on the learner's side).
-wait_for "[[ \$(tail -n +2 '$WORK/run/episodes.csv' | grep -c ',w1,') -gt $w1_rows ]]" 90 \
+wait_for "[[ \$(tail -n +2 '$WORK/run/arrivals.csv' | grep -c ',w1,') -gt $w1_rows ]]" 90 \
   || fail "worker 1 finished no episode after the heal"
 sleep 0.5  # into its next episode
 lost_before=$(grep -c "worker w1 lost" "$WORK/learner.log" || true)
@@ -119,10 +119,10 @@ wait "$LEARNER" && rc=0 || rc=$?
 done_line=$(grep "learner done" "$WORK/learner.log" | sed 's/.* info //')
 echo "$done_line"
 
-# Every episode once, one attempt each, in episodes.csv and in the capture.
-rows=$(tail -n +2 "$WORK/run/episodes.csv" | wc -l)
-ids=$(tail -n +2 "$WORK/run/episodes.csv" | cut -d, -f1 | sort -u | wc -l)
-[[ $rows == $N_EP && $ids == $N_EP ]] || fail "episodes.csv: $rows rows, $ids distinct episodes (expected $N_EP and $N_EP)"
+# Every episode once, one attempt each, in arrivals.csv and in the capture.
+rows=$(tail -n +2 "$WORK/run/arrivals.csv" | wc -l)
+ids=$(tail -n +2 "$WORK/run/arrivals.csv" | cut -d, -f1 | sort -u | wc -l)
+[[ $rows == $N_EP && $ids == $N_EP ]] || fail "arrivals.csv: $rows rows, $ids distinct episodes (expected $N_EP and $N_EP)"
 "$BIN/fishrl-replay" --verify "$WORK/run/capture.fishrec" >"$WORK/verify.log" 2>&1 || fail "capture does not verify"
 "$BIN/fishrl-replay" --csv "$WORK/frames.csv" "$WORK/run/capture.fishrec" >/dev/null 2>&1 || fail "capture export"
 mixed=$(tail -n +2 "$WORK/frames.csv" | cut -d, -f1,2 | sort -u | cut -d, -f1 | uniq -d | wc -l)
@@ -132,7 +132,7 @@ frames=$(($(wc -l <"$WORK/frames.csv") - 1))
 # Worker 1 was purged during the partition and its episode went to worker 2 as a new attempt.
 grep -q "worker w1 lost" "$WORK/learner.log" || fail "the partitioned worker was never purged"
 grep -q "reissued" "$WORK/learner.log" || fail "no lease was reissued"
-re=$(tail -n +2 "$WORK/run/episodes.csv" | awk -F, '$2 > 1' | wc -l)
+re=$(tail -n +2 "$WORK/run/arrivals.csv" | awk -F, '$2 > 1' | wc -l)
 ((re >= 1)) || fail "no episode was accepted from a second attempt"
 echo "reissued episodes accepted from a later attempt: $re; $(grep -c . "$WORK/verify.log") verify lines, capture OK"
 # The stall: worker 1 purged again, and the held chunks of its old attempt reached the learner and were dropped.

@@ -7,7 +7,7 @@ start_learner "$CFG" "$WORK/run" "$WORK/learner.log"
 start_worker w1 "$WORK/w1.log"; W1=$LAST_WORKER
 start_worker w2 "$WORK/w2.log"
 # Kill w1 while it is inside an episode: wait until it has finished 2 and started a third.
-wait_for "[[ \$(grep -c ',w1,' '$WORK/run/episodes.csv' 2>/dev/null) -ge 2 ]]" 60 || fail "w1 never finished 2 episodes"
+wait_for "[[ \$(grep -c ',w1,' '$WORK/run/arrivals.csv' 2>/dev/null) -ge 2 ]]" 60 || fail "w1 never finished 2 episodes"
 sleep 0.15
 kill -9 "$W1"
 echo "killed w1 (pid $W1)"
@@ -17,8 +17,8 @@ wait_for "! kill -0 $LEARNER 2>/dev/null" 120 || fail "learner did not finish"
 wait "$LEARNER" && rc=0 || rc=$?
 [[ $rc == 0 ]] || fail "learner exit code $rc"
 
-rows=$(tail -n +2 "$WORK/run/episodes.csv" | wc -l)
-uniq=$(tail -n +2 "$WORK/run/episodes.csv" | cut -d, -f1 | sort -u | wc -l)
+rows=$(tail -n +2 "$WORK/run/arrivals.csv" | wc -l)
+uniq=$(tail -n +2 "$WORK/run/arrivals.csv" | cut -d, -f1 | sort -u | wc -l)
 echo "accepted episodes: $rows rows, $uniq distinct"
 [[ $rows == 20 && $uniq == 20 ]] || fail "expected 20 distinct accepted episodes"
 grep -q "lost .*reissued" "$WORK/learner.log" || fail "the killed worker's episode was not reissued"
@@ -39,8 +39,8 @@ nframes=$(tail -n +2 "$WORK/frames.csv" | wc -l)
 start_learner "$CFG" "$WORK/replayed" "$WORK/learner2.log"
 "$BIN/fishrl-replay" "$WORK/run/capture.fishrec" --to "$EP" --workers 2 >"$WORK/replay.log" 2>&1 || fail "replay failed"
 wait "$LEARNER" || fail "replay learner failed"
-cut -d, -f6 "$WORK/run/episodes.csv" | tail -n +2 | sort >"$WORK/a.txt"
-cut -d, -f6 "$WORK/replayed/episodes.csv" | tail -n +2 | sort >"$WORK/b.txt"
+cut -d, -f6 "$WORK/run/arrivals.csv" | tail -n +2 | sort >"$WORK/a.txt"
+cut -d, -f6 "$WORK/replayed/arrivals.csv" | tail -n +2 | sort >"$WORK/b.txt"
 diff "$WORK/a.txt" "$WORK/b.txt" >/dev/null || fail "replayed returns differ"
 echo "replayed returns match ($(wc -l <"$WORK/b.txt") episodes)"
 echo "1 passed, 0 failed"

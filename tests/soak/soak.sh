@@ -4,7 +4,7 @@
 # SIGKILLed and resumed twice (at 1/3 and 2/3 of the time). Checks at the end:
 #   * the learner's RSS, sampled every 2 s, stays within 10 % of its level after warm-up in each of its
 #     three lives (warm-up: the first quarter of each, at least 10 s);
-#   * every episode in episodes.csv is accounted for: distinct (episode, attempt) rows, each with exactly its
+#   * every episode in arrivals.csv is accounted for: distinct (episode, attempt) rows, each with exactly its
 #     steps' frames in the capture, and no frames in the capture of an episode that was never accepted other
 #     than the one a SIGKILL cut off;
 #   * the capture verifies (a torn tail from a SIGKILL is reported, not an error);
@@ -79,7 +79,7 @@ done
 "$BIN/fishrl-replay" --verify "$RUN/capture.fishrec" >"$WORK/verify.log" 2>&1 || fail "capture does not verify: $(tail -3 "$WORK/verify.log")"
 "$BIN/fishrl-replay" --csv "$WORK/frames.csv" "$RUN/capture.fishrec" >/dev/null 2>&1 || fail "capture export failed"
 tail -n +2 "$WORK/frames.csv" | cut -d, -f1,2 | sort | uniq -c | awk '{ print $2 "," $1 }' | sort >"$WORK/frames-per-attempt.txt"
-tail -n +2 "$RUN/episodes.csv" | awk -F, '{ print $1 "," $2 "," $5 }' | sort >"$WORK/accepted.txt"
+tail -n +2 "$RUN/arrivals.csv" | awk -F, '{ print $1 "," $2 "," $5 }' | sort >"$WORK/accepted.txt"
 accepted=$(wc -l <"$WORK/accepted.txt")
 dups=$(cut -d, -f1,2 "$WORK/accepted.txt" | uniq -d | wc -l)
 ((dups == 0)) || fail "$dups episodes accepted twice"
