@@ -212,27 +212,42 @@ UpdateStats PpoLearner::update(std::vector<Trajectory>&& batch) {
   }
 
   // 1. Bootstrap values with the current weights (the ones that acted, in synchronous rounds).
-  std::vector<float> boot(next.len.size(), 0.f);
-  if (!boot.empty()) {
-    torch::NoGradGuard ng;
-    auto out = s.net->forward(tensor_of(next.obs, {int64_t(next.len.size()), K, D}),
-                              torch::tensor(next.len, torch::kLong));
-    auto v = out.value.contiguous();
-    std::copy(v.data_ptr<float>(), v.data_ptr<float>() + v.numel(), boot.begin());
-  }
+  auto bootstrap = [&] {
+    std::vector<float> boot(next.len.size(), 0.f);
+    if (!boot.empty()) {
+      torch::NoGradGuard ng;
+      auto out = s.net->forward(tensor_of(next.obs, {int64_t(next.len.size()), K, D}),
+                                torch::tensor(next.len, torch::kLong));
+      auto v = out.value.contiguous();
+      std::copy(v.data_ptr<float>(), v.data_ptr<float>() + v.numel(), boot.begin());
+    }
+    return boot;
+  };
+  std::vector<float> boot = bootstrap();
 
-  // 2. Reward scaling, 3. GAE per fragment.
-  std::vector<float> adv, ret;
-  adv.reserve(B), ret.reserve(B);
+  // 2. Reward scaling (once: it moves the running statistics).
+  std::vector<std::vector<float>> scaled(batch.size());
   for (size_t i = 0; i < batch.size(); ++i) {
     auto& t = batch[i];
-    std::vector<float> r = t.reward;
-    if (s.ppo.norm_reward()) s.reward_scaler.scale(t.episode_id, t.first_step, t.episode_ends(), r);
-    const float bv = next_index[i] >= 0 ? boot[size_t(next_index[i])] : 0.f;
-    auto g = gae_fragment(r, t.value, bv, t.terminated, s.ppo.gamma(), s.ppo.gae_lambda());
-    adv.insert(adv.end(), g.advantages.begin(), g.advantages.end());
-    ret.insert(ret.end(), g.returns.begin(), g.returns.end());
+    scaled[i] = t.reward;
+    if (s.ppo.norm_reward()) s.reward_scaler.scale(t.episode_id, t.first_step, t.episode_ends(), scaled[i]);
   }
+  // 3. GAE per fragment, from the per-frame values `v` (frame order).
+  std::vector<float> adv, ret;
+  auto gae_all = [&](const std::vector<float>& v) {
+    adv.clear(), ret.clear();
+    size_t off = 0;
+    for (size_t i = 0; i < batch.size(); ++i) {
+      const size_t n = batch[i].size();
+      const float bv = next_index[i] >= 0 ? boot[size_t(next_index[i])] : 0.f;
+      auto g = gae_fragment(scaled[i], std::span<const float>(v.data() + off, n), bv, batch[i].terminated,
+                            s.ppo.gamma(), s.ppo.gae_lambda());
+      adv.insert(adv.end(), g.advantages.begin(), g.advantages.end());
+      ret.insert(ret.end(), g.returns.begin(), g.returns.end());
+      off += n;
+    }
+  };
+  gae_all(val);
 
   PpoBatch pb;
   const int64_t b = int64_t(B);
@@ -242,6 +257,36 @@ UpdateStats PpoLearner::update(std::vector<Trajectory>&& batch) {
   pb.value = tensor_of(val, {b});
   pb.advantage = tensor_of(adv, {b});
   pb.ret = tensor_of(ret, {b});
+
+  // The critic's warm-up (ppo.critic_warmup_epochs, the run's first update only): a policy cloned by BC
+  // starts with a critic nobody trained, whose values make the first advantages noise (measured on the main
+  // job: explained variance -0.77, clipfrac 0.51 at update 1). Each epoch fits the critic alone to the
+  // lambda-returns of its own current values, then the update runs on the warmed values.
+  double warmup_loss = -1;
+  if (s.ppo.critic_warmup_epochs() > 0 && s.iteration == 0) {
+    std::vector<torch::Tensor> critic_params;
+    if (s.net->critic)
+      for (auto& p : s.net->critic->parameters()) critic_params.push_back(p);
+    for (auto& p : s.net->critic_head->parameters()) critic_params.push_back(p);
+    torch::optim::Adam critic_opt(critic_params,
+                                  torch::optim::AdamOptions(s.ppo.critic_warmup_lr()).eps(s.ppo.adam_eps()));
+    auto to_vector = [](const torch::Tensor& t) {
+      auto c = t.contiguous();
+      return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+    };
+    for (uint32_t e = 0; e < s.ppo.critic_warmup_epochs(); ++e) {
+      boot = bootstrap();
+      gae_all(to_vector(batch_values(s.net, pb)));
+      pb.ret = tensor_of(ret, {b});
+      warmup_loss = critic_epoch(s.net, critic_opt, pb, s.ppo, s.gen);
+    }
+    boot = bootstrap();
+    val = to_vector(batch_values(s.net, pb));
+    gae_all(val);
+    pb.value = tensor_of(val, {b});
+    pb.advantage = tensor_of(adv, {b});
+    pb.ret = tensor_of(ret, {b});
+  }
 
   // 4. Learning rate: linear annealing over total_steps (CleanRL: frac = 1 - (iteration - 1) /
   // num_iterations,
@@ -256,6 +301,7 @@ UpdateStats PpoLearner::update(std::vector<Trajectory>&& batch) {
 
   // 5. The update.
   UpdateStats st = ppo_update(s.net, *s.opt, pb, s.ppo, lr, s.gen);
+  st.critic_warmup_loss = warmup_loss;
 
   // 6. Observation normaliser takes in the new observations; the next weights carry it to the workers.
   if (s.ppo.norm_obs() && !s.ppo.freeze_obs_norm()) {

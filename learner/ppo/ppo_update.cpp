@@ -123,4 +123,45 @@ UpdateStats ppo_update(policy::ActorCritic& net, torch::optim::Adam& opt, const 
   return st;
 }
 
+torch::Tensor batch_values(policy::ActorCritic& net, const PpoBatch& b) {
+  torch::NoGradGuard ng;
+  const int64_t B = b.log_prob.size(0), U = b.obs_seq.size(0);
+  auto values = torch::zeros({B}, torch::kFloat);
+  constexpr int64_t kChunk = 256;  // units per forward pass: bounded memory for any batch
+  net->eval();
+  for (int64_t start = 0; start < U; start += kChunk) {
+    auto idx = torch::arange(start, std::min(start + kChunk, U), torch::kLong);
+    auto mb = minibatch_forward(net, b.obs_seq, b.lengths, b.first, b.count, b.offset, idx);
+    values.index_put_({mb.frames}, mb.out.value);
+  }
+  return values;
+}
+
+double critic_epoch(policy::ActorCritic& net, torch::optim::Adam& critic_opt, const PpoBatch& b,
+                    const PpoConfig& cfg, at::Generator& gen) {
+  const int64_t U = b.obs_seq.size(0);
+  const int64_t n_mb = std::min<int64_t>(cfg.num_minibatches(), U);
+  const int64_t mb_size = (U + n_mb - 1) / n_mb;
+  net->train();
+  auto perm = torch::randperm(U, gen, torch::TensorOptions().dtype(torch::kLong));
+  double sum = 0;
+  int count = 0;
+  for (int64_t start = 0; start < U; start += mb_size) {
+    auto mb = minibatch_forward(net, b.obs_seq, b.lengths, b.first, b.count, b.offset,
+                                perm.slice(0, start, std::min(start + mb_size, U)));
+    auto v_loss = 0.5 * (mb.out.value - b.ret.index_select(0, mb.frames)).pow(2).mean();
+    critic_opt.zero_grad();
+    v_loss.backward();
+    std::vector<torch::Tensor> params;
+    for (auto& g : critic_opt.param_groups())
+      for (auto& p : g.params()) params.push_back(p);
+    torch::nn::utils::clip_grad_norm_(params, cfg.max_grad_norm());
+    critic_opt.step();
+    sum += v_loss.item<double>();
+    ++count;
+  }
+  net->eval();
+  return count ? sum / count : 0;
+}
+
 }  // namespace fishrl::ppo

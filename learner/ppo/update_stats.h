@@ -19,6 +19,7 @@ struct UpdateStats {
   double reward_std = 1;                             // running return std the rewards were divided by
   double version_lag_mean = 0, version_lag_max = 0;  // weights versions between acting and this update
   double action_std_mean = 0;                        // mean exp(log_std) after the update
+  double critic_warmup_loss = -1;                    // value loss after ppo.critic_warmup_epochs; -1: none
   // Counters after the update.
   uint64_t iteration = 0, global_step = 0, weights_version = 0;
 

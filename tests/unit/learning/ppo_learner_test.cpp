@@ -132,6 +132,28 @@ INSTANTIATE_TEST_SUITE_P(Learning, BothArchs, ::testing::Values(PolicyConfig::ML
                            return info.param == PolicyConfig::MLP ? "Mlp" : "Transformer";
                          });
 
+// A fresh critic predicts nothing of the first round's returns (explained variance near or below 0); the
+// warm-up fits it first, so the first update's advantages come from a critic that explains them, and the
+// actor is not touched by the warm-up (the ratio is still 1 on the first minibatch).
+TEST_P(BothArchs, CriticWarmupExplainsTheFirstRound) {
+  auto o = options(GetParam());
+  PpoLearner cold(o);
+  const auto batch = rollout(cold, o, 512, 3);
+  auto cold_st = cold.update(std::vector<Trajectory>(batch));
+  o.ppo.set_critic_warmup_epochs(100);
+  PpoLearner warm(o);
+  auto warm_st = warm.update(std::vector<Trajectory>(batch));
+  // The bar: explained variance above 0 at update 1, where the cold critic's is not.
+  EXPECT_LT(cold_st.explained_variance, 0.0);
+  EXPECT_GT(warm_st.explained_variance, 0.0);
+  EXPECT_GT(warm_st.explained_variance, cold_st.explained_variance + 0.15);
+  EXPECT_GE(warm_st.critic_warmup_loss, 0.0);
+  EXPECT_LT(warm_st.first_minibatch_max_abs_ratio_minus_1, 1e-4);
+  // Only the first update of a run warms up.
+  auto next = warm.update(rollout(warm, o, 256, 4));
+  EXPECT_LT(next.critic_warmup_loss, 0.0);
+}
+
 TEST(PpoLearner, UpdateChangesWeightsAndCounters) {
   auto o = options(PolicyConfig::MLP);
   PpoLearner L(o);
@@ -298,7 +320,8 @@ TEST(Checkpoint, RefusesAFormatOneTransformerNamingTheVersion) {
   // format is checked first).
   torch::serialize::OutputArchive ar;
   ar.write("format", c10::IValue(int64_t(1)));
-  ar.write("architecture", c10::IValue(std::string("transformer K=8 d_model=16 heads=2 layers=1 ff=32 shared=0")));
+  ar.write("architecture",
+           c10::IValue(std::string("transformer K=8 d_model=16 heads=2 layers=1 ff=32 shared=0")));
   std::ostringstream os;
   ar.save_to(os);
   const auto dir = temp_dir("ckpt_v1");
