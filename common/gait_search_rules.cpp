@@ -1,5 +1,7 @@
 #include "gait_search_rules.h"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace fishrl {
@@ -93,6 +95,26 @@ std::vector<RuleProblem> gait_search_rules(const RunConfig& cfg) {
     out.push_back(
         {join(base, "method"),
          "every parameter is fixed (min == max): a SOBOL/HALTON sample needs a range with max > min"});
+  // The optimiser (CMA-ES from the first stage's best gait) follows any method: it needs only a start and
+  // the boxes of the free parameters, which a grid gives as well as a sample.
+  if (s.has_optimiser() && s.optimiser().budget() > 0) {
+    const auto& o = s.optimiser();
+    const FieldPath at = join(base, "optimiser");
+    if (o.lambda() == 1)
+      out.push_back({join(at, "lambda"), "lambda is 0 (the default, 4 + floor(3 ln n)) or at least 2"});
+    if (check.free == 0 && searches)
+      out.push_back({join(at, "budget"),
+                     "every parameter is fixed (min == max): the optimiser needs a range with max > min; "
+                     "set budget: 0 or free a parameter"});
+    const uint32_t lambda =
+        o.lambda() ? o.lambda() : 4 + uint32_t(std::floor(3 * std::log(double(std::max(check.free, 1)))));
+    if (o.lambda() != 1 && o.budget() < lambda)
+      out.push_back({join(at, "budget"), "budget " + std::to_string(o.budget()) +
+                                             " is less than one generation of " + std::to_string(lambda) +
+                                             " candidates (lambda): CMA-ES would never learn from a "
+                                             "result; raise budget to at least " +
+                                             std::to_string(lambda) + " or lower lambda"});
+  }
   return out;
 }
 

@@ -7,15 +7,17 @@ target_include_directories(fishrl_cmaes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fishrl_cmaes PUBLIC Eigen3::Eigen)
 target_compile_options(fishrl_cmaes PRIVATE ${FISHRL_WARNINGS})
 
-# The gait search's pure parts (sampler, Pareto front, gaits.csv), without LibTorch: fast unit tests.
+# The gait search's pure parts (sampler, Pareto front, gaits.csv, the optimiser's bookkeeping), without
+# LibTorch: fast unit tests.
 add_library(fishrl_gait_search STATIC
   low_discrepancy.cpp
   gait_sampler.cpp
   gait_repeats.cpp
   pareto.cpp
-  gaits_csv.cpp)
+  gaits_csv.cpp
+  gait_optimiser.cpp)
 target_include_directories(fishrl_gait_search PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fishrl_gait_search PUBLIC fishrl_common)
+target_link_libraries(fishrl_gait_search PUBLIC fishrl_common fishrl_cmaes)
 target_compile_options(fishrl_gait_search PRIVATE ${FISHRL_WARNINGS})
 
 # The learner's service without LibTorch: the daemon (socket, worker registry, lease table, message

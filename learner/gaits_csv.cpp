@@ -1,5 +1,6 @@
 #include "gaits_csv.h"
 
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -8,11 +9,13 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 namespace fishrl {
 namespace {
 
-constexpr size_t kFields = 19;
+constexpr size_t kFieldsV1 = 19, kFields = 20;
+constexpr std::string_view kOptimiserTag = "cmaes ";
 
 std::string shortest(double v) {
   char buf[64];
@@ -42,6 +45,22 @@ std::string where(const std::string& path, int line) { return path + ":" + std::
 
 }  // namespace
 
+std::string first_stage_tag(GaitSearch::Method m) {
+  std::string t = GaitSearch::Method_Name(m);
+  for (char& c : t) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return t;
+}
+
+std::string optimiser_stage_tag(uint32_t generation) {
+  return std::string(kOptimiserTag) + std::to_string(generation);
+}
+
+uint32_t optimiser_generation(const std::string& stage) {
+  if (!stage.starts_with(kOptimiserTag)) return 0;
+  uint32_t k = 0;
+  return parse(stage.substr(kOptimiserTag.size()), &k) ? k : 0;
+}
+
 GaitPerformance GaitResult::performance() const { return {ct, eta, ret, early_stop.empty()}; }
 
 std::string gaits_csv_row(const GaitResult& r) {
@@ -58,7 +77,7 @@ std::string gaits_csv_row(const GaitResult& r) {
   s << ',' << shortest(g.omega);
   for (double p : g.phase) s << ',' << shortest(p);
   for (double v : {r.ct, r.cl, r.cp, r.eta, r.st, r.ret}) s << ',' << shortest(v);
-  s << ',' << r.steps << ',' << stop << ',' << r.episode_id;
+  s << ',' << r.steps << ',' << stop << ',' << r.episode_id << ',' << r.stage;
   return s.str();
 }
 
@@ -83,7 +102,8 @@ GaitsCsv read_gaits_csv(const std::string& path) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_no == 1) {
-      if (line != kGaitsCsvHeader)
+      out.v1 = line == kGaitsCsvHeaderV1;
+      if (line != kGaitsCsvHeader && !out.v1)
         throw GaitsCsvError(where(path, 1) + "not a gaits.csv of this fishrl (header '" + line.substr(0, 80) +
                             "', expected '" + kGaitsCsvHeader + "'): move it away or use another --run-dir");
       out.complete_bytes = pos;
@@ -94,8 +114,9 @@ GaitsCsv read_gaits_csv(const std::string& path) {
       continue;
     }
     const auto f = split(line);
-    if (f.size() != kFields)
-      throw GaitsCsvError(where(path, line_no) + "expected " + std::to_string(kFields) + " fields, found " +
+    const size_t fields = out.v1 ? kFieldsV1 : kFields;
+    if (f.size() != fields)
+      throw GaitsCsvError(where(path, line_no) + "expected " + std::to_string(fields) + " fields, found " +
                           std::to_string(f.size()) +
                           ": the file is damaged; delete that line to redo the gait");
     GaitResult r;
@@ -113,6 +134,11 @@ GaitsCsv read_gaits_csv(const std::string& path) {
       throw GaitsCsvError(where(path, line_no) +
                           "a field is not a number: the file is damaged; delete that line "
                           "to redo the gait");
+    if (!out.v1) r.stage = f[19];
+    if (r.stage.starts_with(kOptimiserTag) && !r.from_optimiser())
+      throw GaitsCsvError(where(path, line_no) + "stage '" + r.stage +
+                          "' is not 'cmaes K' with a generation K >= 1: the file is damaged; delete that "
+                          "line to redo the gait");
     out.rows.push_back(std::move(r));
     out.complete_bytes = pos;
   }
@@ -123,6 +149,7 @@ MatchedResults match_results(const GaitsCsv& csv, const GaitList& list, const st
   MatchedResults out;
   out.done.assign(list.gaits.size(), nullptr);
   for (const auto& r : csv.rows) {
+    if (r.from_optimiser()) continue;
     const uint64_t i = r.gait.index;
     if (i >= list.listed)
       throw GaitsCsvError(
@@ -174,16 +201,17 @@ GaitRank gait_rank(GaitSearch::Rank r) {
   }
 }
 
-std::vector<GaitResult> best_gait_results(const std::string& path, GaitRank by, size_t n) {
+std::vector<GaitResult> best_gait_results(const std::string& path, GaitRank by, size_t n, GaitStages stages) {
   std::ifstream probe(path);
   if (!probe) throw GaitsCsvError("cannot read " + path + ": is it the run directory of a GAITS job?");
-  return best_gait_results(read_gaits_csv(path), by, n);
+  return best_gait_results(read_gaits_csv(path), by, n, stages);
 }
 
-std::vector<GaitResult> best_gait_results(const GaitsCsv& csv, GaitRank by, size_t n) {
+std::vector<GaitResult> best_gait_results(const GaitsCsv& csv, GaitRank by, size_t n, GaitStages stages) {
   // One result per gait index (a resumed run never repeats one; a hand-merged file might).
   std::map<uint64_t, const GaitResult*> by_index;
-  for (const auto& r : csv.rows) by_index.emplace(r.gait.index, &r);
+  for (const auto& r : csv.rows)
+    if (stages == GaitStages::kAll || !r.from_optimiser()) by_index.emplace(r.gait.index, &r);
   std::vector<const GaitResult*> rows;
   std::vector<GaitPerformance> perf;
   for (const auto& [i, r] : by_index) {

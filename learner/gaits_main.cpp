@@ -28,19 +28,22 @@ int rank_for(const std::string& dir, std::optional<double> alpha, std::optional<
   const fishrl::GaitsCsv before = fishrl::read_gaits_csv(dir + "/gaits.csv");
   std::map<uint64_t, size_t> rank_before;
   {
-    const auto b = fishrl::best_gait_results(before, fishrl::GaitRank::kReturn, before.rows.size());
+    const auto b = fishrl::best_gait_results(before, fishrl::GaitRank::kReturn, before.rows.size(),
+                                             fishrl::GaitStages::kAll);
     for (size_t k = 0; k < b.size(); ++k) rank_before[b[k].gait.index] = k + 1;
   }
-  const auto best = fishrl::best_gait_results(s.csv, fishrl::GaitRank::kReturn, top);
+  // Every gait the search ran, the optimiser's too (their stage says which).
+  const auto best =
+      fishrl::best_gait_results(s.csv, fishrl::GaitRank::kReturn, top, fishrl::GaitStages::kAll);
   std::printf(
       "best %zu of %zu gaits of %s by return with alpha %g beta %g (the search's: alpha %g beta %g)\n",
       best.size(), s.csv.rows.size(), dir.c_str(), s.now.alpha, s.now.beta, s.search.alpha, s.search.beta);
-  std::printf("%5s %6s %12s %8s %8s %8s %14s\n", "rank", "gait", "return", "C_T", "C_P", "eta",
-              "search's rank");
+  std::printf("%5s %6s %12s %8s %8s %8s %14s  %s\n", "rank", "gait", "return", "C_T", "C_P", "eta",
+              "search's rank", "stage");
   for (size_t k = 0; k < best.size(); ++k) {
     const auto& r = best[k];
-    std::printf("%5zu %6llu %12.2f %8.4f %8.4f %8.4f %14zu\n", k + 1, (unsigned long long)r.gait.index, r.ret,
-                r.ct, r.cp, r.eta, rank_before[r.gait.index]);
+    std::printf("%5zu %6llu %12.2f %8.4f %8.4f %8.4f %14zu  %s\n", k + 1, (unsigned long long)r.gait.index,
+                r.ret, r.ct, r.cp, r.eta, rank_before[r.gait.index], r.stage.c_str());
   }
   if (!out.empty()) {
     std::vector<const fishrl::GaitResult*> rows;

@@ -24,6 +24,11 @@
 namespace fishrl {
 namespace {
 
+// The summary's two trig baselines: the best gait of the search's first stage (its own budget), and the best
+// of the first stage and the optimiser together (job.gait_search.optimiser: the episodes PPO has).
+constexpr const char* kBestGait = "best trig gait";
+constexpr const char* kEqualBudgetGait = "best trig gait (equal budget)";
+
 // `failure` (empty if every episode ran) marks the result failed only when no episode ran: the evaluation
 // episodes are the same deterministic episode, so one that ran is the result.
 EvalResult from_summary(const std::string& label, const std::string& what,
@@ -128,7 +133,7 @@ class PipelineJob final : public Job {
           {"eval reference gait", [this] {
              return std::make_unique<GaitEvalJob>(cfg_, cfg_.job().gait(), [this](auto& eps, auto& failure) {
                results_.insert(results_.begin(),
-                               from_summary("best trig gait", "job.gait (reference)", eps, failure));
+                               from_summary(kBestGait, "job.gait (reference)", eps, failure));
              });
            }});
     for (uint32_t f : cfg.job().refine_factors())
@@ -250,15 +255,30 @@ class PipelineJob final : public Job {
   }
   bool rescored() const { return search_ && search_->rescored; }
 
-  // The search's ranking (pareto.h): by return, among gaits that ran to the time limit; the best n.
-  std::vector<GaitResult> best_gait_rows(size_t n) {
+  // The search's ranking (pareto.h): by return, among gaits that ran to the time limit; the best n of the
+  // first stage (the search's own budget), or of every row, the optimiser's too.
+  std::vector<GaitResult> best_gait_rows(size_t n, GaitStages stages = GaitStages::kFirst) {
     if (gait_dir_.empty()) return {};
     const GaitsCsv& csv = search().csv;
+    std::vector<const GaitResult*> pool;
     std::vector<GaitPerformance> perf;
-    for (auto& r : csv.rows) perf.push_back(r.performance());
+    for (auto& r : csv.rows)
+      if (stages == GaitStages::kAll || !r.from_optimiser())
+        pool.push_back(&r), perf.push_back(r.performance());
     std::vector<GaitResult> rows;
-    for (size_t i : best_gaits(perf, GaitRank::kReturn, n)) rows.push_back(csv.rows[i]);
+    for (size_t i : best_gaits(perf, GaitRank::kReturn, n)) rows.push_back(*pool[i]);
     return rows;
+  }
+
+  // The equal-budget baseline: the best of the first stage and the optimiser; none when the search has no
+  // optimiser rows (or no gait that ran to the time limit).
+  std::optional<GaitResult> equal_budget_row() {
+    if (gait_dir_.empty()) return std::nullopt;
+    const auto& rows = search().csv.rows;
+    if (std::none_of(rows.begin(), rows.end(), [](const GaitResult& r) { return r.from_optimiser(); }))
+      return std::nullopt;
+    auto best = best_gait_rows(1, GaitStages::kAll);
+    return best.empty() ? std::nullopt : std::optional<GaitResult>(best.front());
   }
 
   // PPO's next best job.refine_checkpoints − 1 checkpoints after the final, by the training grid's return,
@@ -284,6 +304,7 @@ class PipelineJob final : public Job {
     std::optional<TrigGait> gait;
     std::string gait_what = "job.gait (reference)";
     std::vector<GaitResult> runners_up;
+    std::optional<GaitResult> equal;  // the equal-budget gait, when it is not the first stage's best
     if (cfg_.job().has_gait()) gait = cfg_.job().gait();
     try {
       std::vector<GaitResult> top = best_gait_rows(cfg_.job().refine_gaits());
@@ -291,6 +312,8 @@ class PipelineJob final : public Job {
         gait = top.front().gait.to_proto(), gait_what = top.front().gait.describe();
         runners_up.assign(top.begin() + 1, top.end());
       }
+      equal = equal_budget_row();
+      if (equal && !top.empty() && equal->gait.index == top.front().gait.index) equal.reset();
     } catch (const std::exception& e) {
       spdlog::error("pipeline: refinement check: cannot read the gait search's results: {}", e.what());
     }
@@ -309,17 +332,25 @@ class PipelineJob final : public Job {
         return [this, res, label, what](auto& eps, auto& failure) {
           EvalResult r = from_summary(label, what, eps, failure);
           r.resolution = res;
-          if (res == cfg_.env().fish().resolution())
-            gait_again_ = r;
-          else
+          if (res != cfg_.env().fish().resolution())
             refined_.push_back(r);
+          else if (label == kEqualBudgetGait)
+            equal_again_ = r;
+          else
+            gait_again_ = r;
         };
       };
       if (gait)
-        evals.push_back({[fine, g = *gait, cb = keep("best trig gait", gait_what)] {
+        evals.push_back({[fine, g = *gait, cb = keep(kBestGait, gait_what)] {
                            return std::make_unique<GaitEvalJob>(fine, g, cb);
                          },
                          false});
+      if (equal)
+        evals.push_back(
+            {[fine, g = equal->gait.to_proto(), cb = keep(kEqualBudgetGait, equal->gait.describe())] {
+               return std::make_unique<GaitEvalJob>(fine, g, cb);
+             },
+             false});
       if (f == 1) continue;
       for (size_t k = 0; k < runners_up.size(); ++k)
         evals.push_back(
@@ -340,6 +371,37 @@ class PipelineJob final : public Job {
                           n = cfg_.job().eval_episodes()] { return make_eval_job(fine, ck, n, cb); }});
     }
     return std::make_unique<EvalSequenceJob>(std::move(evals));
+  }
+
+  // "best trig gait (equal budget)": the best of the search's first stage and its optimiser, or why there is
+  // none. When it is the first stage's best gait (the optimiser found none better), its rows are that one's.
+  template <class GaitRow>
+  EvalResult equal_budget_result(const std::vector<GaitResult>& top, const GaitRow& gait_row) {
+    const std::optional<GaitResult> equal = equal_budget_row();
+    size_t first = 0, optimised = 0;
+    for (auto& r : search().csv.rows) ++(r.from_optimiser() ? optimised : first);
+    if (!equal) {
+      EvalResult e;
+      e.label = kEqualBudgetGait, e.what = "-";
+      e.failed = optimised ? "no gait of the search and its optimiser ran to the time limit"
+                           : fmt::format(
+                                 "no equal-budget search: {}/gaits.csv has no optimiser rows "
+                                 "(job.gait_search.optimiser)",
+                                 gait_dir_);
+      return e;
+    }
+    const bool same = !top.empty() && top.front().gait.index == equal->gait.index;
+    EvalResult e = gait_row(kEqualBudgetGait, *equal, same ? gait_again_ : equal_again_);
+    e.what += fmt::format(" (gait {}, {}: the best of {} + {} episodes{})", equal->gait.index, equal->stage,
+                          first, optimised, same ? "; the optimiser found none better" : "");
+    if (same)  // the refinement check ran that gait once, as the best trig gait
+      for (size_t k = 0, n = refined_.size(); k < n; ++k)
+        if (refined_[k].label == kBestGait) {
+          EvalResult r = refined_[k];
+          r.label = kEqualBudgetGait;
+          refined_.push_back(r);
+        }
+    return e;
   }
 
   void finish() {
@@ -383,29 +445,31 @@ class PipelineJob final : public Job {
     if (!gait_dir_.empty()) {
       try {
         const std::vector<GaitResult> top = best_gait_rows(1);
-        if (!top.empty()) {
-          const GaitResult* best = &top.front();
+        // The row of a gait from gaits.csv; the same deterministic episode run again (`again`, the
+        // refinement check's factor 1) knows every metric.
+        auto gait_row = [&](const char* label, const GaitResult& best,
+                            const std::optional<EvalResult>& again) {
           EvalResult e;
-          e.label = "best trig gait", e.what = best->gait.describe();
+          e.label = label, e.what = best.gait.describe();
           if (rescored())
             e.what += fmt::format(" (of {}, its returns re-scored for alpha {} beta {})", gait_dir_,
                                   cfg_.env().fish().alpha(), cfg_.env().fish().beta());
-          e.ret = best->ret;
-          e.metrics = {
-              {"ct", best->ct}, {"cl", best->cl}, {"cp", best->cp}, {"eta", best->eta}, {"st", best->st}};
-          e.steps = best->steps;
-          e.early_stop = best->early_stop;
-          // The same deterministic episode run again knows every metric.
-          if (gait_again_ && gait_again_->failed.empty()) {
-            e.metrics = gait_again_->metrics;
+          e.ret = best.ret;
+          e.metrics = {{"ct", best.ct}, {"cl", best.cl}, {"cp", best.cp}, {"eta", best.eta}, {"st", best.st}};
+          e.steps = best.steps;
+          e.early_stop = best.early_stop;
+          if (again && again->failed.empty()) {
+            e.metrics = again->metrics;
             // A re-scored return against the one the workers computed in this env: the same episode, so
             // they differ by the float rounding of the re-weighed terms only (~1e-7 of them).
             if (rescored())
-              spdlog::info("pipeline: the best gait's re-scored return {:.6f}, run again in this env {:.6f}",
-                           best->ret, gait_again_->ret);
+              spdlog::info("pipeline: {}: re-scored return {:.6f}, run again in this env {:.6f}", label,
+                           best.ret, again->ret);
           }
-          results_.insert(results_.begin(), e);
-        }
+          return e;
+        };
+        if (!top.empty()) results_.insert(results_.begin(), gait_row(kBestGait, top.front(), gait_again_));
+        results_.insert(results_.begin() + (top.empty() ? 0 : 1), equal_budget_result(top, gait_row));
       } catch (const std::exception& e) {
         spdlog::error("pipeline: cannot read the gait search's results: {}", e.what());
       }
@@ -435,7 +499,7 @@ class PipelineJob final : public Job {
   std::unique_ptr<Job> stage_;
   double stage_start_s_ = 0;
   std::vector<EvalResult> results_, ppo_evals_, refined_;
-  std::optional<EvalResult> gait_again_;
+  std::optional<EvalResult> gait_again_, equal_again_;  // the two best gaits again on the training grid
   std::string last_ckpt_;
   std::vector<StageTime> times_;
   bool finished_ = false;

@@ -22,8 +22,13 @@ const EvalResult* find(const std::vector<EvalResult>& rs, const std::string& lab
   return nullptr;
 }
 
+// The best gait of the search's first stage and the best of the same search with the optimiser's episodes
+// too (job.gait_search.optimiser: the budget PPO has).
+constexpr const char* kGait = "best trig gait";
+constexpr const char* kOptGait = "best trig gait (equal budget)";
+
 // The gaits of the refinement check: the training grid's best ("best trig gait") and the search's next ones
-// ("trig gait (rank k)", finer grids only).
+// ("trig gait (rank k)", finer grids only). The equal-budget gait is a baseline of its own, not one of these.
 bool is_gait(const EvalResult& r) {
   return r.label == "best trig gait" || r.label.rfind("trig gait (rank ", 0) == 0;
 }
@@ -101,7 +106,8 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
     const EvalResult* r = find(results, label);
     return r && r->failed.empty() ? r : nullptr;
   };
-  const EvalResult *gait = usable("best trig gait"), *bc = usable("BC start"), *ppo = usable("PPO final");
+  const EvalResult *gait = usable(kGait), *opt = usable(kOptGait), *bc = usable("BC start"),
+                   *ppo = usable("PPO final");
   // The return is the training objective (and ranks the gaits); the paper's front is drawn on (C_T, eta),
   // where a higher return need not mean a better swimmer (symlog rewards a steady thrust; the penalties count
   // too).
@@ -119,6 +125,13 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
         ppo->ret - gait->ret, ppo->ret > gait->ret ? "better" : "NOT better",
         metric(*ppo, "ct") - metric(*gait, "ct"), metric(*ppo, "eta") - metric(*gait, "eta"),
         on_front(*ppo, *gait));
+  if (ppo && opt)
+    md += fmt::format(
+        "PPO final against the best trig gait (equal budget): return {:+.2f} ({}), C_T {:+.4f}, eta {:+.4f}; "
+        "{}.\n",
+        ppo->ret - opt->ret, ppo->ret > opt->ret ? "better" : "NOT better",
+        metric(*ppo, "ct") - metric(*opt, "ct"), metric(*ppo, "eta") - metric(*opt, "eta"),
+        on_front(*ppo, *opt));
   if (ppo && bc)
     md += fmt::format("PPO final against its BC start: return {:+.2f} ({}).\n", ppo->ret - bc->ret,
                       ppo->ret > bc->ret ? "better" : "NOT better");
@@ -144,7 +157,7 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
                  : fmt::format("| {} | {} | - | - | - | - | - | - | - | {} |\n", r.label, res, r.failed);
     };
     for (const char* label :
-         {"best trig gait", "trig gait (rank ", "BC start", "PPO final", "PPO checkpoint (rank "}) {
+         {kGait, "trig gait (rank ", kOptGait, "BC start", "PPO final", "PPO checkpoint (rank "}) {
       // Every "... (rank k)" in rank order; the gaits' ranks run on the finer grids only, the checkpoints' on
       // the training grid too (their evaluations there are PPO's own).
       const bool ranks = std::string(label).back() == ' ';
@@ -159,11 +172,12 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
     }
     md += "\n";
     for (uint32_t g : grids) {
-      const EvalResult *pg = nullptr, *gg = nullptr;
+      const EvalResult *pg = nullptr, *gg = nullptr, *og = nullptr;
       for (auto& r : refined)
         if (r.resolution == g && r.failed.empty()) {
           if (r.label == "PPO final") pg = &r;
-          if (r.label == "best trig gait") gg = &r;
+          if (r.label == kGait) gg = &r;
+          if (r.label == kOptGait) og = &r;
         }
       // An episode cut short by a limit is no swimming gait (as in the ranking): its return does not compare.
       if (pg && gg && !pg->early_stop.empty())
@@ -178,6 +192,15 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
             metric(*pg, "ct") - metric(*gg, "ct"), metric(*pg, "eta") - metric(*gg, "eta"),
             on_front(*pg, *gg),
             gg->early_stop.empty() ? "" : fmt::format(" (the gait stopped early: {})", gg->early_stop));
+      if (pg && og && pg->early_stop.empty())
+        md += fmt::format(
+            "At {} cells per L*: PPO final against the best trig gait (equal budget): return {:+.2f} ({}), "
+            "C_T "
+            "{:+.4f}, eta {:+.4f}; {}{}.\n",
+            g, pg->ret - og->ret, pg->ret > og->ret ? "better: survives" : "NOT better: does not survive",
+            metric(*pg, "ct") - metric(*og, "ct"), metric(*pg, "eta") - metric(*og, "eta"),
+            on_front(*pg, *og),
+            og->early_stop.empty() ? "" : fmt::format(" (the gait stopped early: {})", og->early_stop));
       // PPO's checkpoints were ranked on the training grid too (job.refine_checkpoints): which leads here.
       // Not a verdict: picking on this grid would make it a second training grid.
       size_t nc = 0;
@@ -256,6 +279,7 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
   for (auto& r : refined) js["refined"].push_back({{"resolution", r.resolution}, {"result", one(r)}});
   if (ppo) js["final_eval"] = one(*ppo);
   if (gait) js["best_gait"] = one(*gait);
+  if (opt) js["best_gait_equal_budget"] = one(*opt);
   if (bc) js["bc_start"] = one(*bc);
   js["stages"] = Json::object();
   for (auto& t : times) js["stages"][t.stage] = t.wall_s;
@@ -266,11 +290,12 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
   auto ret = [&](const EvalResult* r) { return r ? fmt::format("{}", r->ret) : ""; };
   // One row per run for a study's table: the headline (the reward's loads), the pressure-only pair, and the
   // first finer grid of the refinement check.
-  const EvalResult *fine_gait = nullptr, *fine_ppo = nullptr;
+  const EvalResult *fine_gait = nullptr, *fine_ppo = nullptr, *fine_opt = nullptr;
   const uint32_t fine_res = refined.empty() ? 0 : refined.front().resolution;
   for (auto& r : refined)
     if (r.resolution == fine_res && r.failed.empty()) {
-      if (r.label == "best trig gait") fine_gait = &r;
+      if (r.label == kGait) fine_gait = &r;
+      if (r.label == kOptGait) fine_opt = &r;
       if (r.label == "PPO final") fine_ppo = &r;
     }
   size_t n_fine_gaits = 0;
@@ -281,7 +306,10 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
       "minus_gait,gait_ct_pressure,gait_eta_pressure,ppo_ct_pressure,ppo_eta_pressure,fine_resolution,"
       "fine_gait_return,fine_gait_ct,fine_gait_eta,fine_ppo_return,fine_ppo_ct,fine_ppo_eta,fine_ppo_stop,"
       "fine_ppo_minus_gait,fine_best_gait,fine_best_gait_return,fine_best_gait_ct,fine_best_gait_eta,"
-      "fine_ppo_minus_best_gait,fine_best_checkpoint,fine_best_checkpoint_return\n";
+      "fine_ppo_minus_best_gait,fine_best_checkpoint,fine_best_checkpoint_return,opt_gait_return,opt_gait_ct,"
+      "opt_gait_eta,ppo_minus_opt_gait,fine_opt_gait_return,fine_opt_gait_ct,fine_opt_gait_eta,fine_ppo_"
+      "minus_"
+      "opt_gait\n";
   csv += fmt::format(
       "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", cfg.name(), f.alpha(),
       f.beta(), ret(gait), col(gait, "ct"), col(gait, "eta"), ret(bc), col(bc, "ct"), col(bc, "eta"),
@@ -299,7 +327,12 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
   size_t n_fine_ckpts = 0;
   const EvalResult* fine_ckpt = fine_res ? best_checkpoint_at(refined, fine_res, &n_fine_ckpts) : nullptr;
   if (n_fine_ckpts < 2) fine_ckpt = nullptr;
-  csv += fmt::format("{},{}\n", fine_ckpt ? fine_ckpt->label : "", ret(fine_ckpt));
+  csv += fmt::format("{},{},", fine_ckpt ? fine_ckpt->label : "", ret(fine_ckpt));
+  // The equal-budget baseline (job.gait_search.optimiser): the best of the first stage and the optimiser.
+  csv += fmt::format("{},{},{},{},{},{},{},{}\n", ret(opt), col(opt, "ct"), col(opt, "eta"),
+                     ppo && opt ? fmt::format("{}", ppo->ret - opt->ret) : "", ret(fine_opt),
+                     col(fine_opt, "ct"), col(fine_opt, "eta"),
+                     fine_ppo && fine_opt ? fmt::format("{}", fine_ppo->ret - fine_opt->ret) : "");
   write_file(run_dir + "/summary.csv", csv);
   return run_dir + "/summary.md";
 }

@@ -1,5 +1,6 @@
-// RUN_DIR/summary.md, summary.json and summary.csv of a pipeline: the best trig gait of the search, the BC
-// start and the final PPO policy, each evaluated deterministically on the same episode, and the gaps.
+// RUN_DIR/summary.md, summary.json and summary.csv of a pipeline: the best trig gait of the search (of its
+// first stage, and of the first stage and the optimiser: the equal budget), the BC start and the final PPO
+// policy, each evaluated deterministically on the same episode, and the gaps.
 #pragma once
 #include <map>
 #include <optional>
@@ -11,7 +12,7 @@
 namespace fishrl {
 
 struct EvalResult {
-  std::string label;                      // "best trig gait", "BC start", "PPO final"
+  std::string label;                      // "best trig gait", "best trig gait (equal budget)", "PPO final"...
   std::string what;                       // the gait's parameters or the checkpoint file
   double ret = 0;                         // episode return on the config's reward
   std::map<std::string, double> metrics;  // ct, cl, cp, eta, st ...

@@ -5,7 +5,10 @@
 # pareto.csv written, the capture verifies. Then a changed search is refused on that run dir, and BC trains on
 # the captured episodes of its best gaits (job.bc_gait_run), or runs them again where the capture is missing or
 # of another env. Last, the search ranked for another reward preference (fishrl-gaits --beta; BC at another beta)
-# from its capture without running a gait again, the re-scored return equal to a run in that preference.
+# from its capture without running a gait again, the re-scored return equal to a run in that preference. Last,
+# the optimiser stage (job.gait_search.optimiser: 4 Sobol gaits, then CMA-ES in 2 generations of 4) killed in the
+# optimiser and resumed: every gait once, the optimiser continuing in its generation, the same gaits as a search
+# that was not killed.
 source "$(dirname "$0")/lib.sh"
 CFG=$SRC/deploy/configs/gaits-test.pbtxt
 RUN=$WORK/run
@@ -133,4 +136,51 @@ mv "$RUN/capture.fishrec" "$WORK/capture.aside"
 grep -q "capture.fishrec does not exist. Copy the search's capture.fishrec" "$WORK/nocap.log" ||
   fail "no capture: not said: $(cat "$WORK/nocap.log")"
 mv "$WORK/capture.aside" "$RUN/capture.fishrec"
+
+# The optimiser: the same search as 4 Sobol points over the tail's amplitude, omega and the tail's phase, then 8
+# CMA-ES candidates in generations of 4 (in parallel on the 2 workers).
+OPT=$WORK/opt.pbtxt
+sed -e 's/method: GRID/method: SOBOL samples: 4/' -e 's/ points: [0-9]*//' \
+  -e 's/pareto_every_s: 5/pareto_every_s: 5 optimiser { budget: 8 lambda: 4 }/' "$CFG" >"$OPT"
+grep -q "optimiser { budget: 8" "$OPT" || fail "test setup: no optimiser in $OPT"
+ORUN=$WORK/opt-run
+OTOTAL=12
+orows() { if [[ -f $1/gaits.csv ]]; then echo $(($(wc -l <"$1/gaits.csv") - 1)); else echo 0; fi; }
+start_learner "$OPT" "$ORUN" "$WORK/opt1.log"
+start_worker w6 "$WORK/w6.log"; W6=$LAST_WORKER
+start_worker w7 "$WORK/w7.log"; W7=$LAST_WORKER
+wait_for "[[ \$(orows $ORUN) -ge 5 ]]" 90 || fail "the optimiser's first gait did not finish"
+kill -STOP "$W6" "$W7"
+sleep 0.5
+obefore=$(orows "$ORUN")
+((obefore > 4 && obefore < OTOTAL)) || fail "$obefore rows at the kill: not inside the optimiser"
+kill -9 "$LEARNER"
+wait "$LEARNER" 2>/dev/null || true
+cp "$ORUN/gaits.csv" "$WORK/opt_before.csv"
+start_learner "$OPT" "$ORUN" "$WORK/opt2.log"
+grep -q "the optimiser (CMA-ES, lambda 4, .*; $((obefore - 4)) resumed (now cmaes " "$WORK/opt2.log" ||
+  fail "the optimiser did not resume from its $((obefore - 4)) rows"
+kill -CONT "$W6" "$W7"
+wait_for "! kill -0 $LEARNER 2>/dev/null" 90 || fail "the resumed optimiser did not finish"
+wait "$LEARNER" && rc=0 || rc=$?
+[[ $rc == 0 ]] || fail "learner exit code $rc (optimiser)"
+[[ $(orows "$ORUN") == "$OTOTAL" ]] || fail "gaits.csv has $(orows "$ORUN") rows, expected $OTOTAL"
+[[ $(tail -n +2 "$ORUN/gaits.csv" | cut -d, -f1 | sort -un | tr '\n' ' ') == "0 1 2 3 4 5 6 7 8 9 10 11 " ]] ||
+  fail "the optimiser's search is not gaits 0-11 once each"
+head -n $((obefore + 1)) "$ORUN/gaits.csv" | cmp -s - "$WORK/opt_before.csv" || fail "optimiser rows written before the kill changed"
+accepted=$(grep -c ',gait,' "$ORUN/episodes.csv")
+[[ $accepted == "$OTOTAL" ]] || fail "$accepted gait episodes accepted over both runs, expected $OTOTAL: a gait ran twice"
+stages=$(tail -n +2 "$ORUN/gaits.csv" | cut -d, -f20 | sort | uniq -c | awk '{print $2 $3 ":" $1}' | tr '\n' ' ')
+[[ $stages == "cmaes1:4 cmaes2:4 sobol:4 " ]] || fail "stages $stages"
+grep "the optimiser ran 8 of its 8 episodes" "$WORK/opt2.log" | sed 's/.*info //'
+# Not killed: the same gaits, the same results (the candidates depend on the results, not on timing).
+start_learner "$OPT" "$WORK/opt-whole" "$WORK/opt3.log"
+start_worker w8 "$WORK/w8.log"
+start_worker w9 "$WORK/w9.log"
+wait_for "! kill -0 $LEARNER 2>/dev/null" 90 || fail "the uninterrupted optimiser did not finish"
+wait "$LEARNER" && rc=0 || rc=$?
+[[ $rc == 0 ]] || fail "learner exit code $rc (uninterrupted optimiser)"
+same() { tail -n +2 "$1/gaits.csv" | cut -d, -f1-18,20 | sort -t, -k1,1n; }
+diff <(same "$ORUN") <(same "$WORK/opt-whole") >"$WORK/opt.diff" || fail "the resumed optimiser's gaits differ: $(head -5 "$WORK/opt.diff")"
+echo "optimiser: $OTOTAL gaits once each ($obefore before the kill), the same as a search not killed"
 echo "1 passed, 0 failed"

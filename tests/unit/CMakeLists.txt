@@ -34,6 +34,7 @@ fishrl_test(test_gaits_csv SOURCES test_gaits_csv.cpp LIBS fishrl_gait_search LA
 fishrl_test(test_gait_search_config SOURCES test_gait_search_config.cpp LIBS fishrl_gait_search LABEL unit)
 fishrl_test(test_gaits_job SOURCES test_gaits_job.cpp LIBS fishrl_service LABEL unit)
 fishrl_test(test_cmaes SOURCES test_cmaes.cpp LIBS fishrl_cmaes LABEL unit)
+fishrl_test(test_gait_optimiser SOURCES test_gait_optimiser.cpp LIBS fishrl_gait_search LABEL unit)
 fishrl_test(test_study_stats SOURCES test_study_stats.cpp LIBS fishrl_study_stats LABEL unit)
 fishrl_test(test_gait_rescore SOURCES test_gait_rescore.cpp LIBS fishrl_service LABEL unit)
 fishrl_test(test_run_summary SOURCES test_run_summary.cpp LIBS fishrl_service nlohmann_json::nlohmann_json

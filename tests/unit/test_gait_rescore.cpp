@@ -82,7 +82,7 @@ std::string write_search(const std::string& name) {
     write_episode(w, cfg.env(), 3, 2, 1, -1);
   }
   std::ofstream csv(dir + "/gaits.csv");
-  csv << kGaitsCsvHeader << "\n";
+  csv << kGaitsCsvHeaderV1 << "\n";  // rows as written before the stage column
   csv << "0,0,0.02,0.03,0,12,0,0,0,0,0.9,0,6,0.15,2,20,4,,1\n";
   csv << "1,0,0.01,0.01,0,6,0,0,0,0,0.4,0,1,0.4,1,16,4,,2\n";
   csv << "2,0,0.03,0.03,0,18,0,0,0,0,0,0,0,0,0,-1,2,links folding,3\n";
@@ -199,7 +199,7 @@ TEST(GaitRescore, ASearchRecordedAtBetaZeroCannotBeRankedForABeta) {
     CaptureWriter w(dir + "/capture.fishrec");
     write_episode(w, cfg.env(), 1, 4, 10, 0);
   }
-  std::ofstream(dir + "/gaits.csv") << kGaitsCsvHeader
+  std::ofstream(dir + "/gaits.csv") << kGaitsCsvHeaderV1
                                     << "\n0,0,0.02,0.03,0,12,0,0,0,0,0.9,0,6,0.15,2,36,4,,1\n";
   try {
     read_search_for(dir, env_with(1, 0.1));

@@ -108,3 +108,34 @@ TEST(GaitSearchConfig, ForcedModeIsJudgedToo) {
         << e.what();
   }
 }
+
+TEST(GaitSearchConfig, TheOptimisersBudgetLambdaAndFreeParametersAreChecked) {
+  const std::string sobol = "    method: SOBOL samples: 16\n" + kFour + "    omega { min: 6 max: 12 }\n";
+  auto with = [&](const std::string& head, const std::string& opt) {
+    return error_of(kHead + head + "    optimiser { " + opt + " }\n" + kTail);
+  };
+  // A3 and omega free: the default lambda is 4 + floor(3 ln 2) = 6.
+  EXPECT_EQ(with(sobol, "budget: 222"), "");
+  EXPECT_EQ(with(sobol, "budget: 6"), "");
+  EXPECT_NE(with(sobol, "budget: 5")
+                .find("job.gait_search.optimiser.budget: budget 5 is less than one generation "
+                      "of 6 candidates"),
+            std::string::npos)
+      << with(sobol, "budget: 5");
+  EXPECT_NE(with(sobol, "budget: 20 lambda: 1").find("lambda is 0 (the default"), std::string::npos);
+  EXPECT_NE(with(sobol, "budget: 20 lambda: 40").find("less than one generation of 40"), std::string::npos);
+  EXPECT_NE(with(sobol, "budget: 20 sigma0: 0").find("job.gait_search.optimiser.sigma0"), std::string::npos);
+  EXPECT_EQ(with(sobol, "budget: 0 lambda: 1"), "");  // off: nothing to check
+  // After a grid too: it gives a start and the boxes as well as a sample.
+  EXPECT_EQ(with(kFour + kOmega, "budget: 12 lambda: 4"), "");
+  // A grid of fixed parameters leaves the optimiser nothing to move.
+  const std::string fixed =
+      "    amplitude { min: 0 max: 0 }\n    amplitude { min: 0.01 max: 0.01 }\n"
+      "    amplitude { min: 0.02 max: 0.02 }\n    amplitude { min: 0 max: 0 }\n    omega { min: 6 max: 6 }\n";
+  EXPECT_NE(with(fixed, "budget: 12 lambda: 4").find("the optimiser needs a range with max > min"),
+            std::string::npos);
+  const auto c = parse_config_text(kHead + sobol + "    optimiser { budget: 24 lambda: 4 seed: 9 }\n" + kTail,
+                                   "g.pbtxt");
+  EXPECT_EQ(c.job().gait_search().optimiser().sigma0(), 0.2);
+  EXPECT_EQ(c.job().gait_search().optimiser().seed(), 9u);
+}

@@ -220,3 +220,43 @@ TEST(GaitsCsv, RowsWrittenBeforeCanonicalFormsStillMatch) {
   }
   fs::remove(p);
 }
+
+TEST(GaitsCsv, TheStageColumnSaysWhichStageRanAGaitAndOlderFilesReadWithout) {
+  const auto g = grid(0.03);
+  const auto p = tmp_path("gaits-stage");
+  GaitResult a = result(g[0], 0.1, 0.2, 5, 1), b = result(g[1], 0.2, 0.1, 7, 2);
+  a.stage = "grid";
+  b.gait.index = 6;  // the optimiser's first gait, after the grid's 6
+  b.stage = optimiser_stage_tag(3);
+  write(p, file_text({a, b}));
+  auto csv = read_gaits_csv(p);
+  ASSERT_EQ(csv.rows.size(), 2u);
+  EXPECT_FALSE(csv.v1);
+  EXPECT_EQ(csv.rows[0].stage, "grid");
+  EXPECT_FALSE(csv.rows[0].from_optimiser());
+  EXPECT_EQ(csv.rows[1].stage, "cmaes 3");
+  EXPECT_EQ(optimiser_generation(csv.rows[1].stage), 3u);
+  // The optimiser's rows are not the first stage's: not matched against its list, not in BC's ranking.
+  EXPECT_EQ(match_results(csv, grid_list(0.03), p).done[0], &csv.rows[0]);
+  EXPECT_EQ(best_gait_results(csv, GaitRank::kReturn, 5).size(), 1u);
+  EXPECT_EQ(best_gait_results(csv, GaitRank::kReturn, 5, GaitStages::kAll).at(0).episode_id, 2u);
+  EXPECT_EQ(first_stage_tag(GaitSearch::SOBOL), "sobol");
+  // A file from before the column: 19 fields a row, every row the first stage's.
+  std::string old = std::string(kGaitsCsvHeaderV1) + "\n";
+  std::string row = gaits_csv_row(result(g[0], 0.1, 0.2, 5, 1));
+  old += row.substr(0, row.size() - 1) + "\n";
+  write(p, old);
+  csv = read_gaits_csv(p);
+  EXPECT_TRUE(csv.v1);
+  ASSERT_EQ(csv.rows.size(), 1u);
+  EXPECT_EQ(csv.rows[0].stage, "");
+  EXPECT_FALSE(csv.rows[0].from_optimiser());
+  // A stage that names the optimiser without a generation is damage.
+  b.stage = "cmaes x";
+  write(p, file_text({b}));
+  EXPECT_THROW(read_gaits_csv(p), GaitsCsvError);
+  b.stage = "cmaes 0";
+  write(p, file_text({b}));
+  EXPECT_THROW(read_gaits_csv(p), GaitsCsvError);
+  fs::remove(p);
+}

@@ -1,6 +1,8 @@
 // The GAITS job driven through a LeaseTable without sockets: one lease per gait, a lost worker's gait
 // reissued, gaits.csv written per gait, a resumed job skipping what is done, pareto.csv at the end, a run
-// dir of another search or env refused, and a gait that fails every attempt recorded as failed.
+// dir of another search or env refused, a gait that fails every attempt recorded as failed, and the optimiser
+// stage after the first (its generations in parallel, resumed mid-generation, the same gaits whatever the
+// arrival order); a gaits.csv from before the stage column continues.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "config_load.h"
@@ -39,10 +42,29 @@ std::string fresh_dir(const std::string& name) {
   return d.string();
 }
 
+std::optional<CompletedEpisode> finish(LeaseTable& t, const std::string& worker, const wire::Lease& lease,
+                                       bool die = false);
+
 // A worker that runs the lease it gets: one chunk of one frame, a summary with ct from the tail amplitude.
 std::optional<CompletedEpisode> run_one(LeaseTable& t, const std::string& worker, bool die = false) {
   auto l = t.issue(worker, 0, 100);
   if (!l) return std::nullopt;
+  return finish(t, worker, *l, die);
+}
+
+// Every queued gait leased at once, one worker each, and finished in reverse order: the last lease first.
+size_t run_all_backwards(Job& job, LeaseTable& t) {
+  std::vector<std::pair<std::string, wire::Lease>> leases;
+  while (auto l = t.issue("r" + std::to_string(leases.size()), 0, 100))
+    leases.emplace_back("r" + std::to_string(leases.size()), *l);
+  for (auto it = leases.rbegin(); it != leases.rend(); ++it)
+    job.on_episode(std::move(*finish(t, it->first, it->second)));
+  return leases.size();
+}
+
+std::optional<CompletedEpisode> finish(LeaseTable& t, const std::string& worker, const wire::Lease& lease,
+                                       bool die) {
+  const auto* l = &lease;
   wire::FrameChunk c;
   c.set_lease_id(l->lease_id());
   c.set_episode_id(l->spec().episode_id());
@@ -254,5 +276,158 @@ TEST(GaitsJob, ASearchWithSkippedRepeatsFinishesAndResumesOnItsIndices) {
   for (const auto& r : front.rows) EXPECT_TRUE(r.gait.index == 8 || r.gait.index == 10) << r.gait.index;
   EXPECT_EQ(best_gait_results(dir + "/gaits.csv", GaitRank::kCt, 30).size(), 18u);
   EXPECT_TRUE(make_gaits_job(cfg, dir)->done());
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// 8 Sobol gaits over the trunk and tail amplitudes and omega, then the optimiser: 10 episodes in
+// generations of 4, 4 and 2.
+const char* kOptimiserConfig = R"(
+env { fish { resolution: 16 } max_steps: 10 }
+job {
+  mode: GAITS
+  gait_search {
+    method: SOBOL
+    samples: 8
+    amplitude { min: 0 max: 0 }
+    amplitude { min: 0.01 max: 0.02 }
+    amplitude { min: 0.01 max: 0.03 }
+    amplitude { min: 0 max: 0 }
+    omega { min: 6 max: 12 }
+    optimiser { budget: 10 lambda: 4 }
+  }
+}
+)";
+
+size_t rows_of_stage(const GaitsCsv& csv, const std::string& stage) {
+  return size_t(std::count_if(csv.rows.begin(), csv.rows.end(), [&](auto& r) { return r.stage == stage; }));
+}
+
+}  // namespace
+
+TEST(GaitsJob, TheOptimiserRunsAfterTheSampleInParallelGenerationsAndResumesMidGeneration) {
+  const auto cfg = parse_config_text(kOptimiserConfig, "opt.pbtxt");
+  // Uninterrupted, each batch of leases finishing last first.
+  const auto whole = fresh_dir("gaits-job-opt-whole");
+  {
+    auto job = make_gaits_job(cfg, whole);
+    LeaseTable t(3);
+    std::vector<size_t> batches;
+    while (!job->done()) {
+      job->poll(t, 0);
+      batches.push_back(run_all_backwards(*job, t));
+    }
+    // The sample, then each generation's candidates at once: as many workers busy as lambda.
+    EXPECT_EQ(batches, (std::vector<size_t>{8, 4, 4, 2}));
+    EXPECT_NE(job->status(1).find("gaits 18/18"), std::string::npos) << job->status(1);
+    EXPECT_NE(job->status(1).find("optimiser done best return"), std::string::npos) << job->status(1);
+    job->on_shutdown();
+  }
+  // Killed in the optimiser's first generation with 2 of its 4 results in, then resumed.
+  const auto dir = fresh_dir("gaits-job-opt");
+  {
+    auto job = make_gaits_job(cfg, dir);
+    LeaseTable t(3);
+    job->poll(t, 0);
+    EXPECT_EQ(t.queued(), 8u);  // no optimiser before the sample is in
+    for (int i = 0; i < 8; ++i) job->on_episode(std::move(*run_one(t, "a")));
+    job->poll(t, 0);
+    EXPECT_EQ(t.queued(), 4u);
+    EXPECT_NE(job->status(1).find("gaits 8/18"), std::string::npos) << job->status(1);
+    EXPECT_NE(job->status(1).find("optimiser cmaes 1"), std::string::npos) << job->status(1);
+    for (int i = 0; i < 2; ++i) job->on_episode(std::move(*run_one(t, "a")));
+    job->poll(t, 0);
+    EXPECT_EQ(t.queued(), 2u);  // the generation's other two: the next one waits for them
+  }
+  {
+    auto job = make_gaits_job(cfg, dir);
+    LeaseTable t(3);
+    t.start_ids_after(100);
+    job->poll(t, 0);
+    EXPECT_EQ(t.queued(), 2u);  // the rest of generation 1 only
+    EXPECT_NE(job->status(0).find("(10 resumed)"), std::string::npos) << job->status(0);
+    while (!job->done()) {
+      job->poll(t, 0);
+      while (auto ep = run_one(t, "b")) job->on_episode(std::move(*ep));
+    }
+    job->on_shutdown();
+  }
+  const auto a = read_gaits_csv(whole + "/gaits.csv"), b = read_gaits_csv(dir + "/gaits.csv");
+  ASSERT_EQ(b.rows.size(), 18u);
+  EXPECT_EQ(rows_of_stage(b, "sobol"), 8u);
+  EXPECT_EQ(rows_of_stage(b, "cmaes 1"), 4u);
+  EXPECT_EQ(rows_of_stage(b, "cmaes 2"), 4u);
+  EXPECT_EQ(rows_of_stage(b, "cmaes 3"), 2u);
+  // Every gait once, keyed after the sample's; the same gaits as the uninterrupted run in another order.
+  std::map<uint64_t, const GaitResult*> by_index;
+  for (const auto& r : a.rows) by_index[r.gait.index] = &r;
+  std::set<uint64_t> seen;
+  for (const auto& r : b.rows) {
+    EXPECT_TRUE(seen.insert(r.gait.index).second) << r.gait.index;
+    ASSERT_TRUE(by_index.count(r.gait.index)) << r.gait.index;
+    EXPECT_TRUE(r.gait.same_parameters(by_index[r.gait.index]->gait)) << r.gait.index;
+    EXPECT_EQ(r.stage, by_index[r.gait.index]->stage);
+    EXPECT_EQ(r.stage == "sobol", r.gait.index < 8) << r.gait.index;
+  }
+  EXPECT_EQ(*seen.rbegin(), 17u);
+  // BC's ranking keeps to the sample; the equal-budget one takes the optimiser's gaits too.
+  for (const auto& r : best_gait_results(b, GaitRank::kReturn, 18)) EXPECT_EQ(r.stage, "sobol");
+  EXPECT_EQ(best_gait_results(b, GaitRank::kReturn, 18, GaitStages::kAll).size(), 18u);
+  EXPECT_TRUE(make_gaits_job(cfg, dir)->done());
+  // Its rows under a config that has no optimiser, or a first stage that is not finished: refused.
+  std::string off = kOptimiserConfig;
+  off.replace(off.find("budget: 10"), 10, "budget: 0");
+  EXPECT_THROW(make_gaits_job(parse_config_text(off, "off.pbtxt"), dir), GaitsCsvError);
+  std::string more = kOptimiserConfig;
+  more.replace(more.find("samples: 8"), 10, "samples: 16");
+  EXPECT_THROW(make_gaits_job(parse_config_text(more, "more.pbtxt"), dir), GaitsCsvError);
+  // A larger budget continues where it ended.
+  std::string larger = kOptimiserConfig;
+  larger.replace(larger.find("budget: 10"), 10, "budget: 12");
+  {
+    auto job = make_gaits_job(parse_config_text(larger, "larger.pbtxt"), dir);
+    LeaseTable t(3);
+    t.start_ids_after(200);
+    job->poll(t, 0);
+    EXPECT_EQ(t.queued(), 2u);  // generation 3's last two slots
+    while (auto ep = run_one(t, "c")) job->on_episode(std::move(*ep));
+    EXPECT_TRUE(job->done());
+  }
+  fs::remove_all(whole);
+  fs::remove_all(dir);
+}
+
+TEST(GaitsJob, AGaitsCsvFromBeforeTheStageColumnContinues) {
+  const auto cfg = parse_config_text(kConfig, "gaits.pbtxt");
+  const auto dir = fresh_dir("gaits-job-v1");
+  fs::create_directories(dir);
+  {
+    // Three rows as a build before the column wrote them: 19 fields.
+    const GaitList list = gait_list(cfg.job().gait_search());
+    std::ofstream out(dir + "/gaits.csv");
+    out << kGaitsCsvHeaderV1 << '\n';
+    for (size_t i = 0; i < 3; ++i) {
+      GaitResult r;
+      r.gait = list.gaits[i];
+      r.ret = -1, r.steps = 10, r.episode_id = i + 1;
+      std::string row = gaits_csv_row(r);
+      row.pop_back();  // the empty stage's comma
+      out << row << '\n';
+    }
+  }
+  ASSERT_EQ(read_gaits_csv(dir + "/gaits.csv").rows.size(), 3u);
+  EXPECT_TRUE(read_gaits_csv(dir + "/gaits.csv").v1);
+  auto job = make_gaits_job(cfg, dir);
+  LeaseTable t(3);
+  job->poll(t, 0);
+  EXPECT_EQ(t.queued(), 9u);
+  while (auto ep = run_one(t, "a")) job->on_episode(std::move(*ep));
+  EXPECT_TRUE(job->done());
+  const auto csv = read_gaits_csv(dir + "/gaits.csv");
+  EXPECT_FALSE(csv.v1);
+  ASSERT_EQ(csv.rows.size(), 12u);
+  EXPECT_EQ(rows_of_stage(csv, "grid"), 12u);
+  EXPECT_EQ(csv.rows[0].episode_id, 1u);
   fs::remove_all(dir);
 }

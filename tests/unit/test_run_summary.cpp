@@ -97,9 +97,9 @@ TEST(RunSummary, TheRefinementCheckSaysWhetherThePpoFinalSurvives) {
       std::string::npos);
   const std::string csv = slurp(dir + "/summary.csv");
   EXPECT_NE(csv.find("fine_resolution,fine_gait_return"), std::string::npos) << csv;
-  EXPECT_NE(
-      csv.find(",0.51,0.255,64,1900,0.45,0.225,1700,0.4,0.2,-,-200,best trig gait,1900,0.45,0.225,-200,,\n"),
-      std::string::npos)
+  EXPECT_NE(csv.find(",0.51,0.255,64,1900,0.45,0.225,1700,0.4,0.2,-,-200,best trig "
+                     "gait,1900,0.45,0.225,-200,,,,,,,,,,\n"),
+            std::string::npos)
       << csv;
   const std::string js = slurp(dir + "/summary.json");
   EXPECT_NE(js.find("\"refined\":[{\"resolution\":64,"), std::string::npos) << js;
@@ -148,11 +148,14 @@ TEST(RunSummary, OnAFinerGridTheBestOfTheSearchsTopGaitsIsTheBaseline) {
   EXPECT_LT(best64, rank2);
   EXPECT_LT(rank2, bc_or_final);
   const std::string csv = slurp(dir + "/summary.csv");
-  EXPECT_NE(csv.find(",fine_best_gait,fine_best_gait_return,fine_best_gait_ct,fine_best_gait_eta,"
-                     "fine_ppo_minus_best_gait,fine_best_checkpoint,fine_best_checkpoint_return\n"),
-            std::string::npos)
+  EXPECT_NE(
+      csv.find(",fine_best_gait,fine_best_gait_return,fine_best_gait_ct,fine_best_gait_eta,"
+               "fine_ppo_minus_best_gait,fine_best_checkpoint,fine_best_checkpoint_return,opt_gait_return,"
+               "opt_gait_ct,opt_gait_eta,ppo_minus_opt_gait,fine_opt_gait_return,fine_opt_gait_ct,"
+               "fine_opt_gait_eta,fine_ppo_minus_opt_gait\n"),
+      std::string::npos)
       << csv;
-  EXPECT_NE(csv.find(",-,100,trig gait (rank 2),2300,0.6,0.3,-300,,\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",-,100,trig gait (rank 2),2300,0.6,0.3,-300,,,,,,,,,,\n"), std::string::npos) << csv;
   fs::remove_all(dir);
 }
 
@@ -208,7 +211,7 @@ TEST(RunSummary, PposNextBestCheckpointsShowWhetherThePickHoldsOnTheFinerGrid) {
   EXPECT_LT(final32, rank2_32);
   EXPECT_LT(rank2_32, rank2_64);
   const std::string csv = slurp(dir + "/summary.csv");
-  EXPECT_NE(csv.find(",PPO checkpoint (rank 3),2100\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",PPO checkpoint (rank 3),2100,,,,,,,,\n"), std::string::npos) << csv;
   fs::remove_all(dir);
 }
 
@@ -254,5 +257,47 @@ TEST(RunSummary, SummaryJsonParsesWithEveryFieldAndAnyName) {
   const std::string text = slurp(dir + "/summary.json");
   EXPECT_NE(text.find("\"final_eval\":{\"label\":\"PPO final\",\"what\":"), std::string::npos) << text;
   EXPECT_EQ(text.find('\n'), text.size() - 1) << "one line";
+  fs::remove_all(dir);
+}
+
+TEST(RunSummary, TheEqualBudgetGaitIsASecondBaselineOnEveryGrid) {
+  // job.gait_search.optimiser: the best of the search and its optimiser beside the search's own best; the
+  // refined baseline of the search's best gaits (fine_best_gait) stays the first stage's.
+  const auto dir = fresh_dir("equal-");
+  const RunConfig cfg = config_32_cells();
+  std::vector<EvalResult> rs = {result("best trig gait", 1000, 0.3, 0),
+                                result("best trig gait (equal budget)", 1400, 0.45, 0),
+                                result("PPO final", 1500, 0.5, 0),
+                                result("best trig gait", 1900, 0.45, 64),
+                                result("best trig gait (equal budget)", 2000, 0.5, 64),
+                                result("PPO final", 1700, 0.4, 64)};
+  write_run_summary(dir, cfg, rs, {});
+  const std::string md = slurp(dir + "/summary.md");
+  EXPECT_NE(md.find("| best trig gait (equal budget) | 1400.00 | 0.4500 |"), std::string::npos) << md;
+  EXPECT_NE(
+      md.find("PPO final against the best trig gait (equal budget): return +100.00 (better), C_T +0.0500"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("At 64 cells per L*: PPO final against the best trig gait (equal budget): return -300.00 "
+                    "(NOT better: does not survive)"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| best trig gait (equal budget) | 64 | 2000.00 |"), std::string::npos) << md;
+  const std::string csv = slurp(dir + "/summary.csv");
+  EXPECT_NE(csv.find(",best trig gait,1900,0.45,0.225,-200,,,1400,0.45,0.225,100,2000,0.5,0.25,-300\n"),
+            std::string::npos)
+      << csv;
+  const auto js = nlohmann::json::parse(slurp(dir + "/summary.json"));
+  EXPECT_DOUBLE_EQ(js["best_gait_equal_budget"]["return"].get<double>(), 1400);
+  // A search without the optimiser: the row says so, the columns stay empty.
+  EvalResult none;
+  none.label = "best trig gait (equal budget)", none.what = "-";
+  none.failed = "no equal-budget search: runs/x/gaits.csv has no optimiser rows (job.gait_search.optimiser)";
+  rs = {result("best trig gait", 1000, 0.3, 0), none, result("PPO final", 1500, 0.5, 0)};
+  write_run_summary(dir, cfg, rs, {});
+  EXPECT_NE(slurp(dir + "/summary.md").find("| best trig gait (equal budget) | - | - |"), std::string::npos);
+  EXPECT_EQ(slurp(dir + "/summary.md").find("against the best trig gait (equal budget)"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/summary.csv").find(",,,,,,,,,,\n"), std::string::npos)
+      << slurp(dir + "/summary.csv");
   fs::remove_all(dir);
 }
