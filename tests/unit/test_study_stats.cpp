@@ -283,3 +283,32 @@ TEST(Study, BadInputNamesTheFileAndTheLine) {
   EXPECT_EQ(error_of([] { make_study({}, "OUT"); }),
             "OUT: an empty study (no OUT/<config>/seed<k>/summary.csv)");
 }
+
+// The windows of 10: the first, the lowest of those starting after episode 20, the last.
+TEST(Study, TrainingCurveWindows) {
+  std::vector<double> r(40);
+  for (size_t k = 0; k < r.size(); ++k) r[k] = double(k);  // mean of episodes k..k+9 is k + 4.5
+  r[25] = -1000;                                           // a dip after episode 20
+  const auto c = fishrl::study::training_curve(r);
+  EXPECT_EQ(c.episodes, 40u);
+  EXPECT_DOUBLE_EQ(*c.first, 4.5);
+  EXPECT_DOUBLE_EQ(*c.last, 34.5);
+  // The lowest window after episode 20 holds the dip: episodes 21..30 (0-based 20..29), (245 - 25 - 1000)
+  // / 10.
+  EXPECT_DOUBLE_EQ(*c.lowest_after, (245.0 - 25.0 - 1000.0) / 10.0);
+  const auto short_run = fishrl::study::training_curve(std::vector<double>(25, 1.0));
+  EXPECT_TRUE(short_run.first.has_value());
+  EXPECT_FALSE(short_run.lowest_after.has_value());  // no window starts after episode 20 and fits
+}
+
+TEST(Study, EpisodesCsvKeepsThePpoRowsInOrder) {
+  const std::string csv =
+      "episode_id,tag,steps,return\n1,gait,200,5\n2,ppo,200,1.5\n3,eval,200,9\n4,ppo,200,-2\n";
+  EXPECT_EQ(fishrl::study::ppo_returns_from_episodes_csv(csv, "e.csv"), (std::vector<double>{1.5, -2}));
+  try {
+    fishrl::study::ppo_returns_from_episodes_csv("episode_id,tag,return\n1,ppo,x\n", "e.csv");
+    FAIL() << "a return that is no number is refused";
+  } catch (const fishrl::study::StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("e.csv:2: return 'x'"), std::string::npos) << e.what();
+  }
+}

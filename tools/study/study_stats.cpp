@@ -403,6 +403,102 @@ DominationCount domination(const Study& s, const std::string& method,
   return d;
 }
 
+std::vector<double> ppo_returns_from_episodes_csv(std::string_view text, const std::string& file) {
+  std::vector<double> out;
+  size_t line_no = 0, pos = 0;
+  int tag_col = -1, ret_col = -1;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty()) continue;
+    std::vector<std::string_view> cells;
+    for (size_t a = 0;;) {
+      const size_t b = line.find(',', a);
+      cells.push_back(line.substr(a, b == std::string_view::npos ? std::string_view::npos : b - a));
+      if (b == std::string_view::npos) break;
+      a = b + 1;
+    }
+    if (line_no == 1) {
+      for (size_t c = 0; c < cells.size(); ++c) {
+        if (cells[c] == "tag") tag_col = int(c);
+        if (cells[c] == "return") ret_col = int(c);
+      }
+      if (tag_col < 0 || ret_col < 0)
+        throw StudyError(file + ":1: the header has no 'tag' and 'return' columns (not an episodes.csv?)");
+      continue;
+    }
+    if (int(cells.size()) <= std::max(tag_col, ret_col) || cells[size_t(tag_col)] != "ppo") continue;
+    const std::string cell(cells[size_t(ret_col)]);
+    char* rest = nullptr;
+    const double v = std::strtod(cell.c_str(), &rest);
+    if (cell.empty() || *rest != '\0' || !std::isfinite(v))
+      throw StudyError(file + ":" + std::to_string(line_no) + ": return '" + cell + "' is not a number");
+    out.push_back(v);
+  }
+  return out;
+}
+
+TrainingCurve training_curve(std::span<const double> returns, size_t window, size_t after) {
+  TrainingCurve c;
+  c.episodes = returns.size();
+  if (window == 0 || returns.size() < window) return c;
+  auto mean_at = [&](size_t start) {
+    double sum = 0;
+    for (size_t k = start; k < start + window; ++k) sum += returns[k];
+    return sum / double(window);
+  };
+  c.first = mean_at(0);
+  c.last = mean_at(returns.size() - window);
+  for (size_t start = after; start + window <= returns.size(); ++start) {
+    const double m = mean_at(start);
+    if (!c.lowest_after || m < *c.lowest_after) c.lowest_after = m;
+  }
+  return c;
+}
+
+namespace {
+
+// Per run: the BC start's return against the lowest 10-episode mean of training after episode 20 (issue 35:
+// training should improve on its start, not wander below it). The training returns are of the stochastic
+// policy, the BC start's of the deterministic one; a run stays "above its start" when every later window is.
+std::string stability_section(const Study& s) {
+  bool any = false;
+  for (const auto& r : s.runs) any = any || !r.ppo_returns.empty();
+  if (!any) return "";
+  std::string md =
+      "\n## Training stability\n\nPPO's training returns (episodes.csv, tag ppo: the stochastic policy) in "
+      "windows of 10 episodes, against the BC start's deterministic return (bc_return). lowest after 20: the "
+      "lowest window that starts after episode 20.\n\n| method | seed | episodes | BC start | first 10 | "
+      "lowest "
+      "after 20 | last 10 | lowest - BC start |\n|---|---|---|---|---|---|---|---|\n";
+  std::map<std::string, std::pair<size_t, size_t>> above;  // method -> (runs above their start, runs)
+  for (const auto& r : s.runs) {
+    if (r.ppo_returns.empty()) continue;
+    const TrainingCurve c = training_curve(r.ppo_returns);
+    const auto bc = number(r, "bc_return");
+    auto f = [](const std::optional<double>& v) { return v ? num(*v) : std::string("-"); };
+    std::string diff = "-";
+    if (bc && c.lowest_after) {
+      diff = num(*c.lowest_after - *bc);
+      ++above[r.method].second;
+      if (*c.lowest_after >= *bc) ++above[r.method].first;
+    }
+    md += "| " + r.method + " | " + std::to_string(r.seed) + " | " + std::to_string(c.episodes) + " | " +
+          f(bc) + " | " + f(c.first) + " | " + f(c.lowest_after) + " | " + f(c.last) + " | " + diff + " |\n";
+  }
+  md += "\n";
+  for (const auto& [m, n] : above)
+    md += "- " + m + ": " + std::to_string(n.first) + " of " + std::to_string(n.second) +
+          " runs never fall below their BC start after episode 20\n";
+  return md;
+}
+
+}  // namespace
+
 std::string report(const Study& s, const ReportOptions& o) {
   const std::vector<std::string> methods = s.methods();
   std::vector<std::string> columns = o.columns.empty() ? margin_columns(s) : o.columns;
@@ -517,6 +613,7 @@ std::string report(const Study& s, const ReportOptions& o) {
         "|---|---|---|---|---|---|---|---|---|\n" +
         rows;
   }
+  md += stability_section(s);
   return md;
 }
 

@@ -92,7 +92,21 @@ struct Run {
   size_t line = 0;                           // of the data row
   std::vector<std::string> header;           // the file's columns in order
   std::map<std::string, std::string> cells;  // by column name
+  std::vector<double> ppo_returns;  // PPO's training returns in episode order (episodes.csv), if read
 };
+
+// The returns of the rows tagged "ppo" of a run's episodes.csv, in file order (episode order). Throws
+// StudyError naming the file and line on a header without tag and return or a return that is not a number.
+std::vector<double> ppo_returns_from_episodes_csv(std::string_view text, const std::string& file);
+
+// How a training curve went: the means of every 10 consecutive episodes. first: the first window's;
+// lowest_after: the lowest among the windows that start after episode `after` (1-based: episodes after+1 ..
+// after+window and later); last: the last window's. Empty where the run has too few episodes.
+struct TrainingCurve {
+  size_t episodes = 0;
+  std::optional<double> first, lowest_after, last;
+};
+TrainingCurve training_curve(std::span<const double> returns, size_t window = 10, size_t after = 20);
 
 // summary.csv's text (a header line and one data row, comma-separated, no quoting) as a Run. Throws
 // StudyError for an empty file, a repeated column name, a row whose field count is not the header's, no data

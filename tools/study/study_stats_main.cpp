@@ -48,6 +48,13 @@ st::Study read_study(const std::string& out) {
     std::stringstream text;
     text << in.rdbuf();
     runs.push_back(st::parse_summary_csv(text.str(), e.path().string(), method.generic_string(), *seed));
+    // The training curve, where the run dir (not an archive of its summaries only) has it.
+    const fs::path episodes = seed_dir / "episodes.csv";
+    if (std::ifstream ep(episodes, std::ios::binary); ep) {
+      std::stringstream et;
+      et << ep.rdbuf();
+      runs.back().ppo_returns = st::ppo_returns_from_episodes_csv(et.str(), episodes.string());
+    }
   }
   for (const auto& f : ignored)
     std::fprintf(stderr, "fishrl-study-stats: ignored %s (not OUT/<config>/seed<k>/summary.csv)\n",
