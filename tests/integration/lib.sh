@@ -42,7 +42,8 @@ start_worker() {  # start_worker ID LOG: a stock worker; it takes heartbeats and
   LAST_WORKER=$!
 }
 # tiny_quick_config DEST [SED_ARGS...]: the quick config (the main job) with tiny budgets for a whole-pipeline
-# test: 16 cells (its refinement check at 32), the 20 observations of the paper (with pressures), a 2-gait grid,
+# test: 16 cells (its refinement check at 32), the 20 observations of the paper (with pressures), a 2-gait grid
+# then 2 generations of 2 CMA-ES gaits (the equal-budget stage),
 # 100-step episodes, 1000-step PPO rounds and 2000
 # steps; SED_ARGS edit further.
 tiny_quick_config() {
@@ -61,6 +62,7 @@ tiny_quick_config() {
     omega { min: 12.5664 max: 12.5664 }\
     keep_best: 2\
     rank_by: RETURN\
+    optimiser { budget: 4 lambda: 2 }\
   }' \
       -e 's/^  num_steps: 2000/  num_steps: 1000/' \
       "$@" "$SRC/deploy/configs/quick.pbtxt" >"$dest"

@@ -29,7 +29,7 @@ wait "$LEARNER" || fail "resumed learner failed"
 grep -q "BC finished before" "$WORK/learner2.log" || fail "the resumed pipeline did not keep its BC"
 [[ $(stat -c %Y "$R/bc/ckpt_000000000.fishckpt") == "$bc_mtime" ]] || fail "BC checkpoint rewritten"
 grep -q "resumed from" "$WORK/learner2.log" || fail "PPO did not resume from its checkpoint"
-[[ $(tail -n +2 "$R/gaits.csv" | wc -l) -eq 2 ]] || fail "gaits.csv should still hold the 2 gaits once each"
+[[ $(tail -n +2 "$R/gaits.csv" | wc -l) -eq 6 ]] || fail "gaits.csv should still hold the 2 grid gaits and the optimiser's 4 once each"
 col=$(head -1 "$R/progress.csv" | tr ',' '\n' | grep -n '^charts/iteration$' | cut -d: -f1)
 next=$(tail -n +2 "$R/progress.csv" | sed -n "$((rows_before + 1))p" | cut -d, -f"$col")
 echo "first PPO iteration after the resume: $next"

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "config_load.h"
 #include "gaits_csv.h"
@@ -55,8 +56,13 @@ std::optional<CompletedEpisode> run_one(LeaseTable& t, const std::string& worker
 // Every queued gait leased at once, one worker each, and finished in reverse order: the last lease first.
 size_t run_all_backwards(Job& job, LeaseTable& t) {
   std::vector<std::pair<std::string, wire::Lease>> leases;
-  while (auto l = t.issue("r" + std::to_string(leases.size()), 0, 100))
-    leases.emplace_back("r" + std::to_string(leases.size()), *l);
+  // Through a stream, not "r" + to_string: GCC 12's -Wrestrict misfires on the inlined copy (its bug 105329).
+  auto name = [&] {
+    std::ostringstream o;
+    o << 'r' << leases.size();
+    return o.str();
+  };
+  while (auto l = t.issue(name(), 0, 100)) leases.emplace_back(name(), *l);
   for (auto it = leases.rbegin(); it != leases.rend(); ++it)
     job.on_episode(std::move(*finish(t, it->first, it->second)));
   return leases.size();
