@@ -283,11 +283,11 @@ class GaitsJob final : public Job {
     }
     resumed_ = resumed_first_;
     if (!optimised.empty() && !has_optimiser(search_))
-      throw GaitsCsvError(
-          fmt::format("{}:{}: {} rows of the optimiser (stage 'cmaes ...') but job.gait_search has no "
-                      "optimiser (or budget 0): use a new --run-dir, give the optimiser back, or delete those "
-                      "rows",
-                      csv_path_, optimised.front()->line, optimised.size()));
+      throw GaitsCsvError(fmt::format(
+          "{}:{}: {} rows of the optimiser (stage 'cmaes ...') but job.gait_search has no "
+          "optimiser (or budget 0): use a new --run-dir, give the optimiser back, or delete those "
+          "rows",
+          csv_path_, optimised.front()->line, optimised.size()));
     if (!optimised.empty() && !first_stage_done())
       throw GaitsCsvError(fmt::format(
           "{}:{}: {} rows of the optimiser, but {} gaits of the first stage are not in the file (a larger "
