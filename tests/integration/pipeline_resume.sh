@@ -31,7 +31,12 @@ grep -q "BC finished before" "$WORK/learner2.log" || fail "the resumed pipeline 
 grep -q "resumed from" "$WORK/learner2.log" || fail "PPO did not resume from its checkpoint"
 [[ $(tail -n +2 "$R/gaits.csv" | wc -l) -eq 6 ]] || fail "gaits.csv should still hold the 2 grid gaits and the optimiser's 4 once each"
 col=$(head -1 "$R/progress.csv" | tr ',' '\n' | grep -n '^charts/iteration$' | cut -d: -f1)
-next=$(tail -n +2 "$R/progress.csv" | sed -n "$((rows_before + 1))p" | cut -d, -f"$col")
+# A resume drops the rows after its checkpoint and writes them again (docs/service.md, Training rounds):
+# progress.csv holds every iteration once, in order, and the resumed learner started at the checkpoint.
+iters=$(tail -n +2 "$R/progress.csv" | cut -d, -f"$col" | sed 's/\..*//')
+[[ "$iters" == "$(seq 1 "$(echo "$iters" | wc -l)")" ]] || fail "progress.csv's iterations are not 1..N once each"
+grep -q "resumed from .*: iteration $last," "$WORK/learner2.log" || fail "the resume did not start at iteration $last"
+next=$(tail -n +2 "$R/progress.csv" | sed -n "$((last + 1))p" | cut -d, -f"$col")
 echo "first PPO iteration after the resume: $next"
 [[ "${next%.*}" == $((last + 1)) ]] || fail "PPO did not continue at iteration $((last + 1))"
 for row in "best trig gait" "BC start" "PPO final"; do

@@ -23,7 +23,12 @@ wait "$LEARNER" || fail "resumed learner failed"
 grep -q "resumed from" "$WORK/learner2.log" || fail "learner did not resume"
 # The first row written after the resume continues at the checkpoint's iteration + 1.
 col=$(head -1 "$RUN/progress.csv" | tr ',' '\n' | grep -n '^charts/iteration$' | cut -d: -f1)
-next=$(tail -n +2 "$RUN/progress.csv" | sed -n "$((rows_before + 1))p" | cut -d, -f"$col")
+# A resume drops the rows after its checkpoint and writes them again (docs/service.md, Training rounds):
+# progress.csv holds every iteration once, in order, and the resumed learner started at the checkpoint.
+iters=$(tail -n +2 "$RUN/progress.csv" | cut -d, -f"$col" | sed 's/\..*//')
+[[ "$iters" == "$(seq 1 "$(echo "$iters" | wc -l)")" ]] || fail "progress.csv's iterations are not 1..N once each"
+grep -q "resumed from .*: iteration $last," "$WORK/learner2.log" || fail "the resume did not start at iteration $last"
+next=$(tail -n +2 "$RUN/progress.csv" | sed -n "$((last + 1))p" | cut -d, -f"$col")
 echo "first iteration after resume: $next"
 [[ "${next%.*}" == $((last + 1)) ]] || fail "resume did not continue at iteration $((last + 1))"
 # The workers carried on without a restart and exited cleanly on the learner's Shutdown.

@@ -92,12 +92,16 @@ unaccepted=$(join -t, -v2 -j1 <(awk -F, '{ print $1 ":" $2 }' "$WORK/accepted.tx
 ((unaccepted <= learner_kills)) || fail "$unaccepted episodes in the capture were never accepted (at most one per SIGKILL)"
 echo "episodes: $accepted accepted, each with its frames in the capture; $unaccepted cut off by a SIGKILL"
 
-# The learning curve continues across the resumes.
+# The learning curve continues across the resumes: a resume drops the rows after its checkpoint and writes
+# them again (docs/service.md, Training rounds), so progress.csv holds every iteration once, in order.
 col=$(head -1 "$RUN/progress.csv" | tr ',' '\n' | grep -n '^charts/iteration$' | cut -d: -f1)
+iters=$(tail -n +2 "$RUN/progress.csv" | cut -d, -f"$col" | sed 's/\..*//')
+[[ "$iters" == "$(seq 1 "$(echo "$iters" | wc -l)")" ]] ||
+  fail "progress.csv's iterations are not 1..N once each: $(echo "$iters" | uniq -d | head -3 | tr '\n' ' ')"
 for rc in "${resume_checks[@]}"; do
-  rows_before=${rc%%:*} last=${rc##*:}
-  next=$(tail -n +2 "$RUN/progress.csv" | sed -n "$((rows_before + 1))p" | cut -d, -f"$col")
-  [[ "${next%.*}" == $((last + 1)) ]] || fail "after a resume the curve went on at iteration $next, not $((last + 1))"
+  last=${rc##*:}
+  grep -q "resumed from .*: iteration $last," "$WORK"/learner-*.log ||
+    fail "no learner resumed from its checkpoint at iteration $last"
 done
 rcol=$(head -1 "$RUN/progress.csv" | tr ',' '\n' | grep -n '^charts/mean_return_last20$' | cut -d: -f1)
 echo "learning curve: $(($(wc -l <"$RUN/progress.csv") - 1)) updates, mean return first $(sed -n 2p "$RUN/progress.csv" | cut -d, -f"$rcol"), last $(tail -1 "$RUN/progress.csv" | cut -d, -f"$rcol")"
