@@ -231,12 +231,12 @@ class PpoJob final : public Job {
   void open_rounds() {
     while (true) {
       const uint64_t k = next_round_;
-      const uint64_t source = k >= lag() ? k - lag() : 0;
-      auto it = version_after_.find(std::max(source, first_known_));
+      // The update whose weights act round k; never before the earliest this process holds.
+      const uint64_t source = std::max(k >= lag() ? k - lag() : 0, first_known_);
+      auto it = version_after_.find(source);
       if (it == version_after_.end()) return;  // that update has not finished
-      const uint64_t steps_then = steps_after_.at(std::max(source, first_known_));
       const uint64_t min_round = cfg_.ppo().episodes_per_update() ? 0 : cfg_.ppo().num_steps();
-      if (steps_then + (k - std::max(source, first_known_)) * min_round >= cfg_.job().total_steps()) return;
+      if (steps_after_.at(source) + (k - source) * min_round >= cfg_.job().total_steps()) return;
       Round r;
       r.index = k, r.version = it->second;
       rounds_.push_back(std::move(r));
@@ -302,7 +302,6 @@ class PpoJob final : public Job {
   void publish(uint64_t updates, uint64_t global_step) {
     version_after_[updates] = L_->version();
     steps_after_[updates] = global_step;
-    if (first_known_ > updates) first_known_ = updates;
     published_.push_back(make_weights(*L_, cfg_.policy()));
     while (published_.size() > lag() + 2) published_.pop_front();
   }

@@ -118,20 +118,23 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
     return dct > 0 ? "on (C_T, eta) it trades efficiency for thrust"
                    : "on (C_T, eta) it trades thrust for efficiency";
   };
+  // "PPO final against WHAT: return ..., C_T ..., eta ...; on (C_T, eta) ...", one wording for every baseline
+  // and grid; `yes`/`no` name the verdict.
+  auto against = [&](const EvalResult& p, const EvalResult& b, const char* what, const char* yes,
+                     const char* no) {
+    return fmt::format("PPO final against {}: return {:+.2f} ({}), C_T {:+.4f}, eta {:+.4f}; {}", what,
+                       p.ret - b.ret, p.ret > b.ret ? yes : no, metric(p, "ct") - metric(b, "ct"),
+                       metric(p, "eta") - metric(b, "eta"), on_front(p, b));
+  };
+  auto refined_verdict = [&](uint32_t g, const EvalResult& p, const EvalResult& b, const char* what) {
+    return fmt::format("At {} cells per L*: ", g) +
+           against(p, b, what, "better: survives", "NOT better: does not survive") +
+           (b.early_stop.empty() ? "" : fmt::format(" (the gait stopped early: {})", b.early_stop)) + ".\n";
+  };
   md += "\n";
-  if (ppo && gait)
-    md += fmt::format(
-        "PPO final against the best trig gait: return {:+.2f} ({}), C_T {:+.4f}, eta {:+.4f}; {}.\n",
-        ppo->ret - gait->ret, ppo->ret > gait->ret ? "better" : "NOT better",
-        metric(*ppo, "ct") - metric(*gait, "ct"), metric(*ppo, "eta") - metric(*gait, "eta"),
-        on_front(*ppo, *gait));
+  if (ppo && gait) md += against(*ppo, *gait, "the best trig gait", "better", "NOT better") + ".\n";
   if (ppo && opt)
-    md += fmt::format(
-        "PPO final against the best trig gait (equal budget): return {:+.2f} ({}), C_T {:+.4f}, eta {:+.4f}; "
-        "{}.\n",
-        ppo->ret - opt->ret, ppo->ret > opt->ret ? "better" : "NOT better",
-        metric(*ppo, "ct") - metric(*opt, "ct"), metric(*ppo, "eta") - metric(*opt, "eta"),
-        on_front(*ppo, *opt));
+    md += against(*ppo, *opt, "the best trig gait (equal budget)", "better", "NOT better") + ".\n";
   if (ppo && bc)
     md += fmt::format("PPO final against its BC start: return {:+.2f} ({}).\n", ppo->ret - bc->ret,
                       ppo->ret > bc->ret ? "better" : "NOT better");
@@ -185,22 +188,9 @@ std::string write_run_summary(const std::string& run_dir, const RunConfig& cfg,
             "At {} cells per L*: the PPO final stopped early ({}, after {} steps): it does not survive.\n", g,
             pg->early_stop, pg->steps);
       else if (pg && gg)
-        md += fmt::format(
-            "At {} cells per L*: PPO final against the best trig gait: return {:+.2f} ({}), C_T {:+.4f}, eta "
-            "{:+.4f}; {}{}.\n",
-            g, pg->ret - gg->ret, pg->ret > gg->ret ? "better: survives" : "NOT better: does not survive",
-            metric(*pg, "ct") - metric(*gg, "ct"), metric(*pg, "eta") - metric(*gg, "eta"),
-            on_front(*pg, *gg),
-            gg->early_stop.empty() ? "" : fmt::format(" (the gait stopped early: {})", gg->early_stop));
+        md += refined_verdict(g, *pg, *gg, "the best trig gait");
       if (pg && og && pg->early_stop.empty())
-        md += fmt::format(
-            "At {} cells per L*: PPO final against the best trig gait (equal budget): return {:+.2f} ({}), "
-            "C_T "
-            "{:+.4f}, eta {:+.4f}; {}{}.\n",
-            g, pg->ret - og->ret, pg->ret > og->ret ? "better: survives" : "NOT better: does not survive",
-            metric(*pg, "ct") - metric(*og, "ct"), metric(*pg, "eta") - metric(*og, "eta"),
-            on_front(*pg, *og),
-            og->early_stop.empty() ? "" : fmt::format(" (the gait stopped early: {})", og->early_stop));
+        md += refined_verdict(g, *pg, *og, "the best trig gait (equal budget)");
       // PPO's checkpoints were ranked on the training grid too (job.refine_checkpoints): which leads here.
       // Not a verdict: picking on this grid would make it a second training grid.
       size_t nc = 0;
