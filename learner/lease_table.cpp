@@ -283,10 +283,12 @@ bool LeaseTable::confirm(const std::string& worker, uint64_t lease_id) {
   return true;
 }
 
+// Resolved episodes stay resolved and new ones get higher ids, so the answer only moves up: the scan starts
+// where the last one ended, not at the run's first episode (the daemon asks every tick).
 uint64_t LeaseTable::first_unresolved_episode() const {
-  for (auto& [id, e] : episodes_)
-    if (!e.done) return id;
-  return next_episode_id_;
+  for (auto it = episodes_.lower_bound(unresolved_from_); it != episodes_.end(); ++it)
+    if (!it->second.done) return unresolved_from_ = it->first;
+  return unresolved_from_ = next_episode_id_;
 }
 
 }  // namespace fishrl

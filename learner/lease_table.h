@@ -154,6 +154,7 @@ class LeaseTable {
 
   uint32_t max_attempts_;
   uint64_t next_episode_id_ = 1, next_lease_id_ = 1;
+  mutable uint64_t unresolved_from_ = 0;  // first_unresolved_episode's last answer
   std::map<uint64_t, Episode> episodes_;
   std::deque<uint64_t> queue_;
   std::map<uint64_t, LeaseEntry> leases_;
